@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(dwell VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Switched-systems control and simulation for agents with intermittent state feedback")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(CTest)  # defines BUILD_TESTING (ON by default)
+option(BUILD_BENCHMARKS "Build the Google Benchmark suite in bench/" ON)
+option(BUILD_PYTHON "Build the pybind11 Python module" OFF)
+option(DWELL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+include(GNUInstallDirs)
+include(cmake/DwellOptions.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_subdirectory(src)
+add_subdirectory(apps)
+
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
+if(BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+if(BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
+# ---- install / export: find_package(dwell) gives dwell::<layer> targets ----
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/dwell DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT dwellTargets NAMESPACE dwell:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dwell)
+configure_package_config_file(cmake/dwellConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/dwellConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dwell)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/dwellConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dwellConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/dwellConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dwell)

@@ -1,0 +1,16 @@
+# The CLI is a thin layer over dwell_cli's testable Run(); main() only forwards.
+add_library(dwell_cli STATIC cli.cpp budget_command.cpp)
+target_include_directories(dwell_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dwell_cli PUBLIC dwell::theory CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json yaml-cpp)
+target_compile_definitions(dwell_cli PRIVATE DWELL_VERSION="${PROJECT_VERSION}")
+
+add_executable(dwell main.cpp)
+target_link_libraries(dwell PRIVATE dwell_cli)
+install(TARGETS dwell RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+include(${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake)
+file(GLOB budget_examples CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/budget/*.yaml)
+list(SORT budget_examples)
+dwell_embed_files(${CMAKE_CURRENT_BINARY_DIR}/budget_examples.cpp
+  NAMESPACE dwell::cli FUNCTION BudgetExamples FILES ${budget_examples})
+target_sources(dwell_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/budget_examples.cpp)

@@ -1,0 +1,22 @@
+#pragma once
+/// `dwell budget`: dwell-time budget for one condition of the theory layer,
+/// from flags, a YAML file, or a built-in example; table or --json.
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <iosfwd>
+#include <span>
+
+#include "dwell/embedded_file.hpp"
+
+namespace dwell::cli {
+
+/// Built-in budget examples (examples/budget/*.yaml, compiled in).
+std::span<const EmbeddedFile> BudgetExamples();
+
+/// Adds the `budget` subcommand to `app`. The returned action runs it after
+/// parsing (when the subcommand was selected) and returns the exit code.
+std::function<int()> AddBudgetCommand(CLI::App& app, std::ostream& out, std::ostream& err);
+
+}  // namespace dwell::cli

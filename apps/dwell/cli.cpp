@@ -1,0 +1,56 @@
+#include "cli.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <ostream>
+#include <stdexcept>
+
+#include "budget_command.hpp"
+
+namespace dwell::cli {
+
+int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  CLI::App app{
+      "dwell: control and simulation of agents that leave the region where they get state feedback.\n"
+      "Computes the dwell-time conditions of Chen (2018), 'A Switched Systems Framework for Nonlinear\n"
+      "Dynamic Systems with Intermittent State Feedback': how long an agent must stay where it has\n"
+      "feedback, and how long it may stay without.",
+      "dwell"};
+  app.set_version_flag("--version", std::string("dwell ") + DWELL_VERSION);
+  app.require_subcommand(1, 1);
+  app.footer("Run 'dwell <command> --help' for the options of a command.");
+  const auto run_budget = AddBudgetCommand(app, out, err);
+
+  std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 consumes from the back
+  try {
+    app.parse(reversed);
+  } catch (const CLI::CallForHelp&) {
+    out << app.help();  // CLI11 shows the selected subcommand's help
+    return kOk;
+  } catch (const CLI::CallForAllHelp&) {
+    out << app.help("", CLI::AppFormatMode::All);
+    return kOk;
+  } catch (const CLI::CallForVersion& e) {
+    out << e.what() << '\n';
+    return kOk;
+  } catch (const CLI::ParseError& e) {
+    std::string message = e.what();
+    std::replace(message.begin(), message.end(), '\n', ' ');
+    err << "dwell: error: " << message << " (see dwell --help)\n";
+    return kUsage;
+  }
+  try {
+    if (app.got_subcommand("budget")) return run_budget();
+  } catch (const std::invalid_argument& e) {
+    err << "dwell: error: " << e.what() << '\n';
+    return kUsage;
+  } catch (const std::exception& e) {
+    err << "dwell: error: " << e.what() << '\n';
+    return kFailure;
+  }
+  return kUsage;
+}
+
+}  // namespace dwell::cli

@@ -1,0 +1,33 @@
+# Warnings and reproducibility flags shared by every dwell target.
+# -ffp-contract=off: no fused multiply-add, so results are bit-identical across
+# machines and compilers; no -ffast-math, no -march=native in the default build.
+add_library(dwell_options INTERFACE)
+add_library(dwell::options ALIAS dwell_options)
+target_compile_options(dwell_options INTERFACE
+  $<BUILD_INTERFACE:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>
+  -ffp-contract=off)
+if(DWELL_SANITIZE)
+  target_compile_options(dwell_options INTERFACE
+    $<BUILD_INTERFACE:-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer>)
+  target_link_options(dwell_options INTERFACE
+    $<BUILD_INTERFACE:-fsanitize=address,undefined>)
+endif()
+install(TARGETS dwell_options EXPORT dwellTargets)
+
+# dwell_add_layer(<layer> SOURCES ... DEPENDS ...): one library per layer of
+# DESIGN.md, exported as dwell::<layer>.
+function(dwell_add_layer layer)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  set(target dwell_${layer})
+  add_library(${target} ${ARG_SOURCES})
+  add_library(dwell::${layer} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${layer} OUTPUT_NAME dwell_${layer}
+                                             POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${target} PUBLIC dwell_options ${ARG_DEPENDS})
+  install(TARGETS ${target} EXPORT dwellTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endfunction()
