@@ -1,1 +1,19 @@
+# Tests mirror the source tree: tests/<layer>/<concept>_test.cpp.
+find_package(GTest REQUIRED)
+find_package(rapidcheck CONFIG QUIET)
+include(GoogleTest)
 
+# dwell_add_test(<name> SOURCES ... DEPENDS ...): a GoogleTest executable whose
+# cases are registered with CTest one by one.
+function(dwell_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} GTest::gtest GTest::gtest_main dwell_options)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
+endfunction()
+
+add_subdirectory(theory)
+add_subdirectory(apps)
+if(NOT DWELL_SANITIZE)  # the installed archives would need the sanitizer runtime
+  add_subdirectory(install)
+endif()
