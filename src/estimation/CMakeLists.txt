@@ -1,0 +1,1 @@
+# estimation layer: filled in by its implementer

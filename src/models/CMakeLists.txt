@@ -1,0 +1,1 @@
+# models layer: filled in by its implementer

@@ -1,0 +1,1 @@
+# planning layer: filled in by its implementer

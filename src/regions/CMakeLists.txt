@@ -1,0 +1,1 @@
+# regions layer: filled in by its implementer

@@ -1,0 +1,1 @@
+# scenario layer: filled in by its implementer

@@ -1,0 +1,1 @@
+# sim layer: filled in by its implementer

@@ -1,0 +1,1 @@
+# supervisor layer: filled in by its implementer
