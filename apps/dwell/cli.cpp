@@ -8,20 +8,24 @@
 #include <stdexcept>
 
 #include "budget_command.hpp"
+#include "run_command.hpp"
 
 namespace dwell::cli {
 
 int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CLI::App app{
       "dwell: control and simulation of agents that leave the region where they get state feedback.\n"
-      "Computes the dwell-time conditions of Chen (2018), 'A Switched Systems Framework for Nonlinear\n"
-      "Dynamic Systems with Intermittent State Feedback': how long an agent must stay where it has\n"
-      "feedback, and how long it may stay without.",
+      "Implements Chen (2018), 'A Switched Systems Framework for Nonlinear Dynamic Systems with\n"
+      "Intermittent State Feedback': dwell-time budgets (how long an agent must stay where it has\n"
+      "feedback, how long it may stay without) and closed-loop simulations of the supervisor that\n"
+      "plans excursions within them.",
       "dwell"};
   app.set_version_flag("--version", std::string("dwell ") + DWELL_VERSION);
   app.require_subcommand(1, 1);
   app.footer("Run 'dwell <command> --help' for the options of a command.");
   const auto run_budget = AddBudgetCommand(app, out, err);
+  const auto run_run = AddRunCommand(app, out, err);
+  const auto run_list = AddListCommand(app, out);
 
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 consumes from the back
   try {
@@ -43,6 +47,8 @@ int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   }
   try {
     if (app.got_subcommand("budget")) return run_budget();
+    if (app.got_subcommand("run")) return run_run();
+    if (app.got_subcommand("list")) return run_list();
   } catch (const std::invalid_argument& e) {
     err << "dwell: error: " << e.what() << '\n';
     return kUsage;

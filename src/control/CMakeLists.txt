@@ -1,1 +1,5 @@
-# control layer: filled in by its implementer
+# control layer: holonomic tracking (3-10) and the generalized controller with
+# switched input x_p (4-17).
+dwell_add_layer(control
+  SOURCES holonomic_tracking.cpp generalized_tracking.cpp
+  DEPENDS dwell::models dwell::math fmt::fmt)

@@ -1,1 +1,8 @@
-# scenario layer: filled in by its implementer
+include(${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake)
+file(GLOB builtin_scenarios CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.yaml)
+list(SORT builtin_scenarios)
+dwell_embed_files(${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp
+  NAMESPACE dwell::scenario FUNCTION BuiltinScenarios FILES ${builtin_scenarios})
+dwell_add_layer(scenario
+  SOURCES yaml_reader.cpp scenario.cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp
+  DEPENDS dwell::sim dwell::supervisor dwell::planning dwell::regions dwell::models yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)

@@ -1,1 +1,3 @@
-# sim layer: filled in by its implementer
+dwell_add_layer(sim
+  SOURCES disturbance.cpp plant.cpp sensor.cpp simulation.cpp run_output.cpp
+  DEPENDS dwell::supervisor dwell::models dwell::regions dwell::math fmt::fmt nlohmann_json::nlohmann_json Boost::headers)

@@ -1,1 +1,3 @@
-# supervisor layer: filled in by its implementer
+dwell_add_layer(supervisor
+  SOURCES dwell_policy.cpp supervisor.cpp
+  DEPENDS dwell::theory dwell::estimation dwell::control dwell::planning dwell::models dwell::regions dwell::math fmt::fmt)

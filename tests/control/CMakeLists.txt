@@ -1,1 +1,11 @@
 # tests of the control layer
+dwell_add_test(control_holonomic_tracking_test
+  SOURCES holonomic_tracking_test.cpp
+  DEPENDS dwell::control)
+dwell_add_test(control_generalized_tracking_test
+  SOURCES generalized_tracking_test.cpp
+  DEPENDS dwell::control)
+# Replaces the global allocation functions: its own executable.
+dwell_add_test(control_no_allocation_test
+  SOURCES no_allocation_test.cpp
+  DEPENDS dwell::control)

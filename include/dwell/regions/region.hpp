@@ -39,8 +39,13 @@ class Region {
   /// Closest point x_b on ∂F to x, and its derivative along ẋ: ẋ_b = (∂x_b/∂x) ẋ.
   /// Components not constrained by the region are copied from x and ẋ.
   virtual void ProjectToBoundary(const Vec& x, const Vec& x_dot, Vec& x_b, Vec& x_b_dot) const = 0;
-  /// Cushion x_ε = x_b + Φ, ‖Φ‖ = depth, pointing into F (4-16), and its
-  /// derivative, for a boundary point x_b moving at ẋ_b.
+  /// Cushion x_ε = x_b + Φ pointing into F (4-16), and its derivative, for a
+  /// boundary point x_b moving at ẋ_b. Contract: for 0 <= depth <=
+  /// MaxCushionDepth() the ball of radius depth around x_ε lies in F (so the
+  /// set B of §3.5/§4.4 is in F when e_M <= depth), and ‖Φ‖ >= depth, with
+  /// ‖Φ‖ = depth (Φ = depth × inward unit normal) where ∂F is smooth; at
+  /// corners ‖Φ‖ is larger (see PolygonRegion). depth is clamped to
+  /// [0, MaxCushionDepth()] (NaN -> 0); never throws.
   virtual void Cushion(const Vec& x_b, const Vec& x_b_dot, double depth, Vec& x_eps, Vec& x_eps_dot) const = 0;
   /// Largest ball inside F (in the constrained components).
   virtual Ball InscribedBall() const = 0;

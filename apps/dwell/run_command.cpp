@@ -1,0 +1,91 @@
+#include "run_command.hpp"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <memory>
+#include <ostream>
+
+#include "cli.hpp"
+#include "dwell/scenario/scenario.hpp"
+#include "dwell/sim/run_output.hpp"
+
+namespace dwell::cli {
+namespace {
+
+struct RunOptions {
+  std::string scenario;
+  std::string output;
+  std::vector<std::string> overrides;
+  std::optional<std::uint64_t> seed;
+  std::optional<double> duration_s;
+  bool quiet = false;
+};
+
+void PrintSummary(std::ostream& out, const scenario::Scenario& s, const sim::Metrics& m, const std::string& dir) {
+  const bool chapter3 = s.metadata.at("bounded_quantity") == "V";
+  out << fmt::format("{} (seed {}, {:.0f} s simulated, condition {})\n", s.name, s.simulation.seed, m.simulated_s,
+                     s.metadata.at("condition").get<std::string>());
+  out << fmt::format("  cycles completed            {}\n", m.cycles);
+  out << fmt::format("  mean max dwell (planned)    {:.3f} s\n", m.mean_max_dwell_s);
+  out << fmt::format("  mean min dwell (planned)    {:.3f} s\n", m.mean_min_dwell_s);
+  out << fmt::format("  mean time outside / inside  {:.3f} s / {:.3f} s (ratio {:.2f})\n", m.mean_outside_s,
+                     m.mean_inside_s, m.time_outside_inside_ratio);
+  out << fmt::format("  share of max dwell on path  {:.1f} %\n", 100.0 * m.path_share_of_max_dwell);
+  if (chapter3) {
+    out << fmt::format("  peak V outside F            {:.4g} (V_M = {:.4g}, {:.1f} % of it)\n", m.peak_bounded_value,
+                       m.upper_bound, 100.0 * m.peak_over_bound);
+  } else {
+    out << fmt::format("  peak |e| outside F          {:.4g} m (e_M = {:.4g} m, {:.1f} % of it)\n", m.peak_bounded_value,
+                       m.upper_bound, 100.0 * m.peak_over_bound);
+  }
+  out << fmt::format("  peak / RMS |e|              {:.4g} / {:.4g} m\n", m.peak_e, m.rms_e);
+  out << fmt::format("  violations                  {} (bound {}, threshold {}, late re-entry {})\n", m.violations(),
+                     m.bound_violation_cycles, m.threshold_violations, m.late_reentries);
+  out << fmt::format("results in {}\n", dir);
+}
+
+}  // namespace
+
+std::function<int()> AddRunCommand(CLI::App& app, std::ostream& out, std::ostream& err) {
+  auto o = std::make_shared<RunOptions>();
+  CLI::App* run = app.add_subcommand(
+      "run",
+      "Simulate a scenario (built-in name or YAML file) and write its run directory: timeseries.csv,\n"
+      "cycles.csv, summary.json and scenario.yaml. 'dwell list' shows the built-in scenarios.");
+  run->add_option("scenario", o->scenario, "built-in scenario name or path to a YAML file")->required();
+  run->add_option("-o,--output", o->output, "run directory (default runs/<scenario>-seed<N>)");
+  run->add_option("--seed", o->seed, "master seed (overrides the scenario's seed)");
+  run->add_option("--duration", o->duration_s, "simulated time in seconds (overrides duration_s)");
+  run->add_option("--set", o->overrides, "override a scenario key, e.g. --set dwell.V_T=2e-4 (repeatable)");
+  run->add_flag("-q,--quiet", o->quiet, "print only the run directory");
+  return [o, &out, &err]() -> int {
+    std::vector<std::string> overrides = o->overrides;
+    if (o->seed) overrides.push_back(fmt::format("seed={}", *o->seed));
+    if (o->duration_s) overrides.push_back(fmt::format("duration_s={}", *o->duration_s));
+    const scenario::Scenario s = scenario::LoadScenario(o->scenario, overrides);
+    const std::string dir = o->output.empty() ? fmt::format("runs/{}-seed{}", s.name, s.simulation.seed) : o->output;
+    const sim::SimulationResult result = scenario::RunScenario(s);
+    sim::WriteRunDirectory(dir, result, s.metadata, s.yaml);
+    if (o->quiet) {
+      out << dir << '\n';
+    } else {
+      PrintSummary(out, s, result.metrics, dir);
+    }
+    (void)err;
+    return kOk;
+  };
+}
+
+std::function<int()> AddListCommand(CLI::App& app, std::ostream& out) {
+  app.add_subcommand("list", "List the built-in scenarios, one line each.");
+  return [&out]() -> int {
+    for (const auto& b : scenario::BuiltinScenarios()) {
+      const scenario::Scenario s = scenario::ParseScenario(std::string(b.text), std::string(b.name) + ".yaml");
+      out << fmt::format("{:<16} {}\n", b.name, s.description);
+    }
+    return kOk;
+  };
+}
+
+}  // namespace dwell::cli

@@ -1,0 +1,55 @@
+#pragma once
+/// The state-estimate update laws of chapters 3 and 4 over one control tick.
+///
+/// A supervisor running at period T holds its inputs over [t, t+T] (zero-order
+/// hold), exactly as a robot's velocity command is held between ticks, and
+/// propagates the estimate through the model in between:
+/// - observer  (3-5)/(4-18) p = a: x̂' = f(x̂, t) + v + v_r, v_r = v_r(x(t) − x̂(t))
+///   evaluated once at the tick's start (the sgn of (3-6) is sampled, as on a
+///   robot; an adaptive integrator over a continuous-time sgn would collapse
+///   its step);
+/// - predictor (3-7)/(4-18) p = u: x̂' = f(x̂, t) + v, or, when on-board velocity
+///   is measured (§3.7, §4.6), x̂' = v_measured in place of the model;
+/// - reset map x̂ ← x (§4.3).
+///
+/// x̂' is integrated with Boost.Odeint's classic Runge–Kutta 4 (fixed step,
+/// vector_space_algebra over the fixed-capacity Vec): `substeps` steps of T/substeps.
+/// These are the building blocks; estimator.hpp strings them into a per-tick
+/// estimator with a state struct. All functions here are allocation-free and
+/// do not check their inputs (the Estimator does, once, at construction and per
+/// tick through status codes); they throw only if the model's Evaluate throws.
+
+#include "dwell/estimation/robustifying_term.hpp"
+#include "dwell/math/vector.hpp"
+#include "dwell/models/drift.hpp"
+
+namespace dwell::estimation {
+
+/// Integrates x̂' = f(x̂, s) + input over s ∈ [t_s, t_s + dt_s] with `input` held
+/// constant (zero-order hold), by `substeps` >= 1 RK4 steps (values < 1 are
+/// taken as 1). x_hat (dim n) is updated in place. The common core of (3-5),
+/// (3-7) and (4-18).
+void PropagateThroughModel(const models::Drift& model, double t_s, double dt_s, const Vec& input, int substeps,
+                           Vec& x_hat);
+
+/// Observer update over one tick; (3-5)/(4-18) p = a. Computes ẽ = x − x̂ (3-4)/(4-3)
+/// from the measured state at t_s, v_r(ẽ) (3-6)/(4-19) or its high-gain form,
+/// and propagates x̂ with v + v_r held. e_tilde and v_r (dim n) receive the
+/// values used; x_hat is updated to x̂(t_s + dt_s).
+void ObserverUpdate(const models::Drift& model, const RobustifyingTerm& robustifying_term, double t_s, double dt_s,
+                    const Vec& measured_state, const Vec& command, int substeps, Vec& x_hat, Vec& e_tilde,
+                    Vec& v_r);
+
+/// Predictor update over one tick; (3-7)/(4-18) p = u: x̂' = f(x̂, t) + v with v held.
+void PredictorUpdate(const models::Drift& model, double t_s, double dt_s, const Vec& command, int substeps,
+                     Vec& x_hat);
+
+/// Predictor fed forward by measured on-board velocity (§3.7): x̂' = v_measured,
+/// held over the tick, hence integrated exactly: x̂ ← x̂ + dt v_measured.
+void PredictorUpdateWithOdometry(double dt_s, const Vec& measured_velocity, Vec& x_hat);
+
+/// Reset map x̂ ← x on entry to F; φ̂(E, x̂) ≜ x, §4.3 "Utilizing Reset Maps".
+/// x_hat becomes an exact copy of measured_state.
+void ApplyResetMap(const Vec& measured_state, Vec& x_hat);
+
+}  // namespace dwell::estimation

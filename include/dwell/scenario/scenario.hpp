@@ -1,0 +1,58 @@
+#pragma once
+/// Scenarios: one YAML file describes a whole run (plant and model, feedback
+/// region, path, estimator, controller, planner, dwell-time condition and
+/// bounds, disturbance, sensor, timing, duration, seed, outputs). Loading
+/// validates everything once: an unknown key, a missing key, a wrong type or
+/// an out-of-range value is a one-line dwell::InvalidParameter
+///   "ch3.yaml:14: estimator.gain = -1; expected > 0".
+/// Built-in scenarios (scenarios/*.yaml, compiled in) reproduce the
+/// dissertation's simulations and experiments; `docs/SCENARIOS.md` documents
+/// every key.
+
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "dwell/embedded_file.hpp"
+#include "dwell/models/drift.hpp"
+#include "dwell/planning/switching_trajectory.hpp"
+#include "dwell/regions/region.hpp"
+#include "dwell/sim/simulation.hpp"
+#include "dwell/supervisor/supervisor.hpp"
+
+namespace dwell::scenario {
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  std::string source;  ///< file path, or "built-in NAME"
+  std::string yaml;    ///< the scenario after --set overrides (saved as scenario.yaml)
+  int dim = 0;
+  std::shared_ptr<const models::Drift> plant;  ///< the true plant
+  std::shared_ptr<const models::Drift> model;  ///< what the agent assumes
+  regions::RegionPtr region;
+  planning::PathPtr path;
+  supervisor::SupervisorConfig supervisor;
+  sim::SimulationConfig simulation;
+  Vec x0, x_hat0;
+  nlohmann::json metadata;  ///< geometry, bounds and design, for summary.json and the report
+};
+
+/// Built-in scenarios, sorted by name.
+std::span<const EmbeddedFile> BuiltinScenarios();
+
+/// Parses and validates `text` (from `source`, used in messages) after
+/// applying `overrides` ("key=value" each, dotted keys).
+Scenario ParseScenario(const std::string& text, const std::string& source,
+                       const std::vector<std::string>& overrides = {});
+
+/// A built-in name or a path to a YAML file.
+Scenario LoadScenario(const std::string& name_or_path, const std::vector<std::string>& overrides = {});
+
+/// Builds the supervisor and runs the simulation.
+sim::SimulationResult RunScenario(const Scenario& scenario);
+
+}  // namespace dwell::scenario

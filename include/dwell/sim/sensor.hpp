@@ -1,0 +1,44 @@
+#pragma once
+/// The state sensor of the simulated world (GPS, motion capture, a camera):
+/// it gives a measurement of the true state only when the true state is in
+/// the feedback region F at the sample instant (§3.2: "feedback is available
+/// when x(t) ∈ F"), optionally with seeded Gaussian noise and random dropout.
+/// Measurements carry their timestamp.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "dwell/math/vector.hpp"
+#include "dwell/regions/region.hpp"
+#include "dwell/sim/random.hpp"
+#include "dwell/supervisor/supervisor.hpp"
+
+namespace dwell::sim {
+
+struct SensorConfig {
+  double period_s = 0.0;             ///< time between samples (> 0)
+  double noise_std = 0.0;            ///< per-component Gaussian noise, same units as x (>= 0)
+  double dropout_probability = 0.0;  ///< chance a sample inside F is lost, in [0, 1)
+  /// Empty when valid, else a one-line reason naming the field.
+  std::string Validate() const;
+};
+
+using supervisor::Measurement;
+
+class Sensor {
+ public:
+  /// `region` must outlive the sensor.
+  Sensor(const SensorConfig& config, const regions::Region& region, std::uint64_t seed);
+  /// A measurement of `x_true` at time t, or nothing when x_true ∉ F or the
+  /// sample dropped out. No allocation.
+  std::optional<Measurement> Sample(double t, const Vec& x_true);
+
+ private:
+  SensorConfig config_;
+  const regions::Region& region_;
+  Rng noise_rng_;
+  Rng dropout_rng_;
+};
+
+}  // namespace dwell::sim

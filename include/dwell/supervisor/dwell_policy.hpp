@@ -1,0 +1,80 @@
+#pragma once
+/// The dwell-time condition a supervisor evaluates online: at each entry into
+/// F the minimum time it must stay, at each exit the maximum time it may stay
+/// out, and while outside the worst-case bound propagated from the exit.
+///
+/// One policy per condition of the theory layer that applies to a holonomic
+/// agent (chapters 3 and 4). The error norms are the same three in both
+/// chapters: ‖ê‖ = ‖x̂ − x_σ‖ (ch. 3: e1 (3-3)), ‖ẽ‖ = ‖x − x̂‖ (ch. 3: e2
+/// (3-4)), ‖e‖ = ‖x − x_σ‖ (4-1); chapter 3 conditions read V_σ = ½‖ê‖² +
+/// ½‖ẽ‖² (3-13)-(3-15), chapter 4 conditions read the norms. Immutable;
+/// every call is allocation-free and never throws once constructed.
+
+#include <string>
+
+#include "dwell/theory/dwell_time.hpp"
+
+namespace dwell::supervisor {
+
+/// "thm3.1", "rem3.1", "thm4.1", "rem4.1", "rem4.2", "thm4.1-reset", "rem4.2-reset".
+enum class DwellCondition { kThm31, kRem31, kThm41, kRem41, kRem42, kThm41Reset, kRem42Reset };
+DwellCondition ParseDwellCondition(const std::string& name);  ///< std::invalid_argument listing the names
+std::string ToString(DwellCondition condition);
+/// True for the chapter-4 reset-map conditions (x̂ <- x on entry, no minimum dwell).
+bool UsesResetMap(DwellCondition condition);
+/// True for the chapter-3 conditions (bounds on V_σ rather than on ‖e‖).
+bool BoundsLyapunovValue(DwellCondition condition);
+
+struct ErrorNorms {
+  double e = 0.0;       ///< ‖x − x_σ‖
+  double e_hat = 0.0;   ///< ‖x̂ − x_σ‖
+  double e_tilde = 0.0; ///< ‖x − x̂‖
+  /// V_σ = ½‖ê‖² + ½‖ẽ‖² (3-13)-(3-15).
+  double LyapunovValue() const { return 0.5 * (e_hat * e_hat + e_tilde * e_tilde); }
+};
+
+struct DwellPolicyConfig {
+  DwellCondition condition = DwellCondition::kThm31;
+  // Gains (minimum eigenvalues) and constants of the agent's model.
+  double tracking_gain = 0.0;   ///< k1 (3-10) or k (4-17)
+  double observer_gain = 0.0;   ///< k2 (3-6) or k_ẽ (4-19); unused with reset maps
+  double lipschitz = 0.0;       ///< c of the model's drift (3-19), (4-9)
+  double d_bar = 0.0;           ///< Euclidean bound on ‖d‖ used in the growth of ẽ
+  // Bounds: chapter 3 on V_σ, chapter 4 on the norms.
+  double V_M = 0.0, V_T = 0.0;
+  double e_M = 0.0, ehat_T = 0.0;
+  /// Empty when valid, else one line naming the field, the value and the rule.
+  std::string Validate() const;
+};
+
+class DwellPolicy {
+ public:
+  /// Throws std::invalid_argument when config.Validate() is not empty.
+  explicit DwellPolicy(const DwellPolicyConfig& config);
+
+  const DwellPolicyConfig& config() const { return config_; }
+
+  /// Minimum time in F from the errors at entry t_a: (3-16) or (4-10); 0 with reset maps.
+  double MinDwell(const ErrorNorms& at_entry) const;
+  /// Maximum time outside F from the errors at exit t_u: (3-17), Remark 3.1,
+  /// (4-11), Remark 4.1, Remark 4.2 or the reset-map form. 0 when the exit
+  /// state already violates its bound (the agent should not leave).
+  double MaxDwell(const ErrorNorms& at_exit) const;
+  /// Worst-case value of the bounded quantity (V_σ in ch. 3, ‖e‖ in ch. 4)
+  /// `elapsed_s` after an exit with errors `at_exit`: (3-22), Remark 3.1,
+  /// (4-14)-(4-15), Remark 4.2.
+  double WorstCaseBound(const ErrorNorms& at_exit, double elapsed_s) const;
+  /// The quantity WorstCaseBound bounds, evaluated on actual errors.
+  double BoundedValue(const ErrorNorms& errors) const;
+  /// The bound it must respect (V_M or e_M) and the threshold at exit (V_T or ê_T).
+  double UpperBound() const;
+  double Threshold() const;
+  /// Rates used (λ_s, λ_u for ch. 3; λ_s, λ_ẽ, λ_u, δ for ch. 4), for reports.
+  const theory::Thm41Rates& rates() const { return rates_; }
+
+ private:
+  DwellPolicyConfig config_;
+  theory::Thm41Rates rates_{};  ///< ch. 3 stores λ_s, λ_u and ½d̄² in lambda_s, lambda_u, delta
+};
+
+}  // namespace dwell::supervisor

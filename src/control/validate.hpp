@@ -1,0 +1,89 @@
+#pragma once
+// Construction-time checks for the control layer. Each failure is one line
+// naming where, the parameter, its value and the rule, e.g.
+//   "holonomic tracking controller (3-10): k1 = [[1, 0], [0, -1]] is invalid;
+//    expected symmetric positive definite (min eigenvalue -1)".
+// (The estimation layer keeps its own copy: estimation and control are peers and
+// may not include each other; math would be the common home for a shared one.)
+
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <string_view>
+
+#include "dwell/error.hpp"
+#include "dwell/math/vector.hpp"
+
+namespace dwell::control::detail {
+
+[[noreturn]] inline void Fail(std::string_view where, std::string_view name, std::string_view value,
+                              std::string_view expected) {
+  throw InvalidParameter(std::string(name),
+                         fmt::format("{}: {} = {} is invalid; expected {}", where, name, value, expected));
+}
+
+inline std::string FormatMatrix(const Mat& m) {
+  std::string out = "[";
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    out += i == 0 ? "[" : ", [";
+    for (Eigen::Index j = 0; j < m.cols(); ++j) {
+      if (j > 0) out += ", ";
+      out += fmt::format("{}", m(i, j));
+    }
+    out += "]";
+  }
+  return out + "]";
+}
+
+inline void RequireFinite(std::string_view where, std::string_view name, double value) {
+  if (!std::isfinite(value)) Fail(where, name, fmt::format("{}", value), "a finite number");
+}
+inline void RequirePositive(std::string_view where, std::string_view name, double value) {
+  RequireFinite(where, name, value);
+  if (!(value > 0.0)) Fail(where, name, fmt::format("{}", value), "> 0");
+}
+inline void RequireNonNegative(std::string_view where, std::string_view name, double value) {
+  RequireFinite(where, name, value);
+  if (!(value >= 0.0)) Fail(where, name, fmt::format("{}", value), ">= 0");
+}
+inline void RequireDimension(std::string_view where, std::string_view name, int dim) {
+  if (dim < 1 || dim > kMaxStateDim)
+    Fail(where, name, fmt::format("{}", dim), fmt::format("1 <= {} <= kMaxStateDim = {}", name, kMaxStateDim));
+}
+
+struct GainEigenvalues {
+  double min;
+  double max;
+};
+
+/// K square, finite, symmetric (to 1e-12 relative) and positive definite; and
+/// K.rows() == expected_dim when expected_dim >= 0.
+inline GainEigenvalues RequireSymmetricPositiveDefinite(std::string_view where, std::string_view name, const Mat& K,
+                                                        int expected_dim) {
+  if (K.rows() != K.cols() || K.rows() < 1)
+    Fail(where, name, fmt::format("a {}x{} matrix", K.rows(), K.cols()), "a non-empty square matrix");
+  if (expected_dim >= 0 && K.rows() != expected_dim)
+    Fail(where, name, fmt::format("a {}x{} matrix", K.rows(), K.cols()),
+         fmt::format("{}x{} (the state dimension)", expected_dim, expected_dim));
+  if (!K.allFinite()) Fail(where, name, FormatMatrix(K), "finite entries");
+  const double scale = std::max(1.0, K.cwiseAbs().maxCoeff());
+  if ((K - K.transpose()).cwiseAbs().maxCoeff() > 1e-12 * scale)
+    Fail(where, name, FormatMatrix(K), "a symmetric matrix");
+  const Eigen::SelfAdjointEigenSolver<Mat> eig(K, Eigen::EigenvaluesOnly);
+  const GainEigenvalues ev{eig.eigenvalues().minCoeff(), eig.eigenvalues().maxCoeff()};
+  if (!(ev.min > 0.0))
+    Fail(where, name, FormatMatrix(K), fmt::format("symmetric positive definite (min eigenvalue {})", ev.min));
+  return ev;
+}
+
+/// k I_dim for a scalar gain k > 0.
+inline Mat ScalarGain(std::string_view where, std::string_view name, int dim, double k) {
+  RequireDimension(where, "dim", dim);
+  RequirePositive(where, name, k);
+  return Mat::Identity(dim, dim) * k;
+}
+
+}  // namespace dwell::control::detail

@@ -1,0 +1,179 @@
+#include "dwell/estimation/estimator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "dwell/estimation/update_laws.hpp"
+#include "validate.hpp"
+
+namespace dwell::estimation {
+namespace {
+
+constexpr std::string_view kWhere = "estimator";
+
+}  // namespace
+
+std::string_view ToString(FeedbackMode mode) {
+  switch (mode) {
+    case FeedbackMode::kAvailable: return "a";
+    case FeedbackMode::kDenied: return "u";
+  }
+  return "unknown";
+}
+
+std::string_view ToString(CorrectionMode mode) {
+  switch (mode) {
+    case CorrectionMode::kObserver: return "observer";
+    case CorrectionMode::kResetMap: return "reset";
+  }
+  return "unknown";
+}
+
+bool ParseCorrectionMode(std::string_view text, CorrectionMode* mode) {
+  if (text == "observer") {
+    *mode = CorrectionMode::kObserver;
+    return true;
+  }
+  if (text == "reset") {
+    *mode = CorrectionMode::kResetMap;
+    return true;
+  }
+  return false;
+}
+
+bool EstimatorConfig::IsValid(std::string* error) const {
+  if (correction != CorrectionMode::kObserver && correction != CorrectionMode::kResetMap) {
+    if (error) *error = fmt::format("{}: correction = {} is invalid; expected observer or reset", kWhere,
+                                    static_cast<int>(correction));
+    return false;
+  }
+  if (substeps < 1) {
+    if (error) *error = fmt::format("{}: substeps = {} is invalid; expected >= 1", kWhere, substeps);
+    return false;
+  }
+  return true;
+}
+
+EstimatorStatus& EstimatorStatus::operator|=(const EstimatorStatus& other) {
+  invalid_input = invalid_input || other.invalid_input;
+  measurement_rejected = measurement_rejected || other.measurement_rejected;
+  odometry_rejected = odometry_rejected || other.odometry_rejected;
+  time_gap = time_gap || other.time_gap;
+  return *this;
+}
+
+Estimator::Estimator(std::shared_ptr<const models::Drift> model, EstimatorConfig config,
+                     std::optional<RobustifyingTerm> robustifying_term)
+    : model_(std::move(model)), config_(config), robustifying_term_(std::move(robustifying_term)), dim_(0) {
+  if (!model_) detail::Fail(kWhere, "model", "null", "a drift model");
+  dim_ = model_->dim();
+  detail::RequireDimension(kWhere, "model.dim", dim_);
+  if (std::string error; !config_.IsValid(&error)) {
+    throw InvalidParameter(config_.substeps < 1 ? "substeps" : "correction", error);
+  }
+  if (config_.correction == CorrectionMode::kObserver) {
+    if (!robustifying_term_)
+      detail::Fail(kWhere, "robustifying_term", "none", "a robustifying term for correction = observer");
+    if (robustifying_term_->dim() != dim_)
+      detail::Fail(kWhere, "robustifying_term.dim", fmt::format("{}", robustifying_term_->dim()),
+                   fmt::format("{} (the model's dimension)", dim_));
+    const double c = model_->LipschitzConstant();
+    const double k_min = robustifying_term_->min_gain_eigenvalue();
+    if (!(k_min > c))
+      detail::Fail(kWhere, "robustifying_term.gain", fmt::format("min eigenvalue {}", k_min),
+                   fmt::format("> the model's Lipschitz constant c = {}, so that the observer converges at "
+                               "k - c > 0 ((3-19), (4-9))",
+                               c));
+  }
+}
+
+EstimatorState Estimator::MakeState(double t0_s, const Vec& x_hat0) const {
+  detail::RequireFinite(kWhere, "t0", t0_s);
+  if (x_hat0.rows() != dim_)
+    detail::Fail(kWhere, "x_hat0", fmt::format("a vector of dimension {}", x_hat0.rows()),
+                 fmt::format("dimension {}", dim_));
+  if (!x_hat0.allFinite()) detail::Fail(kWhere, "x_hat0", "a vector with a non-finite entry", "finite entries");
+  EstimatorState state;
+  state.time_s = t0_s;
+  state.x_hat = x_hat0;
+  state.v_r = Vec::Zero(dim_);
+  state.e_tilde = Vec::Zero(dim_);
+  return state;
+}
+
+EstimatorStatus Estimator::Correct(EstimatorState& state, double t_s, const std::optional<Vec>& measured_state) const {
+  EstimatorStatus status;
+  if (!std::isfinite(t_s) || state.x_hat.rows() != dim_) {
+    status.invalid_input = true;
+    return status;
+  }
+  if (std::abs(t_s - state.time_s) > 1e-9 * std::max(1.0, std::abs(t_s))) status.time_gap = true;
+  state.time_s = t_s;
+
+  const FeedbackMode previous = state.mode;
+  const bool measured = measured_state.has_value() && Usable(*measured_state);
+  if (measured_state.has_value() && !measured) status.measurement_rejected = true;
+  state.reset_applied = false;
+
+  if (measured) {
+    state.mode = FeedbackMode::kAvailable;
+    state.e_tilde = *measured_state - state.x_hat;  // (3-4)/(4-3): ẽ = x − x̂
+    state.e_tilde_norm = state.e_tilde.norm();
+    state.last_measurement_time_s = t_s;
+    if (config_.correction == CorrectionMode::kResetMap) {
+      ApplyResetMap(*measured_state, state.x_hat);  // §4.3: x̂ ← x
+      state.v_r.setZero(dim_);
+      state.reset_applied = true;
+    } else {
+      robustifying_term_->Compute(state.e_tilde, state.v_r);  // (3-6)/(4-19) or footnote 1, ch. 3
+    }
+  } else {
+    state.mode = FeedbackMode::kDenied;
+    state.v_r.setZero(dim_);
+  }
+  state.entered_feedback = state.mode == FeedbackMode::kAvailable && previous == FeedbackMode::kDenied;
+  state.left_feedback = state.mode == FeedbackMode::kDenied && previous == FeedbackMode::kAvailable;
+  return status;
+}
+
+EstimatorStatus Estimator::Propagate(EstimatorState& state, double dt_s, const Vec& command,
+                                     const std::optional<Vec>& odometry_velocity) const {
+  EstimatorStatus status;
+  if (!(std::isfinite(dt_s) && dt_s > 0.0) || !Usable(command) || state.x_hat.rows() != dim_) {
+    status.invalid_input = true;
+    return status;
+  }
+  const bool observing = state.mode == FeedbackMode::kAvailable && config_.correction == CorrectionMode::kObserver;
+  if (observing) {
+    const Vec input = command + state.v_r;  // (3-5)/(4-18) p = a: x̂' = f(x̂, t) + v + v_r
+    PropagateThroughModel(*model_, state.time_s, dt_s, input, config_.substeps, state.x_hat);
+  } else {
+    const bool odometry = odometry_velocity.has_value() && Usable(*odometry_velocity);
+    if (odometry_velocity.has_value() && !odometry) status.odometry_rejected = true;
+    if (odometry) {
+      PredictorUpdateWithOdometry(dt_s, *odometry_velocity, state.x_hat);  // §3.7: x̂' = v_measured
+    } else {
+      PredictorUpdate(*model_, state.time_s, dt_s, command, config_.substeps, state.x_hat);  // (3-7)/(4-18) p = u
+    }
+  }
+  state.time_s += dt_s;
+  return status;
+}
+
+EstimatorStatus Estimator::Step(EstimatorState& state, double t_s, double dt_s,
+                                const std::optional<Vec>& measured_state,
+                                const std::optional<Vec>& odometry_velocity, const Vec& command) const {
+  // Check the tick's own inputs before touching the state, so a refused tick changes nothing.
+  if (!(std::isfinite(dt_s) && dt_s > 0.0) || !Usable(command) || !std::isfinite(t_s)) {
+    EstimatorStatus status;
+    status.invalid_input = true;
+    return status;
+  }
+  EstimatorStatus status = Correct(state, t_s, measured_state);
+  if (!status.ok()) return status;
+  status |= Propagate(state, dt_s, command, odometry_velocity);
+  return status;
+}
+
+}  // namespace dwell::estimation

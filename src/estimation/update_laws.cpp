@@ -1,0 +1,61 @@
+#include "dwell/estimation/update_laws.hpp"
+
+#include <algorithm>
+#include <cstddef>
+
+// odeint's Eigen adaptors need the odeint core declared first.
+#include <boost/numeric/odeint.hpp>
+#include <boost/numeric/odeint/external/eigen/eigen.hpp>
+
+namespace dwell::estimation {
+namespace {
+
+namespace odeint = boost::numeric::odeint;
+
+/// Classic RK4 on the fixed-capacity Vec: its internal stages are Vecs too, so a
+/// step touches no heap (tests/estimation/no_allocation_test.cpp checks it).
+using Stepper = odeint::runge_kutta4<Vec, double, Vec, double, odeint::vector_space_algebra>;
+
+/// x̂' = f(x̂, t) + u with u held over the tick.
+struct HeldInputSystem {
+  const models::Drift& model;
+  const Vec& input;
+  void operator()(const Vec& x, Vec& dxdt, double t) const {
+    model.Evaluate(x, t, dxdt);
+    dxdt += input;
+  }
+};
+
+}  // namespace
+
+void PropagateThroughModel(const models::Drift& model, double t_s, double dt_s, const Vec& input, int substeps,
+                           Vec& x_hat) {
+  if (dt_s == 0.0) return;
+  const int n = std::max(1, substeps);
+  odeint::integrate_n_steps(Stepper(), HeldInputSystem{model, input}, x_hat, t_s, dt_s / n,
+                            static_cast<std::size_t>(n));
+}
+
+void ObserverUpdate(const models::Drift& model, const RobustifyingTerm& robustifying_term, double t_s, double dt_s,
+                    const Vec& measured_state, const Vec& command, int substeps, Vec& x_hat, Vec& e_tilde,
+                    Vec& v_r) {
+  e_tilde = measured_state - x_hat;             // (3-4)/(4-3): ẽ = x − x̂
+  robustifying_term.Compute(e_tilde, v_r);      // (3-6)/(4-19), or footnote 1 of ch. 3
+  const Vec input = command + v_r;              // (3-5)/(4-18) p = a: x̂' = f(x̂, t) + v + v_r
+  PropagateThroughModel(model, t_s, dt_s, input, substeps, x_hat);
+}
+
+void PredictorUpdate(const models::Drift& model, double t_s, double dt_s, const Vec& command, int substeps,
+                     Vec& x_hat) {
+  PropagateThroughModel(model, t_s, dt_s, command, substeps, x_hat);  // (3-7)/(4-18) p = u: x̂' = f(x̂, t) + v
+}
+
+void PredictorUpdateWithOdometry(double dt_s, const Vec& measured_velocity, Vec& x_hat) {
+  x_hat += dt_s * measured_velocity;  // §3.7: x̂' = v_measured, constant over the tick
+}
+
+void ApplyResetMap(const Vec& measured_state, Vec& x_hat) {
+  x_hat = measured_state;  // §4.3: φ̂(E, x̂) ≜ x
+}
+
+}  // namespace dwell::estimation

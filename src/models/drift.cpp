@@ -1,0 +1,83 @@
+#include "dwell/models/drift.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/SVD>
+#include <cmath>
+#include <string_view>
+#include <utility>
+
+#include "dwell/error.hpp"
+
+namespace dwell::models {
+namespace {
+
+// One-line validation failure in the style of the theory layer:
+//   "LinearDrift: A = 2x3 is invalid; expected a square matrix with 1 to 6 rows".
+[[noreturn]] void Fail(std::string_view where, std::string_view name, std::string_view value,
+                       std::string_view expected) {
+  throw InvalidParameter(std::string(name), fmt::format("{}: {} = {} is invalid; expected {}", where, name, value,
+                                                        expected));
+}
+
+void RequireStateDim(std::string_view where, int dim) {
+  if (dim < 1 || dim > kMaxStateDim) {
+    Fail(where, "dim", std::to_string(dim), fmt::format("an integer in 1..{} (kMaxStateDim)", kMaxStateDim));
+  }
+}
+
+/// "0.5 I3" when A is a multiple of the identity, else the rows.
+std::string FormatMatrix(const Mat& A) {
+  const Mat scaled_identity = A(0, 0) * Mat::Identity(A.rows(), A.cols());
+  if (A == scaled_identity) return fmt::format("{} I{}", A(0, 0), A.rows());
+  std::string out = "[";
+  for (Eigen::Index r = 0; r < A.rows(); ++r) {
+    out += r == 0 ? "[" : ", [";
+    for (Eigen::Index c = 0; c < A.cols(); ++c) out += (c == 0 ? "" : ", ") + fmt::format("{}", A(r, c));
+    out += "]";
+  }
+  return out + "]";
+}
+
+}  // namespace
+
+ZeroDrift::ZeroDrift(int dim) : dim_(dim) { RequireStateDim("ZeroDrift", dim); }
+
+void ZeroDrift::Evaluate(const Vec& /*x*/, double /*t*/, Vec& f) const { f.setZero(dim_); }
+
+std::string ZeroDrift::Describe() const { return fmt::format("zero drift (single integrator), n = {}", dim_); }
+
+LinearDrift::LinearDrift(Mat A) : A_(std::move(A)), lipschitz_(0.0) {
+  constexpr std::string_view kWhere = "LinearDrift";
+  if (A_.rows() != A_.cols() || A_.rows() < 1) {
+    Fail(kWhere, "A", fmt::format("{}x{}", A_.rows(), A_.cols()),
+         fmt::format("a square matrix with 1 to {} (kMaxStateDim) rows", kMaxStateDim));
+  }
+  if (!A_.allFinite()) Fail(kWhere, "A", FormatMatrix(A_), "finite entries");
+  // ‖Ax − Ay‖ ≤ ‖A‖₂ ‖x − y‖, and equality holds along the top right singular vector:
+  // the smallest c of (3-19) / (4-9) for this drift.
+  const Eigen::JacobiSVD<Mat> svd(A_);
+  lipschitz_ = svd.singularValues()(0);
+}
+
+void LinearDrift::Evaluate(const Vec& x, double /*t*/, Vec& f) const { f.noalias() = A_ * x; }
+
+std::string LinearDrift::Describe() const { return "linear A = " + FormatMatrix(A_); }
+
+FunctionDrift::FunctionDrift(int dim, Function f, double lipschitz_constant, std::string description)
+    : dim_(dim), f_(std::move(f)), lipschitz_(lipschitz_constant), description_(std::move(description)) {
+  constexpr std::string_view kWhere = "FunctionDrift";
+  RequireStateDim(kWhere, dim);
+  if (!f_) Fail(kWhere, "f", "empty", "a callable");
+  if (!std::isfinite(lipschitz_) || lipschitz_ < 0.0) {
+    Fail(kWhere, "lipschitz_constant", fmt::format("{}", lipschitz_), "a finite number >= 0");
+  }
+  if (description_.empty()) description_ = fmt::format("user drift, n = {}, c = {}", dim_, lipschitz_);
+}
+
+void FunctionDrift::Evaluate(const Vec& x, double t, Vec& f) const {
+  f.resize(dim_);
+  f_(x, t, f);
+}
+
+}  // namespace dwell::models

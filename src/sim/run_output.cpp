@@ -1,0 +1,107 @@
+#include "dwell/sim/run_output.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <stdexcept>
+#include <system_error>
+
+namespace dwell::sim {
+
+nlohmann::json MetricsToJson(const Metrics& m) {
+  return {
+      {"cycles", m.cycles},
+      {"mean_max_dwell_s", m.mean_max_dwell_s},
+      {"mean_min_dwell_s", m.mean_min_dwell_s},
+      {"planned_outside_inside_ratio", m.planned_outside_inside_ratio},
+      {"mean_outside_s", m.mean_outside_s},
+      {"mean_inside_s", m.mean_inside_s},
+      {"time_outside_inside_ratio", m.time_outside_inside_ratio},
+      {"path_share_of_max_dwell", m.path_share_of_max_dwell},
+      {"peak_e", m.peak_e},
+      {"rms_e", m.rms_e},
+      {"peak_e_hat", m.peak_e_hat},
+      {"rms_e_hat", m.rms_e_hat},
+      {"peak_e_tilde", m.peak_e_tilde},
+      {"rms_e_tilde", m.rms_e_tilde},
+      {"peak_z", m.peak_z},
+      {"rms_z", m.rms_z},
+      {"peak_V", m.peak_V},
+      {"peak_bounded_value_outside", m.peak_bounded_value},
+      {"upper_bound", m.upper_bound},
+      {"threshold", m.threshold},
+      {"peak_over_bound", m.peak_over_bound},
+      {"bound_violation_ticks", m.bound_violation_ticks},
+      {"bound_violation_cycles", m.bound_violation_cycles},
+      {"threshold_violations", m.threshold_violations},
+      {"late_reentries", m.late_reentries},
+      {"violations", m.violations()},
+      {"ticks", m.ticks},
+      {"simulated_s", m.simulated_s},
+      {"crossing_overflow", m.crossing_overflow},
+  };
+}
+
+void WriteFileAtomically(const std::filesystem::path& path, const std::string& text) {
+  const std::filesystem::path temporary = path.string() + fmt::format(".tmp-{}", static_cast<long>(::getpid()));
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error(fmt::format("cannot write {}", temporary.string()));
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error(fmt::format("cannot write {} (disk full?)", temporary.string()));
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary, path, error);
+  if (error) {
+    std::filesystem::remove(temporary);
+    throw std::runtime_error(fmt::format("cannot rename {} to {}: {}", temporary.string(), path.string(), error.message()));
+  }
+}
+
+std::string TableToCsv(const Table& table) {
+  std::string out;
+  const std::size_t columns = table.columns.size();
+  for (std::size_t c = 0; c < columns; ++c) out += (c ? "," : "") + table.columns[c];
+  out += '\n';
+  out.reserve(out.size() + table.values.size() * 14);
+  for (std::size_t r = 0; r < table.rows(); ++r) {
+    for (std::size_t c = 0; c < columns; ++c) {
+      if (c) out += ',';
+      fmt::format_to(std::back_inserter(out), "{:.12g}", table.values[r * columns + c]);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+std::string CyclesToCsv(const std::vector<Cycle>& cycles) {
+  std::string out =
+      "cycle,inside_start_s,planned_min_dwell_s,actual_inside_s,excursion_start_s,planned_max_dwell_s,exit_s,entry_s,"
+      "actual_outside_s,value_at_exit,peak_outside,time_on_path_s,late,threshold_violated,bound_violated\n";
+  for (const Cycle& c : cycles) {
+    fmt::format_to(std::back_inserter(out), "{},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{},{},{}\n",
+                   c.index, c.inside_start_s, c.planned_min_dwell_s, c.actual_inside_s, c.excursion_start_s,
+                   c.planned_max_dwell_s, c.exit_s, c.entry_s, c.actual_outside_s, c.value_at_exit, c.peak_outside,
+                   c.time_on_path_s, int(c.late), int(c.threshold_violated), int(c.bound_violated));
+  }
+  return out;
+}
+
+void WriteRunDirectory(const std::filesystem::path& directory, const SimulationResult& result,
+                       const nlohmann::json& metadata, const std::string& scenario_yaml) {
+  std::error_code error;
+  std::filesystem::create_directories(directory, error);
+  if (error) throw std::runtime_error(fmt::format("cannot create {}: {}", directory.string(), error.message()));
+  nlohmann::json summary = metadata;
+  summary["metrics"] = MetricsToJson(result.metrics);
+  summary["files"] = {{"timeseries", "timeseries.csv"}, {"cycles", "cycles.csv"}, {"scenario", "scenario.yaml"}};
+  WriteFileAtomically(directory / "timeseries.csv", TableToCsv(result.series));
+  WriteFileAtomically(directory / "cycles.csv", CyclesToCsv(result.cycles));
+  WriteFileAtomically(directory / "scenario.yaml", scenario_yaml);
+  // summary.json last: its presence says the directory is complete.
+  WriteFileAtomically(directory / "summary.json", summary.dump(2) + "\n");
+}
+
+}  // namespace dwell::sim

@@ -1,0 +1,5 @@
+# The `dwell` command line: dwell::cli::Run in-process, and the real binary
+# end to end (help text, exit codes, one-line errors on stderr).
+dwell_add_test(budget_cli_test SOURCES budget_cli_test.cpp DEPENDS dwell_cli nlohmann_json::nlohmann_json)
+target_compile_definitions(budget_cli_test PRIVATE DWELL_BINARY="$<TARGET_FILE:dwell>")
+add_dependencies(budget_cli_test dwell)

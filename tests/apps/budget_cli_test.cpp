@@ -1,0 +1,471 @@
+// `dwell budget`: in-process through dwell::cli::Run, and end to end through
+// the real binary (help text, exit codes, one-line errors on stderr and nothing
+// on stdout when it fails).
+//
+// Hand values used throughout, for thm3.1 with k1 = 3, k2 = 3, c = 0.5,
+// d_bar = 0.06, V_M = 0.2025, V_T = 1e-4 (V_entry = V_M, V_exit = V_T by default):
+//   lambda_s = 2 min(3, 3 - 0.5) = 5, lambda_u = 2 * 0.5 + 1 = 2, drift = 0.5 * 0.06^2 = 0.0018
+//   min inside  = ln(0.2025/1e-4)/5 = 7.6133249795406395/5 = 1.5226649959081279 s  -> "1.523 s"
+//   max outside = 0.5 ln((0.2025 + 0.0009)/(1e-4 + 0.0009)) = 0.5 ln(203.4) = 2.6575872418072298 s -> "2.658 s"
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "budget_command.hpp"
+#include "cli.hpp"
+#include "dwell/theory/budget.hpp"
+
+namespace dwell::cli {
+namespace {
+
+constexpr double kMinInside = 1.5226649959081279;   // see the header comment
+constexpr double kMaxOutside = 2.6575872418072298;  // see the header comment
+
+const std::vector<std::string> kThm31Args = {"budget", "thm3.1", "--k1",  "3",      "--k2",  "3",   "--c", "0.5",
+                                             "--d_bar", "0.06",  "--V_M", "0.2025", "--V_T", "1e-4"};
+
+struct Result {
+  int code;
+  std::string out;
+  std::string err;
+};
+
+Result RunCli(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  const int code = Run(args, out, err);
+  return {code, out.str(), err.str()};
+}
+
+bool Contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+std::size_t LineCount(const std::string& text) { return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')); }
+
+/// A usage error: exit 2, exactly one line on stderr starting "dwell: error: ", nothing on stdout.
+void ExpectUsageError(const Result& r) {
+  EXPECT_EQ(r.code, kUsage) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(LineCount(r.err), 1u) << r.err;
+  EXPECT_TRUE(r.err.starts_with("dwell: error: ")) << r.err;
+  EXPECT_TRUE(r.err.ends_with("\n")) << r.err;
+}
+
+/// A file in the system temp directory, unique to this process and test, removed at scope exit.
+class TempFile {
+ public:
+  TempFile(const std::string& stem, const std::string& text) {
+    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
+    path_ = std::filesystem::temp_directory_path() /
+            ("dwell_budget_cli_test_" + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" + info->name() +
+             "_" + stem + ".yaml");
+    std::ofstream(path_) << text;
+  }
+  ~TempFile() {
+    std::error_code ignored;
+    std::filesystem::remove(path_, ignored);
+  }
+  TempFile(const TempFile&) = delete;
+  TempFile& operator=(const TempFile&) = delete;
+  std::string path() const { return path_.string(); }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// Line numbers matter: tests point at them.
+const char* const kThm31Yaml =
+    "# thm3.1 budget for the CLI tests\n"  // 1
+    "condition: thm3.1\n"                  // 2
+    "k1: 3\n"                              // 3
+    "k2: 3\n"                              // 4
+    "c: 0.5\n"                             // 5
+    "d_bar: 0.06\n"                        // 6
+    "V_M: 0.2025\n"                        // 7
+    "V_T: 1e-4\n";                         // 8
+
+// ---------------------------------------------------------------------------
+// In-process: dwell::cli::Run
+// ---------------------------------------------------------------------------
+
+TEST(BudgetCli, TableShowsHandComputedTimes) {
+  const Result r = RunCli(kThm31Args);
+  ASSERT_EQ(r.code, kOk) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_TRUE(Contains(r.out, "thm3.1")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "Theorem 3.1")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "min time inside F")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "1.523 s")) << r.out;  // 1.5226649959081279
+  EXPECT_TRUE(Contains(r.out, "max time outside F")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "2.658 s")) << r.out;  // 2.6575872418072298
+  EXPECT_TRUE(Contains(r.out, "[default]")) << r.out;  // V_entry, V_exit
+}
+
+TEST(BudgetCli, JsonHasTheNumbers) {
+  std::vector<std::string> args = kThm31Args;
+  args.push_back("--json");
+  const Result r = RunCli(args);
+  ASSERT_EQ(r.code, kOk) << r.err;
+  EXPECT_EQ(r.err, "");
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("condition"), "thm3.1");
+  EXPECT_NEAR(j.at("min_inside_s").get<double>(), kMinInside, 1e-12 * kMinInside);
+  EXPECT_NEAR(j.at("max_outside_s").get<double>(), kMaxOutside, 1e-12 * kMaxOutside);
+  EXPECT_EQ(j.at("max_outside_unbounded"), false);
+  EXPECT_EQ(j.at("derived").at("lambda_s").get<double>(), 5.0);
+  EXPECT_EQ(j.at("derived").at("lambda_u").get<double>(), 2.0);
+  EXPECT_NEAR(j.at("derived").at("drift").get<double>(), 0.0018, 1e-12 * 0.0018);
+  EXPECT_EQ(j.at("inputs").at("k1").get<double>(), 3.0);
+  EXPECT_EQ(j.at("inputs").at("V_entry").get<double>(), 0.2025);  // defaulted to V_M
+  EXPECT_EQ(j.at("inputs").at("V_exit").get<double>(), 1e-4);     // defaulted to V_T
+  EXPECT_EQ(j.at("defaulted"), nlohmann::json::array({"V_entry", "V_exit"}));
+}
+
+TEST(BudgetCli, UnboundedMaxDwellIsNullInJsonAndWordedInTheTable) {
+  // thm5.1 without drift: V_r stays 0 after a reset, no maximum dwell.
+  const std::vector<std::string> args = {"budget", "thm5.1", "--lambda_r_u", "0.5", "--delta_r_u", "0", "--V_bound", "0.02"};
+  const Result table = RunCli(args);
+  ASSERT_EQ(table.code, kOk) << table.err;
+  EXPECT_TRUE(Contains(table.out, "unbounded")) << table.out;
+  std::vector<std::string> json_args = args;
+  json_args.push_back("--json");
+  const Result json = RunCli(json_args);
+  ASSERT_EQ(json.code, kOk) << json.err;
+  const nlohmann::json j = nlohmann::json::parse(json.out);
+  EXPECT_TRUE(j.at("max_outside_s").is_null());
+  EXPECT_EQ(j.at("max_outside_unbounded"), true);
+}
+
+TEST(BudgetCli, ExampleCh4ResetGives18Seconds) {
+  // Section 4.6 with the reset map: e_M/d_bar = 0.9/0.05 = 18.00 s, as the dissertation reports.
+  const Result r = RunCli({"budget", "--example", "ch4-reset"});
+  ASSERT_EQ(r.code, kOk) << r.err;
+  EXPECT_TRUE(Contains(r.out, "18.000 s")) << r.out;
+}
+
+TEST(BudgetCli, ExampleCh5ExplorerGivesRemark51Time) {
+  // 0.2/0.0067 = 29.850746268656716 s (30.0 s in the dissertation, with d_bar_e = 1/150).
+  const Result r = RunCli({"budget", "--example", "ch5-explorer", "--json"});
+  ASSERT_EQ(r.code, kOk) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j.at("max_outside_s").get<double>(), 29.850746268656716, 1e-12 * 29.850746268656716);
+}
+
+TEST(BudgetCli, ListExamplesNamesEachBuiltInExample) {
+  const Result r = RunCli({"budget", "--list-examples"});
+  ASSERT_EQ(r.code, kOk) << r.err;
+  for (const auto& e : BudgetExamples()) EXPECT_TRUE(Contains(r.out, std::string(e.name))) << r.out;
+  EXPECT_TRUE(Contains(r.out, "ch4-reset")) << r.out;
+}
+
+TEST(BudgetCli, HelpListsTheConditions) {
+  const Result r = RunCli({"budget", "--help"});
+  EXPECT_EQ(r.code, kOk);
+  EXPECT_EQ(r.err, "");
+  for (const auto& c : theory::BudgetConditions()) EXPECT_TRUE(Contains(r.out, c.name)) << c.name << "\n" << r.out;
+}
+
+TEST(BudgetCli, ConditionHelpListsItsParametersAndDefaults) {
+  const Result r = RunCli({"budget", "thm3.1", "--help"});
+  EXPECT_EQ(r.code, kOk);
+  for (const auto& p : theory::FindBudgetCondition("thm3.1").parameters) {
+    EXPECT_TRUE(Contains(r.out, "--" + p.name)) << p.name << "\n" << r.out;
+  }
+  EXPECT_TRUE(Contains(r.out, "(default = V_M)")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "(required)")) << r.out;
+}
+
+TEST(BudgetCli, ConfigFileComputesLikeFlags) {
+  const TempFile file("ok", kThm31Yaml);
+  const Result r = RunCli({"budget", "--config", file.path(), "--json"});
+  ASSERT_EQ(r.code, kOk) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j.at("min_inside_s").get<double>(), kMinInside, 1e-12 * kMinInside);
+  EXPECT_NEAR(j.at("max_outside_s").get<double>(), kMaxOutside, 1e-12 * kMaxOutside);
+}
+
+TEST(BudgetCli, FlagsOverrideTheFile) {
+  const TempFile file("override", kThm31Yaml);
+  // --V_T 1e-3: min = ln(0.2025/1e-3)/5 = ln(202.5)/5 = 5.3107398865465938/5 = 1.0621479773093188
+  const Result r = RunCli({"budget", "--config", file.path(), "thm3.1", "--V_T", "1e-3", "--json"});
+  ASSERT_EQ(r.code, kOk) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("inputs").at("V_T").get<double>(), 1e-3);
+  EXPECT_NEAR(j.at("min_inside_s").get<double>(), 1.0621479773093188, 1e-12 * 1.0621479773093188);
+}
+
+TEST(BudgetCli, UnknownKeyInFileGivesItsLine) {
+  const TempFile file("unknown", std::string(kThm31Yaml) + "k9: 1\n");  // line 9
+  const Result r = RunCli({"budget", "--config", file.path()});
+  ExpectUsageError(r);
+  EXPECT_TRUE(Contains(r.err, file.path() + ":9:")) << r.err;
+  EXPECT_TRUE(Contains(r.err, "'k9'")) << r.err;
+  EXPECT_TRUE(Contains(r.err, "k1, k2, c, d_bar, V_M, V_T, V_entry, V_exit")) << r.err;
+}
+
+TEST(BudgetCli, NonNumberInFileGivesItsLine) {
+  const TempFile file("nan", "condition: thm3.1\nk1: 3\nk2: abc\n");  // k2 on line 3
+  const Result r = RunCli({"budget", "--config", file.path()});
+  ExpectUsageError(r);
+  EXPECT_TRUE(Contains(r.err, file.path() + ":3:")) << r.err;
+  EXPECT_TRUE(Contains(r.err, "k2 = 'abc' is not a number")) << r.err;
+}
+
+TEST(BudgetCli, InvalidValueInFileGivesItsLine) {
+  // V_T = 0.3 >= V_M = 0.2025, V_T on line 8.
+  std::string text = kThm31Yaml;
+  text.replace(text.find("V_T: 1e-4"), 9, "V_T: 0.3");
+  const TempFile file("vt", text);
+  const Result r = RunCli({"budget", "--config", file.path()});
+  ExpectUsageError(r);
+  EXPECT_TRUE(Contains(r.err, file.path() + ":8:")) << r.err;
+  EXPECT_TRUE(Contains(r.err, "V_T = 0.3")) << r.err;
+}
+
+TEST(BudgetCli, NegativeEMInFileGivesItsLine) {
+  const TempFile file("em", "condition: rem4.2-reset\nd_bar: 0.05\ne_M: -0.9\n");  // e_M on line 3
+  const Result r = RunCli({"budget", "--config", file.path()});
+  ExpectUsageError(r);
+  EXPECT_TRUE(Contains(r.err, file.path() + ":3:")) << r.err;
+  EXPECT_TRUE(Contains(r.err, "e_M = -0.9")) << r.err;
+}
+
+TEST(BudgetCli, NegativeVMInFileGivesItsLine) {
+  std::string text = kThm31Yaml;
+  text.replace(text.find("V_M: 0.2025"), 11, "V_M: -1");  // V_M on line 7
+  const TempFile file("vm", text);
+  const Result r = RunCli({"budget", "--config", file.path()});
+  ExpectUsageError(r);
+  EXPECT_TRUE(Contains(r.err, file.path() + ":7:")) << r.err;
+  EXPECT_TRUE(Contains(r.err, "V_M = -1")) << r.err;
+}
+
+TEST(BudgetCli, InvalidFlagValueHasNoFileLine) {
+  const TempFile file("flag", kThm31Yaml);
+  const Result r = RunCli({"budget", "--config", file.path(), "thm3.1", "--V_T", "0.3"});
+  ExpectUsageError(r);
+  EXPECT_FALSE(Contains(r.err, file.path() + ":")) << r.err;  // the flag, not the file, set it
+  EXPECT_TRUE(Contains(r.err, "V_T = 0.3")) << r.err;
+}
+
+TEST(BudgetCli, UnknownConditionInFileListsTheKnownOnes) {
+  const TempFile file("cond", "condition: nope\nk1: 3\n");
+  const Result r = RunCli({"budget", "--config", file.path()});
+  ExpectUsageError(r);
+  EXPECT_TRUE(Contains(r.err, file.path())) << r.err;
+  EXPECT_TRUE(Contains(r.err, "'nope'")) << r.err;
+  for (const auto& c : theory::BudgetConditions()) EXPECT_TRUE(Contains(r.err, c.name)) << r.err;
+}
+
+TEST(BudgetCli, MissingFile) {
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("dwell_budget_cli_test_missing_" + std::to_string(::getpid()) + ".yaml"))
+                               .string();
+  const Result r = RunCli({"budget", "--config", path});
+  ExpectUsageError(r);
+  EXPECT_TRUE(Contains(r.err, path)) << r.err;
+  EXPECT_TRUE(Contains(r.err, "cannot open")) << r.err;
+}
+
+TEST(BudgetCli, BadFlagValue) {
+  std::vector<std::string> args = kThm31Args;
+  args[3] = "abc";  // --k1 abc
+  const Result r = RunCli(args);
+  ExpectUsageError(r);
+  EXPECT_TRUE(Contains(r.err, "k1")) << r.err;
+  EXPECT_TRUE(Contains(r.err, "abc")) << r.err;
+}
+
+TEST(BudgetCli, UnknownConditionOnTheCommandLine) {
+  const Result r = RunCli({"budget", "nope", "--k1", "3"});
+  ExpectUsageError(r);
+  EXPECT_TRUE(Contains(r.err, "nope")) << r.err;
+}
+
+TEST(BudgetCli, MissingRequiredParameter) {
+  const Result r = RunCli({"budget", "thm3.1", "--k2", "3", "--d_bar", "0.06", "--V_M", "0.2025", "--V_T", "1e-4"});
+  ExpectUsageError(r);
+  EXPECT_TRUE(Contains(r.err, "parameter k1 is required")) << r.err;
+}
+
+TEST(BudgetCli, NoConditionAtAll) {
+  const Result r = RunCli({"budget"});
+  ExpectUsageError(r);
+  EXPECT_TRUE(Contains(r.err, "needs a condition")) << r.err;
+}
+
+TEST(BudgetCli, ConfigAndExampleAreExclusive) {
+  const TempFile file("both", kThm31Yaml);
+  const Result r = RunCli({"budget", "--config", file.path(), "--example", "ch4-reset"});
+  ExpectUsageError(r);
+}
+
+TEST(BudgetCli, FileAndCommandLineMustAgreeOnTheCondition) {
+  const TempFile file("disagree", kThm31Yaml);
+  const Result r = RunCli({"budget", "--config", file.path(), "thm2.1", "--k3", "1"});
+  ExpectUsageError(r);
+  EXPECT_TRUE(Contains(r.err, "thm3.1")) << r.err;
+  EXPECT_TRUE(Contains(r.err, "thm2.1")) << r.err;
+}
+
+TEST(BudgetCli, UnknownExample) {
+  const Result r = RunCli({"budget", "--example", "nope"});
+  ExpectUsageError(r);
+  EXPECT_TRUE(Contains(r.err, "ch4-reset")) << r.err;  // lists the known examples
+}
+
+// ---------------------------------------------------------------------------
+// End to end: the real binary
+// ---------------------------------------------------------------------------
+
+/// Single-quotes `s` for /bin/sh.
+std::string ShellQuote(const std::string& s) {
+  std::string quoted = "'";
+  for (const char ch : s) quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return quoted + "'";
+}
+
+/// Runs the dwell binary with `args` through popen; stdout is read from the pipe,
+/// stderr goes to a temp file read afterwards.
+Result RunBinary(const std::vector<std::string>& args) {
+  const auto* info = testing::UnitTest::GetInstance()->current_test_info();
+  const std::filesystem::path err_path = std::filesystem::temp_directory_path() /
+                                         ("dwell_budget_cli_test_" + std::to_string(::getpid()) + "_" + info->name() +
+                                          ".stderr");
+  std::string command = ShellQuote(DWELL_BINARY);
+  for (const auto& a : args) command += " " + ShellQuote(a);
+  command += " 2>" + ShellQuote(err_path.string());
+  Result r{-1, "", ""};
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) {
+    ADD_FAILURE() << "popen failed: " << command;
+    return r;
+  }
+  std::array<char, 4096> buffer{};
+  std::size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream err_file(err_path);
+  std::stringstream err;
+  err << err_file.rdbuf();
+  r.err = err.str();
+  std::error_code ignored;
+  std::filesystem::remove(err_path, ignored);
+  return r;
+}
+
+TEST(DwellBinary, HelpExitsZeroAndNamesTheBudgetCommand) {
+  const Result r = RunBinary({"--help"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_TRUE(Contains(r.out, "budget")) << r.out;
+}
+
+TEST(DwellBinary, TopLevelHelpListsTheConditions) {
+  const Result r = RunBinary({"--help"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  for (const auto& c : theory::BudgetConditions()) EXPECT_TRUE(Contains(r.out, c.name)) << c.name << "\n" << r.out;
+}
+
+TEST(DwellBinary, BudgetHelpExitsZeroAndListsTheConditions) {
+  const Result r = RunBinary({"budget", "--help"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  for (const auto& c : theory::BudgetConditions()) EXPECT_TRUE(Contains(r.out, c.name)) << c.name << "\n" << r.out;
+}
+
+TEST(DwellBinary, Thm31TableHasTheHandComputedTimes) {
+  const Result r = RunBinary(kThm31Args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_TRUE(Contains(r.out, "1.523 s")) << r.out;  // ln(2025)/5 = 1.5226649959081279
+  EXPECT_TRUE(Contains(r.out, "2.658 s")) << r.out;  // 0.5 ln(203.4) = 2.6575872418072298
+}
+
+TEST(DwellBinary, Thm31JsonParsesAndHasTheNumbers) {
+  std::vector<std::string> args = kThm31Args;
+  args.push_back("--json");
+  const Result r = RunBinary(args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j.at("min_inside_s").get<double>(), kMinInside, 1e-12 * kMinInside);
+  EXPECT_NEAR(j.at("max_outside_s").get<double>(), kMaxOutside, 1e-12 * kMaxOutside);
+  EXPECT_EQ(j.at("derived").at("lambda_s").get<double>(), 5.0);
+}
+
+TEST(DwellBinary, ExampleCh4ResetGives18Seconds) {
+  const Result r = RunBinary({"budget", "--example", "ch4-reset"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(Contains(r.out, "18.000 s")) << r.out;  // 0.9/0.05
+}
+
+TEST(DwellBinary, UnknownKeyInFileIsOneLineWithFileAndLine) {
+  const TempFile file("unknown", std::string(kThm31Yaml) + "k9: 1\n");  // line 9
+  const Result r = RunBinary({"budget", "--config", file.path()});
+  ExpectUsageError(r);
+  EXPECT_TRUE(Contains(r.err, file.path() + ":9:")) << r.err;
+  EXPECT_TRUE(Contains(r.err, "k9")) << r.err;
+}
+
+TEST(DwellBinary, NonNumberInFile) {
+  const TempFile file("nan", "condition: thm3.1\nk1: 3\nk2: abc\n");
+  const Result r = RunBinary({"budget", "--config", file.path()});
+  ExpectUsageError(r);
+  EXPECT_TRUE(Contains(r.err, file.path() + ":3:")) << r.err;
+  EXPECT_TRUE(Contains(r.err, "abc")) << r.err;
+}
+
+TEST(DwellBinary, MissingFile) {
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("dwell_budget_cli_test_missing_bin_" + std::to_string(::getpid()) + ".yaml"))
+                               .string();
+  const Result r = RunBinary({"budget", "--config", path});
+  ExpectUsageError(r);
+  EXPECT_TRUE(Contains(r.err, "cannot open")) << r.err;
+}
+
+TEST(DwellBinary, BadFlagValue) {
+  std::vector<std::string> args = kThm31Args;
+  args[3] = "abc";  // --k1 abc
+  const Result r = RunBinary(args);
+  ExpectUsageError(r);
+  EXPECT_TRUE(Contains(r.err, "abc")) << r.err;
+}
+
+TEST(DwellBinary, UnknownCondition) {
+  const Result r = RunBinary({"budget", "nope"});
+  ExpectUsageError(r);
+  EXPECT_TRUE(Contains(r.err, "nope")) << r.err;
+}
+
+TEST(DwellBinary, NegativeVMInFileReportsTheFilesLine) {
+  std::string text = kThm31Yaml;
+  text.replace(text.find("V_M: 0.2025"), 11, "V_M: -1");  // V_M on line 7
+  const TempFile file("vm", text);
+  const Result r = RunBinary({"budget", "--config", file.path()});
+  ExpectUsageError(r);
+  EXPECT_TRUE(Contains(r.err, file.path() + ":7:")) << r.err;
+  EXPECT_TRUE(Contains(r.err, "V_M = -1")) << r.err;
+}
+
+TEST(DwellBinary, NegativeEMInFileReportsTheFilesLine) {
+  const TempFile file("em", "condition: rem4.2-reset\nd_bar: 0.05\ne_M: -0.9\n");
+  const Result r = RunBinary({"budget", "--config", file.path()});
+  ExpectUsageError(r);
+  EXPECT_TRUE(Contains(r.err, file.path() + ":3:")) << r.err;
+  EXPECT_TRUE(Contains(r.err, "e_M = -0.9")) << r.err;
+}
+
+}  // namespace
+}  // namespace dwell::cli
