@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "budget_command.hpp"
+#include "dwell/theory/budget.hpp"
 #include "run_command.hpp"
 
 namespace dwell::cli {
@@ -22,7 +23,10 @@ int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
       "dwell"};
   app.set_version_flag("--version", std::string("dwell ") + DWELL_VERSION);
   app.require_subcommand(1, 1);
-  app.footer("Run 'dwell <command> --help' for the options of a command.");
+  std::string conditions;
+  for (const auto& c : theory::BudgetConditions()) conditions += (conditions.empty() ? "" : ", ") + c.name;
+  app.footer("Budget conditions (dwell budget <condition> --help): " + conditions +
+             "\nRun 'dwell <command> --help' for the options of a command.");
   const auto run_budget = AddBudgetCommand(app, out, err);
   const auto run_run = AddRunCommand(app, out, err);
   const auto run_list = AddListCommand(app, out);

@@ -72,12 +72,12 @@ Estimator::Estimator(std::shared_ptr<const models::Drift> model, EstimatorConfig
   if (std::string error; !config_.IsValid(&error)) {
     throw InvalidParameter(config_.substeps < 1 ? "substeps" : "correction", error);
   }
+  if (config_.correction == CorrectionMode::kObserver && !robustifying_term_)
+    detail::Fail(kWhere, "robustifying_term", "none", "a robustifying term for correction = observer");
+  if (robustifying_term_ && robustifying_term_->dim() != dim_)
+    detail::Fail(kWhere, "robustifying_term.dim", fmt::format("{}", robustifying_term_->dim()),
+                 fmt::format("{} (the model's dimension)", dim_));
   if (config_.correction == CorrectionMode::kObserver) {
-    if (!robustifying_term_)
-      detail::Fail(kWhere, "robustifying_term", "none", "a robustifying term for correction = observer");
-    if (robustifying_term_->dim() != dim_)
-      detail::Fail(kWhere, "robustifying_term.dim", fmt::format("{}", robustifying_term_->dim()),
-                   fmt::format("{} (the model's dimension)", dim_));
     const double c = model_->LipschitzConstant();
     const double k_min = robustifying_term_->min_gain_eigenvalue();
     if (!(k_min > c))

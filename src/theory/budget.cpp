@@ -76,6 +76,7 @@ BudgetParameter DefaultsByRule(std::string name, std::string meaning, std::strin
 }
 
 void RequireVTBelowVM(const std::string& condition, double V_T, double V_M) {
+  detail::RequirePositive(condition, "V_M", V_M);
   detail::RequirePositive(condition, "V_T", V_T);
   detail::RequireLess(condition, "V_T", V_T, "V_M", V_M);
 }

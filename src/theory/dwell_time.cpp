@@ -55,6 +55,15 @@ double TimeForEtildeToReach(double lambda_u, double delta, double etilde_norm, d
                            etilde_norm * etilde_norm);
 }
 
+/// ‖ê(t_u)‖ e^{-λ_s τ} + sqrt(‖ẽ(t_u)‖² e^{2λ_u τ} + κ (e^{2λ_u τ} − 1)): (4-14) plus (4-15) with
+/// V_ẽ = ½‖ẽ‖²; expm1 keeps the κ term exact when κ ≫ e_M².
+double ErrorBound41(const Thm41Rates& rates, const Thm41ExitState& exit, double tau) {
+  const double growth = 2.0 * rates.lambda_u * tau;
+  const double etilde_sq = exit.etilde_norm_at_exit * exit.etilde_norm_at_exit;
+  const double etilde_bound_sq = etilde_sq * std::exp(growth) + Kappa41(rates.lambda_u, rates.delta) * std::expm1(growth);
+  return exit.ehat_norm_at_exit * std::exp(-rates.lambda_s * tau) + std::sqrt(etilde_bound_sq);
+}
+
 }  // namespace
 
 double MinDwellExponentialDecay(double rate, double threshold, double start_value) {
@@ -159,6 +168,7 @@ double Rem31MaxLossOfFeedbackDwell(double d_bar, double V_M, double V_at_exit, d
   // Positive root of ½ d̄² τ² + d̄ ‖e2‖ τ + V - V_M = 0 (Remark 3.1), written as
   // 2 (V_M - V)/(d̄ (sqrt(‖e2‖² + 2(V_M - V)) + ‖e2‖)) to avoid cancellation.
   const double headroom = 2.0 * (V_M - V_at_exit);
+  if (headroom == 0.0) return 0.0;
   return headroom / (d_bar * (std::sqrt(e2_norm_at_exit * e2_norm_at_exit + headroom) + e2_norm_at_exit));
 }
 
@@ -187,12 +197,13 @@ double Thm41MinFeedbackDwell(double lambda_s, double lambda_etilde, double ehat_
 }
 
 double Thm41ErrorBound(const Thm41Rates& rates, const Thm41ExitState& exit, double elapsed_s) {
-  const double kappa = Kappa41(rates.lambda_u, rates.delta);
-  const double etilde_sq = exit.etilde_norm_at_exit * exit.etilde_norm_at_exit;
-  // (4-15) with V_ẽ = ½‖ẽ‖²: ‖ẽ‖² <= ‖ẽ(t_u)‖² e^{2λ_u τ} + κ (e^{2λ_u τ} - 1).
-  const double etilde_bound_sq = etilde_sq * std::exp(2.0 * rates.lambda_u * elapsed_s) +
-                                 kappa * std::expm1(2.0 * rates.lambda_u * elapsed_s);
-  return exit.ehat_norm_at_exit * std::exp(-rates.lambda_s * elapsed_s) + std::sqrt(etilde_bound_sq);  // (4-14)
+  constexpr std::string_view where = "Theorem 4.1 error bound (4-14)-(4-15)";
+  RequireNonNegative(where, "lambda_s", rates.lambda_s);
+  CheckRates41(where, rates.lambda_u, rates.delta);
+  RequireNonNegative(where, "ehat_exit", exit.ehat_norm_at_exit);
+  RequireNonNegative(where, "etilde_exit", exit.etilde_norm_at_exit);
+  RequireNonNegative(where, "elapsed_s", elapsed_s);
+  return ErrorBound41(rates, exit, elapsed_s);
 }
 
 double Rem41MaxLossOfFeedbackDwell(double lambda_u, double delta, const Thm41ExitState& exit) {
@@ -216,30 +227,37 @@ double Thm41MaxLossOfFeedbackDwell(const Thm41Rates& rates, const Thm41ExitState
   CheckRates41(where, rates.lambda_u, rates.delta);
   CheckExitState(where, exit);
   const double a = exit.ehat_norm_at_exit;
-  const double kappa = Kappa41(rates.lambda_u, rates.delta);
-  const double etilde_sq_plus_kappa = exit.etilde_norm_at_exit * exit.etilde_norm_at_exit + kappa;
-  // The proof's inequality in τ = ln X: g(τ) = h1(τ) - h2(τ) >= 0 with
-  // h1 = (e_M - a e^{-λ_s τ})² (increasing, <= e_M²) and h2 = (‖ẽ‖² + κ) e^{2λ_u τ} - κ.
-  const auto h1 = [&](double tau) {
+  const double b = exit.etilde_norm_at_exit;
+  // The proof's inequality in τ = ln X: the bound ‖ê‖ + ‖ẽ‖ of (4-14)-(4-15)
+  // stays <= e_M. Its first crossing is the first fixed point of
+  // φ(τ) = time for the ẽ-bound to reach (e_M − a e^{-λ_s τ})², an increasing
+  // map (the headroom left by ê only grows): from τ₀ = 0 the iterates increase
+  // and never pass the first crossing. φ(0) is Remark 4.1's closed form; the
+  // reset-map form (a = 0) is an upper bound. docs/FIDELITY.md gives the proof.
+  const auto headroom_sq = [&](double tau) {
     const double slack = exit.e_M - a * std::exp(-rates.lambda_s * tau);
     return slack * slack;
   };
-  const auto g = [&](double tau) { return h1(tau) - (etilde_sq_plus_kappa * std::exp(2.0 * rates.lambda_u * tau) - kappa); };
-  // Bracket: h1 >= h1(0) gives g >= 0 up to the Remark 4.1 time; h1 <= e_M²
-  // gives g <= 0 from the reset-map time on. The first root lies between.
-  double lower = TimeForEtildeToReach(rates.lambda_u, rates.delta, exit.etilde_norm_at_exit, h1(0.0));
-  const double upper = TimeForEtildeToReach(rates.lambda_u, rates.delta, exit.etilde_norm_at_exit, exit.e_M * exit.e_M);
-  // g is concave where a e^{-λ_s τ} <= e_M/2, so one root there. Below that
-  // (only when ‖ê(t_u)‖ > e_M/2, outside the theorem's e_M >= 2 ê_T), raise the
-  // lower end with τ <- h2⁻¹(h1(τ)), which stays below the first root.
+  const auto phi = [&](double tau) { return TimeForEtildeToReach(rates.lambda_u, rates.delta, b, headroom_sq(tau)); };
+  double lower = phi(0.0);
+  const double upper = TimeForEtildeToReach(rates.lambda_u, rates.delta, b, exit.e_M * exit.e_M);
+  if (a == 0.0 || !(lower < upper)) return upper;  // the closed forms coincide
+  // Past τ_c, where a e^{-λ_s τ} <= e_M/2, the squared inequality is concave in τ
+  // and has one root: TOMS 748 finds it. Before τ_c (only when a > e_M/2,
+  // outside the theorem's e_M >= 2 ê_T) iterate φ until the region is reached
+  // or the iterates stop moving; a converged iterate is the first crossing to
+  // rounding, from below (a conservative dwell).
   const double concave_from = a > 0.5 * exit.e_M ? std::log(2.0 * a / exit.e_M) / rates.lambda_s : 0.0;
-  for (int i = 0; i < 64 && lower < concave_from && lower < upper; ++i) {
-    const double next = TimeForEtildeToReach(rates.lambda_u, rates.delta, exit.etilde_norm_at_exit, h1(lower));
-    if (!(next > lower)) break;
+  for (int i = 0; i < 400 && lower < concave_from; ++i) {
+    const double next = phi(lower);
+    if (!(next > lower)) return lower;
     lower = next;
   }
-  if (!(lower < upper)) return upper;  // bracket collapsed (a = 0): the closed forms coincide
-  return math::FindRootBracketed(g, lower, upper).root;  // (4-11): Δt_u <= ln X_min = τ_min
+  if (lower < concave_from) return lower;
+  const auto slack = [&](double tau) { return exit.e_M - ErrorBound41(rates, exit, tau); };
+  if (!(slack(lower) > 0.0)) return lower;  // at the crossing to rounding
+  if (!(slack(upper) < 0.0)) return upper;  // ê has decayed below one ulp of e_M by then
+  return math::FindRootBracketed(slack, lower, upper).lower;  // (4-11): Δt_u <= ln X_min = τ_min
 }
 
 double Rem42MaxLossOfFeedbackDwell(double d_bar, const Thm41ExitState& exit) {

@@ -103,10 +103,11 @@ struct EstimatorState {
 class Estimator {
  public:
   /// `model` is the drift f the agent assumes (may differ from the true plant).
-  /// CorrectionMode::kObserver needs a robustifying term of the model's
-  /// dimension whose gain K has min eigenvalue > the model's Lipschitz constant
-  /// c (so λ_ẽ = k̲ − c > 0, (3-19)/(4-9)); kResetMap ignores it and may omit it.
-  /// Throws dwell::InvalidParameter on any violation.
+  /// CorrectionMode::kObserver needs a robustifying term whose gain K has min
+  /// eigenvalue > the model's Lipschitz constant c (so λ_ẽ = k̲ − c > 0,
+  /// (3-19)/(4-9)); kResetMap ignores the term and may omit it. A term, when
+  /// given, must have the model's dimension. Throws dwell::InvalidParameter on
+  /// any violation.
   Estimator(std::shared_ptr<const models::Drift> model, EstimatorConfig config,
             std::optional<RobustifyingTerm> robustifying_term = std::nullopt);
 
