@@ -60,25 +60,37 @@ std::shared_ptr<const models::Drift> ReadDrift(YamlReader r, int n) {
   return drift;
 }
 
-regions::RegionPtr ReadRegion(YamlReader r, int n) {
+regions::RegionPtr ReadRegion(YamlReader r, int n, nlohmann::json& geometry) {
   const std::string type = r.Choice("type", {"disc", "polygon", "union"});
   regions::RegionPtr region;
+  geometry = {{"type", type}};
   if (type == "disc") {
     const auto components = Components(r, "components", n, {0, 1});
     const Vec center = r.Vector("center", static_cast<int>(components.size()), Vec::Zero(static_cast<int>(components.size())));
     const double radius = r.Number("radius", std::nullopt, "> 0");
     region = Within(r, "type", [&] { return std::make_shared<const regions::BallRegion>(n, components, center, radius); });
+    geometry["components"] = components;
+    geometry["center"] = std::vector<double>(center.data(), center.data() + center.size());
+    geometry["radius"] = radius;
   } else if (type == "polygon") {
     const auto components = Components(r, "components", n, {0, 1});
     if (components.size() != 2) r.Fail("components", "region.components: a polygon needs exactly 2 components");
     std::vector<Eigen::Vector2d> vertices;
-    for (const auto& p : r.Points2("vertices", 3)) vertices.emplace_back(p[0], p[1]);
+    const auto points = r.Points2("vertices", 3);
+    for (const auto& p : points) vertices.emplace_back(p[0], p[1]);
+    geometry["components"] = components;
+    geometry["vertices"] = points;
     region = Within(r, "vertices", [&] {
       return std::make_shared<const regions::PolygonRegion>(n, std::array<int, 2>{components[0], components[1]}, vertices);
     });
   } else {
     std::vector<regions::RegionPtr> members;
-    for (YamlReader& member : r.Children("members")) members.push_back(ReadRegion(member, n));
+    geometry["members"] = nlohmann::json::array();
+    for (YamlReader& member : r.Children("members")) {
+      nlohmann::json member_geometry;
+      members.push_back(ReadRegion(member, n, member_geometry));
+      geometry["members"].push_back(member_geometry);
+    }
     region = Within(r, "members", [&] { return std::make_shared<const regions::UnionRegion>(members); });
   }
   r.RejectUnknownKeys();
@@ -97,9 +109,10 @@ planning::PlanarEmbedding ReadEmbedding(YamlReader& r, int n) {
   return e;
 }
 
-planning::PathPtr ReadPath(YamlReader r, int n) {
+planning::PathPtr ReadPath(YamlReader r, int n, nlohmann::json& geometry) {
   const std::string type = r.Choice("type", {"circle", "polyline"});
   planning::PathPtr path;
+  geometry = {{"type", type}};
   if (type == "circle") {
     planning::CirclePathOptions o;
     const Vec center = r.Vector("center", 2, Vec::Zero(2));
@@ -110,6 +123,10 @@ planning::PathPtr ReadPath(YamlReader r, int n) {
     o.initial_phase_rad = r.Number("phase", 0.0);
     o.embedding = ReadEmbedding(r, n);
     path = Within(r, "type", [&] { return std::make_shared<const planning::CirclePath>(o); });
+    geometry["center"] = {o.center_x_m, o.center_y_m};
+    geometry["radius"] = o.radius_m;
+    geometry["angular_rate"] = o.angular_rate_rad_s;
+    geometry["components"] = {o.embedding.x_component, o.embedding.y_component};
   } else {
     planning::PolylinePathOptions o;
     o.waypoints = r.Points2("waypoints", 2);
@@ -118,6 +135,10 @@ planning::PathPtr ReadPath(YamlReader r, int n) {
     o.initial_arc_length_m = r.Number("initial_arc_length", 0.0);
     o.embedding = ReadEmbedding(r, n);
     path = Within(r, "type", [&] { return std::make_shared<const planning::PolylinePath>(o); });
+    geometry["waypoints"] = o.waypoints;
+    geometry["closed"] = o.closed;
+    geometry["speed"] = o.speed_mps;
+    geometry["components"] = {o.embedding.x_component, o.embedding.y_component};
   }
   r.RejectUnknownKeys();
   return path;
@@ -164,9 +185,10 @@ sim::DisturbanceConfig ReadDisturbance(YamlReader r, int n, double control_perio
   return d;
 }
 
-nlohmann::json RegionJson(const regions::Region& region) {
+nlohmann::json RegionJson(const regions::Region& region, const nlohmann::json& geometry) {
   const regions::Ball ball = region.InscribedBall();
   return {{"description", region.Describe()},
+          {"geometry", geometry},
           {"inscribed_center", std::vector<double>(ball.center.data(), ball.center.data() + ball.center.size())},
           {"inscribed_radius", ball.radius}};
 }
@@ -211,8 +233,9 @@ Scenario ParseScenario(const std::string& text, const std::string& source, const
     s.x_hat0 = initial.Vector("x_hat", n, s.x0);
     initial.RejectUnknownKeys();
   }
-  s.region = ReadRegion(r.Child("region"), n);
-  s.path = ReadPath(r.Child("path"), n);
+  nlohmann::json region_geometry, path_geometry;
+  s.region = ReadRegion(r.Child("region"), n, region_geometry);
+  s.path = ReadPath(r.Child("path"), n, path_geometry);
   s.simulation.disturbance = ReadDisturbance(r.Child("disturbance", true), n, T);
   {
     YamlReader sensor = r.Child("sensor", true);
@@ -338,8 +361,8 @@ Scenario ParseScenario(const std::string& text, const std::string& source, const
       {"d_bar", sup.dwell.d_bar},
       {"observer_d_bar", sup.observer_d_bar},
       {"lipschitz", sup.dwell.lipschitz},
-      {"region", RegionJson(*s.region)},
-      {"path", {{"description", s.path->Describe()}}},
+      {"region", RegionJson(*s.region, region_geometry)},
+      {"path", {{"description", s.path->Describe()}, {"geometry", path_geometry}}},
       {"planner", {{"weights", weights}, {"blend", blend}, {"cushion_depth", o.cushion_depth_m},
                    {"intermediate_scale", o.intermediate_scale}, {"min_dwell_clock", clock}}},
       {"x0", vec(s.x0)},

@@ -113,6 +113,10 @@ void Supervisor::OnEntry(double t, const Vec& y) {
   status_.entered = true;
   status_.last_entry_s = t;
   if (reset_design_) {
+    // A re-entry while the excursion is still outbound (a graze of the boundary
+    // just after leaving) resets x̂ (the estimator did) but keeps the plan: its
+    // budget, counted from the earlier reset, is the more conservative one.
+    if (status_.phase == SwitchingPhase::kU0 || status_.phase == SwitchingPhase::kU1) return;
     // §4.3: x̂ <- x (done by the estimator) and x_σ restarts at x(t_a); e = ê = ẽ = 0.
     const ErrorNorms zero{};
     const double budget = policy_.MaxDwell(zero);
