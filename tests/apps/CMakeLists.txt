@@ -3,3 +3,6 @@
 dwell_add_test(budget_cli_test SOURCES budget_cli_test.cpp DEPENDS dwell_cli nlohmann_json::nlohmann_json)
 target_compile_definitions(budget_cli_test PRIVATE DWELL_BINARY="$<TARGET_FILE:dwell>")
 add_dependencies(budget_cli_test dwell)
+dwell_add_test(run_cli_test SOURCES run_cli_test.cpp DEPENDS nlohmann_json::nlohmann_json)
+target_compile_definitions(run_cli_test PRIVATE DWELL_BINARY="$<TARGET_FILE:dwell>")
+add_dependencies(run_cli_test dwell)

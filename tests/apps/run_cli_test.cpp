@@ -1,0 +1,125 @@
+// `dwell run` and `dwell list`, end to end through the real binary: the run
+// directory, exit codes, one-line errors, and byte-identical output for the
+// same scenario and seed.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string out;
+  std::string err;
+};
+
+fs::path ScratchDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("dwell-run-cli-" + std::to_string(::getpid())) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir.parent_path());
+  return dir;
+}
+
+std::string Slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+Result RunBinary(const std::vector<std::string>& args) {
+  const fs::path err_file = ScratchDir("stderr.txt");
+  std::string command = DWELL_BINARY;
+  for (const auto& a : args) command += " '" + a + "'";
+  command += " 2>" + err_file.string();
+  FILE* pipe = ::popen(command.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buffer{};
+  while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, Slurp(err_file)};
+}
+
+std::size_t Lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
+
+TEST(DwellList, ShowsEachBuiltinScenarioOnOneLine) {
+  const Result r = RunBinary({"list"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(Lines(r.out), 4u) << r.out;
+  for (const char* name : {"ch3-sim ", "ch3-quadcopter ", "ch4-observer ", "ch4-reset "}) {
+    EXPECT_NE(r.out.find(name), std::string::npos) << name;
+  }
+}
+
+TEST(DwellRun, WritesTheRunDirectoryAndASummary) {
+  const fs::path dir = ScratchDir("ch4-reset");
+  const Result r = RunBinary({"run", "ch4-reset", "--duration", "40", "--seed", "3", "-o", dir.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("ch4-reset (seed 3, 40 s simulated"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("results in " + dir.string()), std::string::npos) << r.out;
+  for (const char* file : {"timeseries.csv", "cycles.csv", "summary.json", "scenario.yaml"}) {
+    EXPECT_GT(fs::file_size(dir / file), 0u) << file;
+  }
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    EXPECT_EQ(entry.path().string().find(".tmp-"), std::string::npos) << entry.path();
+  }
+  const auto summary = nlohmann::json::parse(Slurp(dir / "summary.json"));
+  EXPECT_EQ(summary.at("scenario"), "ch4-reset");
+  EXPECT_EQ(summary.at("seed"), 3);
+  EXPECT_EQ(summary.at("metrics").at("violations"), 0);
+  EXPECT_DOUBLE_EQ(summary.at("metrics").at("mean_max_dwell_s").get<double>(), 18.0);  // Remark 4.2, reset: e_M/d̄
+  // 40 s at 100 Hz: 4001 rows plus the header.
+  EXPECT_EQ(Lines(Slurp(dir / "timeseries.csv")), 4002u);
+}
+
+TEST(DwellRun, SameScenarioAndSeedGiveByteIdenticalFiles) {
+  const fs::path a = ScratchDir("a"), b = ScratchDir("b");
+  ASSERT_EQ(RunBinary({"run", "ch3-sim", "--duration", "6", "-o", a.string(), "-q"}).code, 0);
+  ASSERT_EQ(RunBinary({"run", "ch3-sim", "--duration", "6", "-o", b.string(), "-q"}).code, 0);
+  for (const char* file : {"timeseries.csv", "cycles.csv", "summary.json", "scenario.yaml"}) {
+    EXPECT_EQ(Slurp(a / file), Slurp(b / file)) << file;
+  }
+  const fs::path c = ScratchDir("c");
+  ASSERT_EQ(RunBinary({"run", "ch3-sim", "--duration", "6", "--seed", "2", "-o", c.string(), "-q"}).code, 0);
+  EXPECT_NE(Slurp(a / "timeseries.csv"), Slurp(c / "timeseries.csv"));  // the seed matters
+}
+
+TEST(DwellRun, BadInputIsOneLineAndExitCode2) {
+  const fs::path dir = ScratchDir("bad");
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"run", "no-such-scenario", "-o", dir.string()},
+        std::vector<std::string>{"run", "ch3-sim", "--set", "estimator.gain=-3", "-o", dir.string()},
+        std::vector<std::string>{"run", "ch3-sim", "--set", "planner.colour=red", "-o", dir.string()},
+        std::vector<std::string>{"run", "ch3-sim", "--set", "nonsense", "-o", dir.string()},
+        std::vector<std::string>{"run", "ch3-sim", "--duration", "-1", "-o", dir.string()},
+        std::vector<std::string>{"run"}}) {
+    const Result r = RunBinary(args);
+    EXPECT_EQ(r.code, 2) << args[1] << ": " << r.err;
+    EXPECT_EQ(Lines(r.err), 1u) << r.err;
+    EXPECT_EQ(r.err.rfind("dwell: error: ", 0), 0u) << r.err;
+    EXPECT_EQ(r.out, "");
+  }
+  EXPECT_FALSE(fs::exists(dir / "summary.json"));
+}
+
+TEST(DwellRun, ScenarioFileErrorsNameTheFileAndLine) {
+  const fs::path dir = ScratchDir("file");
+  fs::create_directories(dir);
+  const fs::path file = dir / "mine.yaml";
+  std::ofstream(file) << "name: mine\nstate_dim: 2\nduration_s: nope\n";
+  const Result r = RunBinary({"run", file.string(), "-o", (dir / "out").string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(file.string() + ":"), std::string::npos) << r.err;
+}
+
+}  // namespace

@@ -1,0 +1,125 @@
+// Scenario files: every built-in loads; every kind of bad input is one line
+// naming the file, the line, the key, the value and the expectation.
+#include "dwell/scenario/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dwell/error.hpp"
+
+namespace dwell::scenario {
+namespace {
+
+std::string Builtin(const std::string& name) {
+  for (const auto& b : BuiltinScenarios()) {
+    if (b.name == name) return std::string(b.text);
+  }
+  ADD_FAILURE() << "no built-in " << name;
+  return {};
+}
+
+/// The error message of loading ch3-sim with `overrides`, or "(loaded)".
+std::string ErrorWith(const std::vector<std::string>& overrides, const std::string& text = Builtin("ch3-sim")) {
+  try {
+    ParseScenario(text, "ch3.yaml", overrides);
+  } catch (const InvalidParameter& e) {
+    return e.what();
+  }
+  return "(loaded)";
+}
+
+TEST(Scenario, EveryBuiltinLoadsWithItsDocumentedDesign) {
+  ASSERT_EQ(BuiltinScenarios().size(), 4u);
+  for (const auto& b : BuiltinScenarios()) {
+    SCOPED_TRACE(std::string(b.name));
+    const Scenario s = ParseScenario(std::string(b.text), std::string(b.name) + ".yaml");
+    EXPECT_EQ(s.name, b.name);
+    EXPECT_FALSE(s.description.empty());
+    EXPECT_TRUE(s.region->Contains(s.x0));
+    EXPECT_EQ(s.supervisor.trajectory->dim(), s.dim);
+  }
+}
+
+TEST(Scenario, Ch3SimReadsTheSection36Values) {
+  const Scenario s = LoadScenario("ch3-sim");
+  EXPECT_EQ(s.dim, 3);
+  EXPECT_EQ(s.supervisor.dwell.V_M, 0.2025);
+  EXPECT_EQ(s.supervisor.dwell.V_T, 1e-4);
+  EXPECT_EQ(s.supervisor.dwell.lipschitz, 0.5);  // ‖0.5 I‖₂
+  // d uniform in [0, 0.06] per component: ‖d‖_∞ <= 0.06 for the sgn term, ‖d‖₂ <= 0.06 √3 for the growth.
+  EXPECT_DOUBLE_EQ(s.supervisor.observer_d_bar, 0.06);
+  EXPECT_DOUBLE_EQ(s.supervisor.dwell.d_bar, 0.06 * std::sqrt(3.0));
+  // Cushion ‖Φ‖ = 2 √V_M = 0.9 (§3.5).
+  EXPECT_DOUBLE_EQ(s.supervisor.trajectory->options().cushion_depth_m, 0.9);
+}
+
+TEST(Scenario, BoundMappingReadsNormBoundsIntoV) {
+  const Scenario e = LoadScenario("ch3-quadcopter");  // bound_mapping: e, V = (b/2)²
+  EXPECT_DOUBLE_EQ(e.supervisor.dwell.V_M, 0.2025);
+  EXPECT_DOUBLE_EQ(e.supervisor.dwell.V_T, 0.0049);
+  const Scenario z = LoadScenario("ch3-quadcopter", {"dwell.bound_mapping=z", "planner.cushion_depth=1.0"});
+  EXPECT_DOUBLE_EQ(z.supervisor.dwell.V_M, 0.405);  // ½ 0.9²
+  EXPECT_DOUBLE_EQ(z.supervisor.dwell.V_T, 0.0098);
+}
+
+TEST(Scenario, OverridesApplyAndAreSavedInTheScenarioText) {
+  const Scenario s = LoadScenario("ch3-sim", {"dwell.V_T=2e-4", "seed=9"});
+  EXPECT_EQ(s.supervisor.dwell.V_T, 2e-4);
+  EXPECT_EQ(s.simulation.seed, 9u);
+  EXPECT_NE(s.yaml.find("V_T: 2e-4"), std::string::npos) << s.yaml;
+}
+
+TEST(Scenario, UnknownKeysAreErrorsWithTheirLine) {
+  const std::string text = Builtin("ch3-sim");
+  EXPECT_EQ(ErrorWith({}, text + "colour: red\n"),
+            "ch3.yaml:" + std::to_string(std::count(text.begin(), text.end(), '\n') + 1) +
+                ": unknown key colour; expected one of: controller, description, disturbance, duration_s, dwell, "
+                "estimator, initial, name, odometry, output, path, planner, plant, region, seed, sensor, state_dim, "
+                "timing");
+  const std::string nested = ErrorWith({"planner.wieghts=[0, 0.3, 0.4, 0.3]"});
+  EXPECT_NE(nested.find("unknown key planner.wieghts"), std::string::npos) << nested;
+}
+
+TEST(Scenario, OutOfRangeWrongTypeAndMissingValuesAreOneLineErrors) {
+  const std::string gain = ErrorWith({"estimator.gain=-1"});
+  EXPECT_NE(gain.find("ch3.yaml:"), std::string::npos);
+  EXPECT_NE(gain.find("estimator.gain = -1; expected > 0"), std::string::npos) << gain;
+  const std::string type = ErrorWith({"region.radius=big"});
+  EXPECT_NE(type.find("region.radius = big; expected a finite number"), std::string::npos) << type;
+  const std::string choice = ErrorWith({"dwell.condition=thm9"});
+  EXPECT_NE(choice.find("dwell.condition = thm9; expected one of: thm3.1, rem3.1"), std::string::npos) << choice;
+  const std::string vt = ErrorWith({"dwell.V_T=0.3"});
+  EXPECT_NE(vt.find("V_T = 0.3 must be < V_M = 0.2025"), std::string::npos) << vt;
+  const std::string size = ErrorWith({"initial.x=[0, 0]"});
+  EXPECT_NE(size.find("initial.x = [0, 0]; expected a list of 3 numbers"), std::string::npos) << size;
+  for (const std::string& message : {gain, type, choice, vt, size}) {
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  }
+}
+
+TEST(Scenario, GeometryThatBreaksTheDesignIsRejected) {
+  const std::string outside = ErrorWith({"initial.x=[1.5, 0, 0]"});
+  EXPECT_NE(outside.find("initial.x lies outside the feedback region"), std::string::npos) << outside;
+  const std::string cushion = ErrorWith({"dwell.V_M=0.5"});  // 2 √0.5 = 1.41 > radius 1
+  EXPECT_NE(cushion.find("planner.cushion_depth"), std::string::npos) << cushion;
+  EXPECT_NE(cushion.find("exceeds the region's largest cushion 1"), std::string::npos) << cushion;
+  const std::string weights = ErrorWith({"planner.weights=[0, 0.5, 0.5, 0.5]"});
+  EXPECT_NE(weights.find("ch3.yaml:"), std::string::npos) << weights;
+  EXPECT_NE(weights.find("weights"), std::string::npos) << weights;
+}
+
+TEST(Scenario, NotYamlAndNoSuchScenario) {
+  EXPECT_NE(ErrorWith({}, "name: [unclosed\n").find("ch3.yaml:"), std::string::npos);
+  try {
+    LoadScenario("no-such-scenario");
+    ADD_FAILURE() << "loaded";
+  } catch (const InvalidParameter& e) {
+    EXPECT_NE(std::string(e.what()).find("built-in: ch3-quadcopter, ch3-sim, ch4-observer, ch4-reset"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace dwell::scenario
