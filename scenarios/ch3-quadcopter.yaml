@@ -38,6 +38,7 @@ dwell:
 planner:
   weights: [0, 0.4, 0.2, 0.4]
   intermediate_scale: 0.7   # x_int = 0.7 x_b replaces x_b in (3-24)
-disturbance:
+disturbance:               # a slowly varying push (wind, odometry bias): redrawn every 5 s
   kind: norm_bounded
+  period_s: 5
   bound: 0.035

@@ -35,6 +35,7 @@ dwell:
   ehat_T: 0.14
 planner:
   weights: [0, 0.4, 0.3, 0.3]
-disturbance:
+disturbance:               # a slowly varying push (wind, odometry bias): redrawn every 5 s
   kind: norm_bounded
+  period_s: 5
   bound: 0.05

@@ -31,6 +31,7 @@ dwell:
   e_M: 0.9
 planner:
   weights: [0, 0.4, 0.3, 0.3]
-disturbance:
+disturbance:               # a slowly varying push (wind, odometry bias): redrawn every 5 s
   kind: norm_bounded
+  period_s: 5
   bound: 0.05
