@@ -7,3 +7,9 @@ function(dwell_add_benchmark name)
 endfunction()
 # Benchmarks: bench/<layer>_bench.cpp, one executable each.
 dwell_add_benchmark(theory_bench SOURCES theory_bench.cpp DEPENDS dwell::theory)
+# Closed-loop throughput per built-in scenario, and per-tick Supervisor::Step latency / allocations.
+dwell_add_benchmark(sim_bench SOURCES sim_bench.cpp DEPENDS dwell::scenario)
+dwell_add_benchmark(supervisor_bench SOURCES supervisor_bench.cpp DEPENDS dwell::scenario dwell::supervisor)
+# A plain executable that steps a ch3-sim supervisor N times, for bench/callgrind_tick.sh.
+add_executable(supervisor_tick_driver supervisor_tick_driver.cpp)
+target_link_libraries(supervisor_tick_driver PRIVATE dwell::scenario dwell::supervisor dwell_options)

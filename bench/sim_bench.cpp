@@ -1,0 +1,55 @@
+// Throughput of the whole sampled-data closed loop (sim::Simulate through
+// scenario::RunScenario) on every built-in scenario: simulated seconds per
+// wall-clock second ("sim_s_per_s") and control ticks per wall-clock second.
+//
+// One iteration is one complete run, as `dwell run <name>` does it minus the
+// run directory: supervisor construction, the per-tick loop (plant by
+// Dormand-Prince 5(4) with dense output and crossing localisation, sensor,
+// disturbance, Supervisor::Step, metrics, the recorded time series) and the
+// cycle analysis at the end. The scenario is parsed once, outside the timed
+// loop. Wall time (UseRealTime): on a shared machine the CPU column is the
+// steadier of the two, and both are printed.
+
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "dwell/scenario/scenario.hpp"
+
+namespace dwell::scenario {
+namespace {
+
+void BM_RunScenario(benchmark::State& state, const std::string& name) {
+  const Scenario scenario = LoadScenario(name);
+  double simulated_s = 0.0;
+  double ticks = 0.0;
+  int cycles = 0;
+  for (auto _ : state) {
+    sim::SimulationResult result = RunScenario(scenario);
+    benchmark::DoNotOptimize(result.metrics.mean_max_dwell_s);
+    simulated_s += result.metrics.simulated_s;
+    ticks += static_cast<double>(result.metrics.ticks);
+    cycles = result.metrics.cycles;
+    benchmark::ClobberMemory();
+  }
+  state.counters["sim_s_per_s"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
+  state.counters["ticks_per_s"] = benchmark::Counter(ticks, benchmark::Counter::kIsRate);
+  // Reciprocal of the tick rate: mean wall time per control tick, whole loop included.
+  state.counters["s_per_tick"] =
+      benchmark::Counter(ticks, static_cast<benchmark::Counter::Flags>(benchmark::Counter::kIsRate |
+                                                                       benchmark::Counter::kInvert));
+  state.counters["cycles"] = cycles;
+  state.SetLabel(name);
+}
+
+BENCHMARK_CAPTURE(BM_RunScenario, ch3_sim, std::string("ch3-sim"))->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_RunScenario, ch3_quadcopter, std::string("ch3-quadcopter"))
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_RunScenario, ch4_observer, std::string("ch4-observer"))
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_RunScenario, ch4_reset, std::string("ch4-reset"))->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace dwell::scenario

@@ -1,0 +1,323 @@
+// Latency of one control tick, Supervisor::Step, for n = 3 (the ch3-sim and
+// ch4-observer supervisors), and the heap allocations made while stepping
+// (the real-time contract of DESIGN.md: Step never allocates; target well
+// under 1 us per tick).
+//
+// The inputs are a recorded closed loop, not made-up numbers: the true state
+// x_k of every tick of one RunScenario() of the scenario (its time series).
+// Three input streams over that recording:
+//   measured    a measurement of x_k at every tick (feedback always available:
+//               observer (3-5)-(3-6) / (4-18)-(4-19) correction, threshold check)
+//   unmeasured  no measurement at any tick (predictor (3-7) / (4-18) p = u)
+//   replay      a measurement iff x_k is in F, as the simulator's sensor does
+//               it: the supervisor then reproduces the simulated run tick for
+//               tick (entries, minimum and maximum dwell, excursions)
+// At the end of the recording the supervisor is Reset() and the recording
+// starts again (once per 12 001 or 30 001 ticks; included in the time).
+//
+// Allocations: this translation unit replaces the global operator new / delete
+// and, on glibc, malloc / calloc / realloc / memalign (Eigen's dynamic storage
+// uses malloc, not operator new) with counting versions. Counting is armed
+// only inside the timed loop; the counter "allocs" is the total over all
+// iterations and must be 0. Not available under AddressSanitizer (reported as -1).
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstddef>
+#include <cstdlib>
+#include <ctime>
+#include <new>
+#include <string>
+#include <vector>
+
+#include "dwell/scenario/scenario.hpp"
+#include "dwell/supervisor/supervisor.hpp"
+
+// ---- allocation counter ---------------------------------------------------------
+
+namespace {
+
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+
+inline void NoteAllocation() {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+}
+
+/// Counts allocations between construction and destruction.
+class CountAllocations {
+ public:
+  CountAllocations() {
+    g_allocations.store(0);
+    g_counting.store(true);
+  }
+  ~CountAllocations() { g_counting.store(false); }
+  CountAllocations(const CountAllocations&) = delete;
+  CountAllocations& operator=(const CountAllocations&) = delete;
+  long count() const { return g_allocations.load(); }
+};
+
+}  // namespace
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kCountingAvailable = false;
+#else
+constexpr bool kCountingAvailable = true;
+
+#if defined(__GLIBC__)
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* pointer, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+void __libc_free(void* pointer);
+
+// glibc allows the executable to replace malloc (glibc manual, "Replacing
+// malloc"); malloc, free, calloc and realloc are replaced together.
+void* malloc(std::size_t size) noexcept {
+  NoteAllocation();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) noexcept {
+  NoteAllocation();
+  return __libc_calloc(count, size);
+}
+void* realloc(void* pointer, std::size_t size) noexcept {
+  NoteAllocation();
+  return __libc_realloc(pointer, size);
+}
+void free(void* pointer) noexcept { __libc_free(pointer); }
+void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
+  NoteAllocation();
+  return __libc_memalign(alignment, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) noexcept {
+  NoteAllocation();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
+  NoteAllocation();
+  void* p = __libc_memalign(alignment, size);
+  if (p == nullptr) return 12;  // ENOMEM
+  *out = p;
+  return 0;
+}
+}  // extern "C"
+#endif  // __GLIBC__
+
+namespace {
+
+// operator new is counted here and forwarded to the uncounted libc heap, so an
+// allocation is counted once whichever path it takes.
+void* Allocate(std::size_t size) {
+  NoteAllocation();
+#if defined(__GLIBC__)
+  void* p = __libc_malloc(size == 0 ? 1 : size);
+#else
+  void* p = std::malloc(size == 0 ? 1 : size);
+#endif
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
+void* AllocateAligned(std::size_t size, std::align_val_t alignment) {
+  NoteAllocation();
+#if defined(__GLIBC__)
+  void* p = __libc_memalign(static_cast<std::size_t>(alignment), size == 0 ? 1 : size);
+#else
+  void* p = std::aligned_alloc(static_cast<std::size_t>(alignment), size == 0 ? 1 : size);
+#endif
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
+void Release(void* p) noexcept {
+#if defined(__GLIBC__)
+  __libc_free(p);
+#else
+  std::free(p);
+#endif
+}
+
+}  // namespace
+
+void* operator new(std::size_t size) { return Allocate(size); }
+void* operator new[](std::size_t size) { return Allocate(size); }
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  try {
+    return Allocate(size);
+  } catch (...) {
+    return nullptr;
+  }
+}
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
+  try {
+    return Allocate(size);
+  } catch (...) {
+    return nullptr;
+  }
+}
+void* operator new(std::size_t size, std::align_val_t alignment) { return AllocateAligned(size, alignment); }
+void* operator new[](std::size_t size, std::align_val_t alignment) { return AllocateAligned(size, alignment); }
+void operator delete(void* p) noexcept { Release(p); }
+void operator delete[](void* p) noexcept { Release(p); }
+void operator delete(void* p, std::size_t) noexcept { Release(p); }
+void operator delete[](void* p, std::size_t) noexcept { Release(p); }
+void operator delete(void* p, std::align_val_t) noexcept { Release(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { Release(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { Release(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { Release(p); }
+#endif  // !__SANITIZE_ADDRESS__
+
+// ---- benchmarks -----------------------------------------------------------------
+
+namespace dwell::supervisor {
+namespace {
+
+/// One scenario's supervisor configuration and a recorded closed loop.
+struct Recording {
+  scenario::Scenario scenario;
+  std::vector<Measurement> states;    ///< x_k of every tick, time-stamped t_k
+  std::vector<unsigned char> inside;  ///< x_k ∈ F (what the simulator's sensor tests)
+};
+
+Recording Record(const std::string& name) {
+  Recording r{scenario::LoadScenario(name), {}, {}};
+  const sim::SimulationResult run = scenario::RunScenario(r.scenario);
+  const sim::Table& table = run.series;
+  const std::size_t columns = table.columns.size();
+  std::size_t x0 = 0;
+  while (x0 < columns && table.columns[x0] != "x_0") ++x0;
+  const int n = r.scenario.dim;
+  for (std::size_t row = 0; row < table.rows(); ++row) {
+    const double* values = &table.values[row * columns];
+    Measurement m;
+    m.time_s = values[0];
+    m.state.resize(n);
+    for (int i = 0; i < n; ++i) m.state[i] = values[x0 + static_cast<std::size_t>(i)];
+    r.inside.push_back(static_cast<unsigned char>(r.scenario.region->Contains(m.state)));
+    r.states.push_back(m);
+  }
+  return r;
+}
+
+const Recording& Get(const std::string& name) {
+  static const Recording ch3 = Record("ch3-sim");
+  static const Recording ch4 = Record("ch4-observer");
+  return name == "ch3-sim" ? ch3 : ch4;
+}
+
+double PerIteration(const benchmark::State& state, double total) {
+  return total / static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
+}
+
+void Finish(benchmark::State& state, const std::string& name, long allocations) {
+  state.counters["allocs"] = static_cast<double>(allocations);
+  state.SetLabel(allocations > 0 ? name + " HEAP-ALLOCATES" : name);
+}
+
+/// One benchmark iteration = one Supervisor::Step on the next tick of the
+/// recording. `measure_all`: a measurement at every tick (observer ticks
+/// only); otherwise a measurement iff x_k ∈ F (the replay).
+void BM_SupervisorStep(benchmark::State& state, const std::string& name, bool measure_all) {
+  const Recording& rec = Get(name);
+  Supervisor supervisor(rec.scenario.supervisor);
+  const std::size_t length = rec.states.size();
+  Vec command = Vec::Zero(rec.scenario.dim);
+  supervisor.Reset(0.0, rec.scenario.x_hat0);
+  std::size_t k = 0;
+  double measured = 0.0, excursions = 0.0;
+  long allocations = -1;
+  {
+    CountAllocations counter;
+    for (auto _ : state) {
+      if (k == length) {
+        k = 0;
+        supervisor.Reset(0.0, rec.scenario.x_hat0);
+      }
+      const Measurement& x = rec.states[k];
+      const bool measure = measure_all || rec.inside[k] != 0;
+      const Status& s = supervisor.Step(x.time_s, measure ? &x : nullptr, nullptr, command);
+      benchmark::DoNotOptimize(command.data());
+      benchmark::DoNotOptimize(s.budget_left_s);
+      measured += measure ? 1.0 : 0.0;
+      excursions += s.excursion_began ? 1.0 : 0.0;
+      ++k;
+    }
+    if (kCountingAvailable) allocations = counter.count();
+  }
+  state.counters["measured_share"] = PerIteration(state, measured);
+  // Excursions begun per 1000 ticks: shows the planner went round its cycle.
+  state.counters["excursions_per_1k"] = 1000.0 * PerIteration(state, excursions);
+  Finish(state, name, allocations);
+}
+
+/// CPU time of the calling thread (CLOCK_THREAD_CPUTIME_ID), in s: unlike the
+/// wall clock it does not count the time other processes held the core.
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+/// One benchmark iteration = the whole recording replayed (a measurement iff
+/// x_k ∈ F). Each run of consecutive measured (unmeasured) ticks is timed at
+/// its ends (about 20 runs per recording, so the clocks' own cost is spread
+/// over ~1000 ticks) and reported per tick, in s: "measured_tick" (mode a:
+/// observer correction, threshold / minimum dwell) and "unmeasured_tick"
+/// (mode u: predictor, worst-case bound, budget left), on the thread's CPU
+/// clock; "*_wall" the same on steady_clock.
+void BM_SupervisorStepByKind(benchmark::State& state, const std::string& name) {
+  using Clock = std::chrono::steady_clock;
+  const Recording& rec = Get(name);
+  Supervisor supervisor(rec.scenario.supervisor);
+  const std::size_t length = rec.states.size();
+  Vec command = Vec::Zero(rec.scenario.dim);
+  std::chrono::duration<double> wall_measured{0.0}, wall_unmeasured{0.0};
+  double cpu_measured = 0.0, cpu_unmeasured = 0.0;
+  double measured_ticks = 0.0, unmeasured_ticks = 0.0;
+  long allocations = -1;
+  {
+    CountAllocations counter;
+    for (auto _ : state) {
+      supervisor.Reset(0.0, rec.scenario.x_hat0);
+      std::size_t k = 0;
+      while (k < length) {
+        const bool measure = rec.inside[k] != 0;
+        std::size_t end = k;
+        while (end < length && (rec.inside[end] != 0) == measure) ++end;
+        const double ticks = static_cast<double>(end - k);
+        const Clock::time_point begin = Clock::now();
+        const double cpu_begin = ThreadCpuSeconds();
+        for (; k < end; ++k) {
+          const Measurement& x = rec.states[k];
+          const Status& s = supervisor.Step(x.time_s, measure ? &x : nullptr, nullptr, command);
+          benchmark::DoNotOptimize(command.data());
+          benchmark::DoNotOptimize(s.budget_left_s);
+        }
+        (measure ? cpu_measured : cpu_unmeasured) += ThreadCpuSeconds() - cpu_begin;
+        (measure ? wall_measured : wall_unmeasured) += Clock::now() - begin;
+        (measure ? measured_ticks : unmeasured_ticks) += ticks;
+      }
+    }
+    if (kCountingAvailable) allocations = counter.count();
+  }
+  const auto per = [](double total, double ticks) { return ticks > 0.0 ? total / ticks : 0.0; };
+  state.counters["measured_tick"] = per(cpu_measured, measured_ticks);
+  state.counters["unmeasured_tick"] = per(cpu_unmeasured, unmeasured_ticks);
+  state.counters["measured_tick_wall"] = per(wall_measured.count(), measured_ticks);
+  state.counters["unmeasured_tick_wall"] = per(wall_unmeasured.count(), unmeasured_ticks);
+  state.counters["measured_share"] = measured_ticks / std::max(1.0, measured_ticks + unmeasured_ticks);
+  Finish(state, name, allocations);
+}
+
+BENCHMARK_CAPTURE(BM_SupervisorStep, ch3_sim_replay, std::string("ch3-sim"), false);
+BENCHMARK_CAPTURE(BM_SupervisorStep, ch3_sim_measured_every_tick, std::string("ch3-sim"), true);
+BENCHMARK_CAPTURE(BM_SupervisorStepByKind, ch3_sim, std::string("ch3-sim"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SupervisorStep, ch4_observer_replay, std::string("ch4-observer"), false);
+BENCHMARK_CAPTURE(BM_SupervisorStep, ch4_observer_measured_every_tick, std::string("ch4-observer"), true);
+BENCHMARK_CAPTURE(BM_SupervisorStepByKind, ch4_observer, std::string("ch4-observer"))->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace dwell::supervisor

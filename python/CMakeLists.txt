@@ -1,0 +1,37 @@
+# The `_dwell` extension module (pybind11): one binding file per C++ layer,
+# mirroring include/dwell/. The pure-Python package in python/dwell/ wraps it
+# (`import dwell`); tests run with PYTHONPATH=python:<build>/python.
+#
+# Built against Debian's interpreter (/usr/bin/python3 and python3-dev), not
+# whatever `python3` comes first on PATH, so the module matches the numpy,
+# pandas and distributed packages it is used with.
+if(NOT DEFINED Python_EXECUTABLE)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+if(NOT DEFINED PYTHON_EXECUTABLE)
+  set(PYTHON_EXECUTABLE ${Python_EXECUTABLE})
+endif()
+find_package(Python 3 COMPONENTS Interpreter Development.Module REQUIRED)
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.10 CONFIG REQUIRED)
+
+pybind11_add_module(_dwell MODULE
+  src/module.cpp
+  src/theory.cpp
+  src/models.cpp
+  src/regions.cpp
+  src/estimation.cpp
+  src/control.cpp
+  src/planning.cpp
+  src/supervisor.cpp
+  src/sim.cpp
+  src/scenario.cpp
+  src/sweep.cpp)
+target_include_directories(_dwell PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(_dwell PRIVATE dwell::scenario dwell::sim dwell::supervisor dwell::planning dwell::control
+                                     dwell::estimation dwell::regions dwell::models dwell::theory
+                                     nlohmann_json::nlohmann_json)
+target_compile_definitions(_dwell PRIVATE DWELL_VERSION="${PROJECT_VERSION}")
+set_target_properties(_dwell PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python
+  CXX_VISIBILITY_PRESET hidden)

@@ -1,0 +1,508 @@
+"""The figures of a run, as a registry of builders keyed on what the run holds.
+
+A builder says what it needs (timeseries columns, summary.json keys, a
+predicate on the metadata) and draws from the run directory only, never from
+the scenario's name. `figures_for(run)` lists the builders that apply; a
+later chapter registers its own with `register_figure` (a landmark and camera
+cone view for chapter 2, network weights and contact instants for chapter 5).
+
+Figures (after the dissertation):
+    trajectory  top-down view (Figures 3-1, 3-4, 4-1, 4-3)
+    errors      ‖e‖, ‖ê‖, ‖ẽ‖, ‖z‖ with bounds and crossings (3-2, 3-5..3-8)
+    bounded     the bounded quantity (V_σ or ‖e‖) with its bound, threshold and
+                the supervisor's worst-case bound (3-9, 4-2, 4-4)
+    budget      the dwell budget left and the planner phase over time
+    dwell       planned vs actual dwell time per cycle (Tables 3-1, 3-2)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.collections import LineCollection, PolyCollection
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
+
+from . import style
+from .decimate import DEFAULT_POINTS, change_indices, minmax_indices, runs_by_value, spans
+from .layers import TRAJECTORY_LAYERS, LayerContext
+from .rundir import Run
+
+Builder = Callable[[Run], Figure]
+
+
+@dataclass
+class FigureSpec:
+    name: str                      # file stem: figures/<name>.png, .svg
+    title: str                     # heading in report.html
+    caption: Callable[[Run], str]  # what the figure shows, for report.html
+    build: Builder
+    order: int
+    columns: Tuple[str, ...] = ()          # timeseries.csv columns it needs
+    any_columns: Tuple[str, ...] = ()      # ... at least one of these
+    metadata: Tuple[str, ...] = ()         # summary.json keys it needs
+    when: Optional[Callable[[Run], bool]] = None
+    dissertation: str = ""                 # the figures it corresponds to
+
+    def missing(self, run: Run) -> Optional[str]:
+        """Why this figure does not apply to the run, or None if it does."""
+        absent = [c for c in self.columns if c not in run.series]
+        if absent:
+            return f"timeseries.csv has no {', '.join(absent)}"
+        if self.any_columns and not any(c in run.series for c in self.any_columns):
+            return f"timeseries.csv has none of {', '.join(self.any_columns)}"
+        absent = [k for k in self.metadata if k not in run.summary]
+        if absent:
+            return f"summary.json has no {', '.join(absent)}"
+        if self.when is not None and not self.when(run):
+            return "does not apply to this run"
+        return None
+
+
+FIGURES: List[FigureSpec] = []
+
+
+def register_figure(name: str, title: str, order: int, caption: "str | Callable[[Run], str]" = "", **needs: Any):
+    """Decorator: adds (or replaces) a figure builder in the registry."""
+    def wrap(build: Builder) -> Builder:
+        cap = caption if callable(caption) else (lambda run, text=caption: text)
+        spec = FigureSpec(name=name, title=title, caption=cap, build=build, order=order, **needs)
+        FIGURES[:] = [f for f in FIGURES if f.name != name]
+        FIGURES.append(spec)
+        FIGURES.sort(key=lambda f: f.order)
+        return build
+    return wrap
+
+
+def figures_for(run: Run) -> List[Tuple[FigureSpec, Optional[str]]]:
+    """Every registered figure with the reason it is skipped (None: it applies)."""
+    return [(spec, spec.missing(run)) for spec in FIGURES]
+
+
+# --- shared pieces ---------------------------------------------------------------
+
+
+def new_figure(height_in: float, width_in: float = style.WIDTH_IN) -> Figure:
+    return Figure(figsize=(width_in, height_in), layout="constrained")
+
+
+def stacked_axes(fig: Figure, n: int, legend_height: float = 0.0, height_ratios: Optional[Sequence[float]] = None):
+    """n axes sharing t, stacked, plus (if legend_height > 0) an empty row below for the legend."""
+    ratios = list(height_ratios or [1.0] * n)
+    rows = n + (1 if legend_height > 0 else 0)
+    if legend_height > 0:
+        ratios.append(legend_height)
+    grid = fig.add_gridspec(rows, 1, height_ratios=ratios)
+    axes: List[Axes] = []
+    for i in range(n):
+        axes.append(fig.add_subplot(grid[i], sharex=axes[0] if axes else None))
+    for ax in axes[:-1]:
+        ax.tick_params(labelbottom=False)
+    legend_ax = None
+    if legend_height > 0:
+        legend_ax = fig.add_subplot(grid[n])
+        legend_ax.axis("off")
+    return axes, legend_ax
+
+
+def legend_below(legend_ax: Optional[Axes], handles: List[Any], ncols: int) -> None:
+    if legend_ax is not None and handles:
+        legend_ax.legend(handles=handles, loc="center", ncols=max(1, min(ncols, len(handles))), frameon=False)
+
+
+def time_axis(run: Run) -> np.ndarray:
+    return run.series["t"]
+
+
+def shade_modes(ax: Axes, t: np.ndarray, mode: Optional[np.ndarray]) -> None:
+    """Background tint per mode span (green: feedback, red: none), one artist for all spans."""
+    if mode is None or len(t) == 0:
+        return
+    by_mode: Dict[int, List[Any]] = {}
+    for start, end, m in spans(t, mode):
+        by_mode.setdefault(int(m), []).append([(start, 0.0), (start, 1.0), (end, 1.0), (end, 0.0)])
+    for m, boxes in by_mode.items():
+        ax.add_collection(PolyCollection(boxes, facecolors=style.MODE_COLORS.get(m, "#999999"), edgecolors="none",
+                                         alpha=style.SHADE_ALPHA, transform=ax.get_xaxis_transform(), zorder=0))
+
+
+def mode_handles() -> List[Any]:
+    return [Patch(facecolor=style.FEEDBACK, alpha=0.25, label="feedback (in $\\mathcal{F}$)"),
+            Patch(facecolor=style.DENIED, alpha=0.25, label="no feedback")]
+
+
+def draw_crossings(ax: Axes, run: Run) -> bool:
+    times = np.concatenate(list(run.crossings().values()))
+    if times.size == 0:
+        return False
+    ax.vlines(times, 0.0, 1.0, transform=ax.get_xaxis_transform(), zorder=1, **style.LINE["crossing"])
+    return True
+
+
+def crossing_handle() -> Line2D:
+    return Line2D([], [], label=r"$x$ crosses $\partial\mathcal{F}$", **style.LINE["crossing"])
+
+
+def plot_signal(ax: Axes, t: np.ndarray, y: np.ndarray, max_points: int = DEFAULT_POINTS, **kwargs: Any):
+    idx = minmax_indices(y, max_points)
+    return ax.plot(t[idx], y[idx], **kwargs)
+
+
+def finish_time_axis(ax: Axes, t: np.ndarray) -> None:
+    if len(t):
+        ax.set_xlim(float(t[0]), float(t[-1]) if t[-1] > t[0] else float(t[0]) + 1.0)
+
+
+def label_line(ax: Axes, y: float, text: str, color: str, above: bool = True) -> None:
+    ax.annotate(text, xy=(1.0, y), xycoords=("axes fraction", "data"), xytext=(-3, 2 if above else -2),
+                textcoords="offset points", ha="right", va="bottom" if above else "top", fontsize=8, color=color,
+                bbox=dict(boxstyle="square,pad=0.1", facecolor="white", edgecolor="none", alpha=0.7))
+
+
+def fmt(value: float) -> str:
+    return f"{value:.3g}"
+
+
+# --- the bounds each signal inherits from the bounded quantity ---------------------
+
+
+@dataclass
+class Limit:
+    value: float
+    label: str  # e.g. "2√V_M = 0.9 m"
+    kind: str   # "bound" or "threshold"
+
+
+def implied_limits(run: Run, signal: str) -> List[Limit]:
+    """The bound and threshold the theory puts on a signal, in its own units.
+
+    Bounded quantity V (chapter 3, V_σ = ½‖z‖² (3-13)): ‖z‖, ‖ê‖, ‖ẽ‖ ≤ √(2V) and
+    ‖e‖ = ‖ê + ẽ‖ ≤ √2‖z‖ = 2√V (§3.5). Bounded quantity e (chapter 4): e_M on
+    ‖e‖; the threshold ê_T is on ‖ê‖ at exit, drawn on ‖e‖ too as in Figure 4-2.
+    """
+    out: List[Limit] = []
+    q = run.bounded_quantity
+    ub, th = run.upper_bound, run.threshold
+    if q == "V":
+        if signal == "e":
+            f, sym = (lambda v: 2.0 * math.sqrt(v)), "2\\sqrt{{V_{}}}"
+        elif signal in ("z", "e_hat", "e_tilde"):
+            f, sym = (lambda v: math.sqrt(2.0 * v)), "\\sqrt{{2V_{}}}"
+        else:
+            return out
+        if ub is not None and ub > 0:
+            out.append(Limit(f(ub), f"${sym.format('M')}$ = {fmt(f(ub))} m", "bound"))
+        if th is not None:
+            out.append(Limit(f(th), f"${sym.format('T')}$ = {fmt(f(th))} m", "threshold"))
+    elif q == "e":
+        if signal == "e" and ub is not None:
+            out.append(Limit(ub, f"$e_M$ = {fmt(ub)} m", "bound"))
+        if th is not None and signal in ("e", run.threshold_quantity):
+            out.append(Limit(th, f"$\\hat{{e}}_T$ = {fmt(th)} m", "threshold"))
+    return out
+
+
+def draw_limits(ax: Axes, limits: Sequence[Limit], peak: float) -> float:
+    """Draws the limits; returns the y top. A bound far above the signal stays off-scale, noted at the top."""
+    top = peak * 1.12 if peak > 0 else 1.0
+    shown = [lim for lim in limits if lim.value <= 4.0 * max(peak, 1e-300)]
+    top = max([top] + [lim.value * 1.1 for lim in shown])
+    for lim in limits:
+        line = style.LINE[lim.kind]
+        if lim.value <= top:
+            ax.axhline(lim.value, zorder=2, **line)
+            label_line(ax, lim.value, lim.label, line["color"])
+        else:
+            ax.annotate(f"{lim.label} (off scale) \u2191", xy=(1.0, 1.0), xycoords="axes fraction", xytext=(-3, -3),
+                        textcoords="offset points", ha="right", va="top", fontsize=8, color=line["color"])
+    return top
+
+
+# --- trajectory ------------------------------------------------------------------------
+
+
+def _trajectory_caption(run: Run) -> str:
+    parts = ["Top-down view of the state components {} and {}.".format(*["$x_{%d}$" % c for c in (run.plane() or [0, 1])])]
+    region = (run.region or {}).get("description")
+    path = (run.path or {}).get("description")
+    if region:
+        parts.append(f"Grey: the feedback region ({region}).")
+    if path:
+        parts.append(f"Dotted: the desired path ({path}).")
+    parts.append("Blue: the " + ("switching" if run.design.startswith("chapter3") else "auxiliary") +
+                 " trajectory; the agent's path is green while it has feedback and red while it has none "
+                 "(mode as the supervisor knows it); circle: start, square: end.")
+    return " ".join(parts).replace("$x_{", "x_{").replace("}$", "}")
+
+
+@register_figure("trajectory", "Trajectory", order=10, caption=_trajectory_caption,
+                 columns=("t",), when=lambda run: run.plane() is not None,
+                 dissertation="Figures 3-1, 3-4, 4-1, 4-3")
+def trajectory_figure(run: Run) -> Figure:
+    plane = run.plane() or [0, 1]
+    fig = new_figure(4.6)
+    ax = fig.add_subplot()
+    ctx = LayerContext(run=run, ax=ax, plane=plane, handles=[], extent=[])
+    for _, _, layer in TRAJECTORY_LAYERS:
+        layer(ctx)
+    ax.set_aspect("equal", adjustable="datalim")
+    if ctx.extent:
+        pts = np.vstack(ctx.extent)
+        lo, hi = np.nanmin(pts, axis=0), np.nanmax(pts, axis=0)
+        pad = 0.06 * float(np.max(hi - lo)) if np.all(np.isfinite(hi - lo)) and np.max(hi - lo) > 0 else 1.0
+        ax.set_xlim(lo[0] - pad, hi[0] + pad)
+        ax.set_ylim(lo[1] - pad, hi[1] + pad)
+    ax.set_xlabel(f"$x_{{{plane[0]}}}$ (m)")
+    ax.set_ylabel(f"$x_{{{plane[1]}}}$ (m)")
+    duration = float(run.series["t"][-1]) if len(run.series) else 0.0
+    ax.set_title(f"{run.title}: trajectory over {duration:g} s")
+    ax.legend(handles=ctx.handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
+    return fig
+
+
+# --- error norms -------------------------------------------------------------------------
+
+ERROR_SIGNALS = ("e", "e_hat", "e_tilde", "z")
+
+
+@register_figure("errors", "Error norms", order=20, any_columns=ERROR_SIGNALS, columns=("t",),
+                 caption=lambda run: (
+                     "Norms of the tracking error e = x − x_σ, the estimate tracking error ê = x̂ − x_σ, the estimation "
+                     "error ẽ = x − x̂ and the composite error z = [ê; ẽ] (true values). Dashed: the bound and threshold "
+                     "the dwell-time design implies for each signal"
+                     + (" (from V_M and V_T: ‖e‖ ≤ 2√V, ‖z‖, ‖ê‖, ‖ẽ‖ ≤ √(2V))" if run.bounded_quantity == "V" else "")
+                     + ". Dash-dot: the instants the true state crossed the boundary of F; background: green with "
+                       "feedback, red without. Plotted min/max-decimated; the data is complete in timeseries.csv."),
+                 dissertation="Figures 3-2, 3-5 to 3-8, 4-2, 4-4")
+def errors_figure(run: Run) -> Figure:
+    signals = [s for s in ERROR_SIGNALS if s in run.series]
+    t = time_axis(run)
+    mode = run.series.get("mode")
+    fig = new_figure(1.6 + 1.5 * len(signals))
+    axes, legend_ax = stacked_axes(fig, len(signals), legend_height=0.22)
+    have_crossings = False
+    kinds = set()
+    for ax, name in zip(axes, signals):
+        y = run.series[name]
+        spec = style.SIGNALS[name]
+        shade_modes(ax, t, mode)
+        have_crossings = draw_crossings(ax, run) or have_crossings
+        plot_signal(ax, t, y, color=spec["color"], linewidth=1.0, zorder=3)
+        limits = implied_limits(run, name)
+        kinds.update(lim.kind for lim in limits)
+        peak = float(np.nanmax(y)) if len(y) else 0.0
+        top = draw_limits(ax, limits, peak)
+        ax.set_ylim(0.0, top)
+        ax.set_ylabel(f"{spec['label']} (m)")
+        finish_time_axis(ax, t)
+    axes[-1].set_xlabel("t (s)")
+    axes[0].set_title(f"{run.title}: error norms")
+    handles = mode_handles() if mode is not None else []
+    if have_crossings:
+        handles.append(crossing_handle())
+    if "bound" in kinds:
+        handles.append(Line2D([], [], label="upper bound", **style.LINE["bound"]))
+    if "threshold" in kinds:
+        handles.append(Line2D([], [], label="threshold", **style.LINE["threshold"]))
+    legend_below(legend_ax, handles, ncols=5)
+    return fig
+
+
+# --- the bounded quantity ------------------------------------------------------------
+
+
+def _bounded_caption(run: Run) -> str:
+    if run.bounded_quantity == "V":
+        what = "The Lyapunov-like function V_σ = ½‖z‖² with the bound V_M and the threshold V_T (dashed)"
+    else:
+        what = "The tracking error ‖e‖ with the bound e_M" + (" and the threshold ê_T on ‖ê‖ (dashed; ‖ê‖ thin)" if run.threshold else " (dashed; a reset map needs no threshold)")
+    return (what + ". Dotted brown: the worst-case bound the supervisor propagates outside F from the start of each "
+            "excursion (in F it is the value itself). Dash-dot: boundary crossings; background: mode.")
+
+
+@register_figure("bounded", "Bounded quantity", order=30, caption=_bounded_caption, columns=("t",),
+                 any_columns=("bounded", "V", "e"), metadata=("bounded_quantity",),
+                 when=lambda run: run.bounded_quantity in ("V", "e"),
+                 dissertation="Figures 3-9, 4-2, 4-4")
+def bounded_figure(run: Run) -> Figure:
+    q = run.bounded_quantity
+    t = time_axis(run)
+    series = run.series
+    signal = "V" if q == "V" else "e"
+    y = series.get("bounded")
+    if y is None:
+        y = series[signal]
+    spec = style.SIGNALS[signal]
+    ub, th = run.upper_bound, run.threshold
+    log = th is not None and ub is not None and ub / th >= 100.0
+    fig = new_figure(3.8)
+    (ax,), legend_ax = stacked_axes(fig, 1, legend_height=0.2)
+    shade_modes(ax, t, series.get("mode"))
+    handles = mode_handles() if "mode" in series else []
+    if draw_crossings(ax, run):
+        handles.append(crossing_handle())
+    floor = None
+    if log:
+        positive = y[y > 0]
+        floor = max(min(float(np.min(positive)) if positive.size else th, th) * 0.3, th * 1e-4)
+    def shown(values: np.ndarray) -> np.ndarray:
+        return np.maximum(values, floor) if floor is not None else values
+    line = plot_signal(ax, t, shown(y), color=spec["color"], linewidth=1.1, zorder=4, label=spec["label"])[0]
+    handles.insert(0, line)
+    tq = run.threshold_quantity
+    if q == "e" and th is not None and tq and tq != signal and tq in series:
+        other = style.SIGNALS.get(tq, {"color": "#777777", "label": tq})
+        handles.insert(1, plot_signal(ax, t, series[tq], color=other["color"], linewidth=0.7, alpha=0.8, zorder=3,
+                                      label=other["label"])[0])
+    if "bound" in series:
+        handles.append(plot_signal(ax, t, shown(series["bound"]), zorder=3, label="worst-case bound (supervisor)",
+                                   **style.LINE["worst_case"])[0])
+    unit = " (m)" if q == "e" else r" (m$^2$)"
+    names = ("V_M", "V_T") if q == "V" else ("e_M", "\\hat{e}_T")
+    if ub is not None:
+        ax.axhline(ub, zorder=2, **style.LINE["bound"])
+        label_line(ax, ub, f"${names[0]}$ = {fmt(ub)}", style.BOUND)
+        handles.append(Line2D([], [], label=f"${names[0]}$ (upper bound)", **style.LINE["bound"]))
+    if th is not None:
+        ax.axhline(th, zorder=2, **style.LINE["threshold"])
+        label_line(ax, th, f"${names[1]}$ = {fmt(th)}", style.THRESHOLD)
+        handles.append(Line2D([], [], label=f"${names[1]}$ (threshold)", **style.LINE["threshold"]))
+    if log:
+        ax.set_yscale("log")
+        ax.set_ylim(floor, max(float(np.nanmax(y)), ub or 0.0) * 2.0)
+    else:
+        peak = max([float(np.nanmax(y))] + ([float(np.nanmax(series["bound"]))] if "bound" in series else []) + [ub or 0.0])
+        ax.set_ylim(0.0, peak * 1.1 if peak > 0 else 1.0)
+    ax.set_ylabel(spec["label"] + unit + (" (log scale)" if log else ""))
+    ax.set_xlabel("t (s)")
+    finish_time_axis(ax, t)
+    ax.set_title(f"{run.title}: " + ("$V_\\sigma$ with $V_M$ and $V_T$" if q == "V" else "$\\|e\\|$ with $e_M$" + (" and $\\hat{e}_T$" if th else "")))
+    legend_below(legend_ax, handles, ncols=4)
+    return fig
+
+
+# --- dwell budget over time -------------------------------------------------------------
+
+
+def _phase_table(run: Run) -> Dict[int, Dict[str, str]]:
+    table = {k: dict(v) for k, v in style.PHASES.items()}
+    listed = run.summary.get("phases")
+    if isinstance(listed, dict):
+        for k, name in listed.items():
+            try:
+                table.setdefault(int(k), {"color": "#cccccc"})["name"] = str(name)
+            except ValueError:
+                pass
+    elif isinstance(listed, list):
+        for k, name in enumerate(listed):
+            table.setdefault(k, {"color": "#cccccc"})["name"] = str(name)
+    return table
+
+
+@register_figure("budget", "Dwell budget", order=40, columns=("t", "budget_left"),
+                 caption=("The dwell budget left: inside F the minimum dwell time still to serve (green), outside F the "
+                          "maximum dwell time still allowed (red; below zero means late). Lower panel: the planner's "
+                          "phase (inside, awaiting exit, the partitions u1 to the path, u2 on it, u3 back, at the cushion)."),
+                 dissertation="(dwell times of Tables 3-1, 3-2 over time)")
+def budget_figure(run: Run) -> Figure:
+    t = time_axis(run)
+    series = run.series
+    budget = series["budget_left"]
+    mode = series.get("mode")
+    phase = series.get("phase")
+    fig = new_figure(4.3 if phase is not None else 3.4)
+    if phase is not None:
+        (ax, lane), legend_ax = stacked_axes(fig, 2, legend_height=0.75, height_ratios=[4.2, 0.55])
+    else:
+        (ax,), legend_ax = stacked_axes(fig, 1, legend_height=0.3)
+        lane = None
+    shade_modes(ax, t, mode)
+    handles: List[Any] = []
+    idx = minmax_indices(budget, DEFAULT_POINTS)
+    if mode is not None:
+        changes = change_indices(mode)
+        keep = np.unique(np.concatenate((idx, changes, np.maximum(changes - 1, 0))))
+        pts = np.column_stack((t[keep], budget[keep]))
+        pieces = runs_by_value(pts, mode[keep])
+        ax.add_collection(LineCollection([p for p, _ in pieces], colors=[style.MODE_COLORS.get(int(m), "#777") for _, m in pieces],
+                                         linewidths=1.2, zorder=3))
+        handles += [Line2D([], [], color=style.FEEDBACK, linewidth=1.2, label="minimum dwell left (in $\\mathcal{F}$)"),
+                    Line2D([], [], color=style.DENIED, linewidth=1.2, label="maximum dwell left (outside)")]
+    else:
+        handles += ax.plot(t[idx], budget[idx], color="#333333", linewidth=1.2, label="budget left")
+    if draw_crossings(ax, run):
+        handles.append(crossing_handle())
+    ax.axhline(0.0, color="#000000", linewidth=0.8, zorder=2)
+    lo, hi = float(np.nanmin(budget)), float(np.nanmax(budget))
+    ax.set_ylim(min(0.0, lo) - 0.04 * max(hi - min(0.0, lo), 1e-9), hi * 1.08 if hi > 0 else 1.0)
+    ax.set_ylabel("dwell budget left (s)")
+    ax.set_title(f"{run.title}: dwell budget")
+    finish_time_axis(ax, t)
+    bottom = ax
+    if lane is not None:
+        table = _phase_table(run)
+        boxes: Dict[int, List[Any]] = {}
+        for start, end, p in spans(t, phase):
+            boxes.setdefault(int(p), []).append([(start, 0.0), (start, 1.0), (end, 1.0), (end, 0.0)])
+        for p, rects in sorted(boxes.items()):
+            entry = table.get(p, {"name": f"phase {p}", "color": "#cccccc"})
+            lane.add_collection(PolyCollection(rects, facecolors=entry["color"], edgecolors="none"))
+        lane.set_ylim(0, 1)
+        lane.set_yticks([])
+        lane.grid(False)
+        lane.set_ylabel("planner\nphase", rotation=0, ha="right", va="center", fontsize=8.5)
+        finish_time_axis(lane, t)
+        handles += [Patch(facecolor=table.get(p, {"color": "#ccc"})["color"], edgecolor="#999999",
+                          label=table.get(p, {"name": f"phase {p}"})["name"]) for p in sorted(boxes)]
+        bottom = lane
+    bottom.set_xlabel("t (s)")
+    legend_below(legend_ax, handles, ncols=4)
+    return fig
+
+
+# --- dwell times per cycle ----------------------------------------------------------------
+
+
+@register_figure("dwell", "Dwell times per cycle", order=50, columns=("t",),
+                 when=lambda run: run.cycles is not None and len(run.cycles) > 0,
+                 caption=("Per cycle: the planned minimum dwell time against the time actually spent inside F (top), and "
+                          "the planned maximum dwell time against the time actually spent outside (bottom). Hatched: "
+                          "the excursion was still under way when the run ended."),
+                 dissertation="Tables 3-1, 3-2")
+def dwell_figure(run: Run) -> Figure:
+    c = run.cycles
+    assert c is not None
+    k = c["cycle"]
+    fig = new_figure(4.2)
+    top, bottom = fig.subplots(2, 1, sharex=True)
+    w = 0.38
+    planned_in, actual_in = c["planned_min_dwell_s"], c["actual_inside_s"]
+    planned_out, actual_out = c["planned_max_dwell_s"], c["actual_outside_s"]
+    ongoing = c["entry_s"] < 0
+    top.bar(k - w / 2, planned_in, w, color="white", edgecolor=style.FEEDBACK, linewidth=1.2, label="planned minimum dwell")
+    top.bar(k + w / 2, actual_in, w, color=style.FEEDBACK, alpha=0.8, label="actual time inside")
+    bottom.bar(k - w / 2, planned_out, w, color="white", edgecolor=style.DENIED, linewidth=1.2, label="planned maximum dwell")
+    done = ~ongoing
+    bottom.bar(k[done] + w / 2, actual_out[done], w, color=style.DENIED, alpha=0.8, label="actual time outside")
+    if np.any(ongoing):
+        t_end = float(run.series["t"][-1])
+        so_far = np.where(c["exit_s"][ongoing] >= 0, t_end - c["exit_s"][ongoing], 0.0)
+        bottom.bar(k[ongoing] + w / 2, so_far, w, color="white", edgecolor=style.DENIED, hatch="////", linewidth=0.8,
+                   label="outside at the end of the run")
+    if "late" in c and np.any(c["late"] > 0):
+        late = c["late"] > 0
+        bottom.plot(k[late] + w / 2, actual_out[late], linestyle="none", marker="v", color="black", label="late re-entry")
+    top.set_ylabel("inside $\\mathcal{F}$ (s)")
+    bottom.set_ylabel("outside $\\mathcal{F}$ (s)")
+    bottom.set_xlabel("cycle")
+    for ax in (top, bottom):
+        ax.legend(loc="lower right", fontsize=7.5, ncols=3)
+        ax.set_ylim(0, ax.get_ylim()[1] * 1.25)
+    bottom.set_xticks(k)
+    top.set_title(f"{run.title}: planned and actual dwell times")
+    return fig

@@ -1,0 +1,142 @@
+/// include/dwell/regions/: feedback regions F (ball/disc, convex polygon, union).
+/// Every map returns fresh numpy arrays; (x_b, x_b_dot) and (x_eps, x_eps_dot)
+/// come back as tuples.
+
+#include <string>
+#include <tuple>
+
+#include "common.hpp"
+#include "dwell/regions/ball.hpp"
+#include "dwell/regions/polygon.hpp"
+#include "dwell/regions/region.hpp"
+#include "dwell/regions/union.hpp"
+
+namespace dwell::python {
+
+using namespace pybind11::literals;
+
+namespace {
+
+void RequireDim(const char* what, const Vec& v, int dim) {
+  if (v.size() != dim) {
+    throw py::value_error(std::string(what) + " has " + std::to_string(v.size()) + " entries; expected " +
+                          std::to_string(dim) + " (the region's state dimension)");
+  }
+}
+
+}  // namespace
+
+void InitRegions(py::module_& m) {
+  using namespace dwell::regions;
+
+  py::class_<Ball>(m, "Ball", "A ball in the region's constrained components: center (state space), radius.")
+      .def_readonly("center", &Ball::center)
+      .def_readonly("radius", &Ball::radius)
+      .def("__repr__", [](const Ball& b) {
+        return "Ball(center=" + std::string(py::repr(py::cast(b.center))) + ", radius=" + std::to_string(b.radius) + ")";
+      });
+
+  py::class_<Region, std::shared_ptr<Region>>(
+      m, "Region",
+      "Where the agent gets state feedback (Sections 3.2, 4.2). Witness w(x) < 0 inside, 0 on the boundary,\n"
+      "> 0 outside; boundary projection x_b; cushion x_eps = x_b + Phi (4-16); inscribed ball.")
+      .def_property_readonly("dim", &Region::dim, "state dimension n")
+      .def(
+          "witness",
+          [](const Region& r, const Vec& x) {
+            RequireDim("x", x, r.dim());
+            return r.Witness(x);
+          },
+          "x"_a, "Continuous witness w(x) (a signed distance where cheap).")
+      .def(
+          "contains",
+          [](const Region& r, const Vec& x) {
+            RequireDim("x", x, r.dim());
+            return r.Contains(x);
+          },
+          "x"_a, "x in F iff witness(x) <= 0 (F is closed).")
+      .def(
+          "project_to_boundary",
+          [](const Region& r, const Vec& x, const std::optional<Vec>& x_dot) {
+            RequireDim("x", x, r.dim());
+            const Vec v = x_dot ? *x_dot : Vec::Zero(r.dim());
+            RequireDim("x_dot", v, r.dim());
+            Vec x_b(r.dim()), x_b_dot(r.dim());
+            r.ProjectToBoundary(x, v, x_b, x_b_dot);
+            return std::make_tuple(x_b, x_b_dot);
+          },
+          "x"_a, "x_dot"_a = py::none(),
+          "(x_b, x_b_dot): closest point on the boundary (Sections 3.5, 4.4) and x_b_dot = (dx_b/dx) x_dot.")
+      .def(
+          "cushion",
+          [](const Region& r, const Vec& x_b, const std::optional<Vec>& x_b_dot, double depth) {
+            RequireDim("x_b", x_b, r.dim());
+            const Vec v = x_b_dot ? *x_b_dot : Vec::Zero(r.dim());
+            RequireDim("x_b_dot", v, r.dim());
+            Vec x_eps(r.dim()), x_eps_dot(r.dim());
+            r.Cushion(x_b, v, depth, x_eps, x_eps_dot);
+            return std::make_tuple(x_eps, x_eps_dot);
+          },
+          "x_b"_a, "x_b_dot"_a = py::none(), "depth"_a = 0.0,
+          "(x_eps, x_eps_dot): cushion x_eps = x_b + Phi pointing into F (4-16); depth clamped to\n"
+          "[0, max_cushion_depth()].")
+      .def("inscribed_ball", &Region::InscribedBall, "Largest ball inside F (in the constrained components).")
+      .def("max_cushion_depth", &Region::MaxCushionDepth,
+           "Largest depth for which the ball of that radius around every cushion point lies in F.")
+      .def("describe", &Region::Describe)
+      .def("__repr__", [](const Region& r) { return "<Region " + r.Describe() + ">"; });
+
+  py::class_<BallRegion, Region, std::shared_ptr<BallRegion>>(
+      m, "BallRegion", "F = {x : |P x - c| <= r}: interval, disc or ball in the chosen components (Sections 3.6, 4.6).")
+      .def(py::init<int, std::vector<int>, const Vec&, double>(), "dim"_a, "components"_a, "center"_a, "radius"_a,
+           "dim: state dimension; components: constrained indices (e.g. [0, 1]); center: one entry per\n"
+           "component; radius > 0 (m). ValueError naming the parameter otherwise.")
+      .def_property_readonly("components", &BallRegion::components)
+      .def_property_readonly("center", &BallRegion::center)
+      .def_property_readonly("radius", &BallRegion::radius);
+
+  py::class_<PolygonRegion, Region, std::shared_ptr<PolygonRegion>>(
+      m, "PolygonRegion", "A strictly convex polygon in two components of the state (stored counter-clockwise).")
+      .def(py::init([](int dim, std::array<int, 2> components, const std::vector<std::array<double, 2>>& vertices) {
+             std::vector<Eigen::Vector2d> v;
+             v.reserve(vertices.size());
+             for (const auto& p : vertices) v.emplace_back(p[0], p[1]);
+             return std::make_shared<PolygonRegion>(dim, components, std::move(v));
+           }),
+           "dim"_a, "components"_a, "vertices"_a,
+           "vertices: 3..64 points [[x, y], ...] (or an (m, 2) array) in either orientation.")
+      .def_property_readonly("components", &PolygonRegion::components)
+      .def_property_readonly("vertices",
+                             [](const PolygonRegion& p) {
+                               py::array_t<double> out({static_cast<py::ssize_t>(p.vertices().size()), py::ssize_t{2}});
+                               auto w = out.mutable_unchecked<2>();
+                               for (std::size_t i = 0; i < p.vertices().size(); ++i) {
+                                 w(static_cast<py::ssize_t>(i), 0) = p.vertices()[i].x();
+                                 w(static_cast<py::ssize_t>(i), 1) = p.vertices()[i].y();
+                               }
+                               return out;
+                             },
+                             "(m, 2) array, counter-clockwise");
+
+  py::class_<UnionRegion, Region, std::shared_ptr<UnionRegion>>(
+      m, "UnionRegion", "F = F_1 u ... u F_m over the same state space (exact outside F, conservative inside).")
+      .def(py::init([](const std::vector<std::shared_ptr<Region>>& members) {
+             return std::make_shared<UnionRegion>(std::vector<RegionPtr>(members.begin(), members.end()));
+           }),
+           "members"_a)
+      .def_property_readonly("members",
+                             [](const UnionRegion& u) {
+                               std::vector<std::shared_ptr<Region>> out;
+                               for (const auto& r : u.members()) out.push_back(std::const_pointer_cast<Region>(r));
+                               return out;
+                             })
+      .def(
+          "deepest_member",
+          [](const UnionRegion& u, const Vec& x) {
+            RequireDim("x", x, u.dim());
+            return u.DeepestMember(x);
+          },
+          "x"_a, "Index of the member with the smallest witness at x.");
+}
+
+}  // namespace dwell::python

@@ -1,0 +1,157 @@
+/// include/dwell/sim/: the closed-loop configuration, its results (time series
+/// table, switching cycles, metrics) and the run-directory writers, as the
+/// CLI's `dwell run` produces them. Simulations release the GIL.
+
+#include <filesystem>
+#include <string>
+
+#include "common.hpp"
+#include "dwell/sim/disturbance.hpp"
+#include "dwell/sim/plant.hpp"
+#include "dwell/sim/run_output.hpp"
+#include "dwell/sim/sensor.hpp"
+#include "dwell/sim/simulation.hpp"
+
+namespace dwell::python {
+
+using namespace pybind11::literals;
+
+namespace {
+
+/// Row-major values as a (rows, columns) float64 array (a copy).
+py::array_t<double> TableArray(const sim::Table& t) {
+  const auto rows = static_cast<py::ssize_t>(t.rows());
+  const auto cols = static_cast<py::ssize_t>(t.columns.size());
+  py::array_t<double> out({rows, cols});
+  if (rows * cols > 0) std::copy(t.values.begin(), t.values.begin() + rows * cols, out.mutable_data());
+  return out;
+}
+
+}  // namespace
+
+void InitSim(py::module_& m) {
+  using namespace dwell::sim;
+
+  py::enum_<DisturbanceKind> kind(m, "DisturbanceKind", "Distribution of the bounded disturbance d(t) of (3-1).");
+  kind.value("none", DisturbanceKind::kNone)
+      .value("uniform", DisturbanceKind::kUniform)
+      .value("truncated_normal", DisturbanceKind::kTruncatedNormal)
+      .value("norm_bounded", DisturbanceKind::kNormBounded);
+  DefEnumText(kind, {{"none", DisturbanceKind::kNone},
+                     {"uniform", DisturbanceKind::kUniform},
+                     {"truncated_normal", DisturbanceKind::kTruncatedNormal},
+                     {"norm_bounded", DisturbanceKind::kNormBounded}});
+
+  py::class_<DisturbanceConfig> disturbance(m, "DisturbanceConfig", "Piecewise-constant seeded disturbance.");
+  disturbance.def_readwrite("kind", &DisturbanceConfig::kind)
+      .def_readwrite("low", &DisturbanceConfig::low)
+      .def_readwrite("high", &DisturbanceConfig::high)
+      .def_readwrite("mean", &DisturbanceConfig::mean)
+      .def_readwrite("sigma", &DisturbanceConfig::sigma)
+      .def_readwrite("bound", &DisturbanceConfig::bound)
+      .def_readwrite("period_s", &DisturbanceConfig::period_s)
+      .def_readwrite("scale", &DisturbanceConfig::scale)
+      .def("validate", &DisturbanceConfig::Validate, "dim"_a);
+  DefKeywordInit(disturbance, {"kind", "low", "high", "mean", "sigma", "bound", "period_s", "scale"});
+  DefFieldRepr(disturbance, {"kind", "low", "high", "mean", "sigma", "bound", "period_s", "scale"});
+
+  py::class_<SensorConfig> sensor(m, "SensorConfig", "Measures the true state only inside F (Section 3.2).");
+  sensor.def_readwrite("period_s", &SensorConfig::period_s)
+      .def_readwrite("noise_std", &SensorConfig::noise_std)
+      .def_readwrite("dropout_probability", &SensorConfig::dropout_probability)
+      .def("validate", &SensorConfig::Validate);
+  DefKeywordInit(sensor, {"period_s", "noise_std", "dropout_probability"});
+  DefFieldRepr(sensor, {"period_s", "noise_std", "dropout_probability"});
+
+  py::class_<OdometryConfig> odometry(m, "OdometryConfig", "Measured velocity fed to the predictor (Sections 3.7, 4.6).");
+  odometry.def_readwrite("enabled", &OdometryConfig::enabled).def_readwrite("noise_std", &OdometryConfig::noise_std);
+  DefKeywordInit(odometry, {"enabled", "noise_std"});
+  DefFieldRepr(odometry, {"enabled", "noise_std"});
+
+  py::class_<PlantTolerances> tolerances(m, "PlantTolerances", "Dormand-Prince tolerances and crossing samples.");
+  tolerances.def_readwrite("absolute", &PlantTolerances::absolute)
+      .def_readwrite("relative", &PlantTolerances::relative)
+      .def_readwrite("samples_per_step", &PlantTolerances::samples_per_step);
+  DefKeywordInit(tolerances, {"absolute", "relative", "samples_per_step"});
+  DefFieldRepr(tolerances, {"absolute", "relative", "samples_per_step"});
+
+  py::class_<SimulationConfig> config(m, "SimulationConfig", "Duration, control period, disturbance, sensor, seed.");
+  config.def_readwrite("duration_s", &SimulationConfig::duration_s)
+      .def_readwrite("control_period_s", &SimulationConfig::control_period_s)
+      .def_readwrite("disturbance", &SimulationConfig::disturbance)
+      .def_readwrite("sensor", &SimulationConfig::sensor)
+      .def_readwrite("odometry", &SimulationConfig::odometry)
+      .def_readwrite("plant", &SimulationConfig::plant)
+      .def_readwrite("record_every", &SimulationConfig::record_every)
+      .def_readwrite("seed", &SimulationConfig::seed)
+      .def("validate", &SimulationConfig::Validate);
+  DefKeywordInit(config, {"duration_s", "control_period_s", "disturbance", "sensor", "odometry", "plant",
+                          "record_every", "seed"});
+  DefFieldRepr(config, {"duration_s", "control_period_s", "record_every", "seed"});
+
+  py::class_<Table>(m, "Table", "Named columns with row-major values (timeseries.csv).")
+      .def_readonly("columns", &Table::columns)
+      .def_property_readonly("values", &TableArray, "(rows, columns) float64 array (a copy)")
+      .def_property_readonly("rows", &Table::rows)
+      .def("to_csv", &TableToCsv, "CSV with 12 significant digits, as timeseries.csv.");
+
+  py::class_<Cycle> cycle(m, "Cycle", "One excursion: planned and actual dwell times, value at exit, violations.");
+  cycle.def_readonly("index", &Cycle::index)
+      .def_readonly("inside_start_s", &Cycle::inside_start_s)
+      .def_readonly("planned_min_dwell_s", &Cycle::planned_min_dwell_s)
+      .def_readonly("excursion_start_s", &Cycle::excursion_start_s)
+      .def_readonly("planned_max_dwell_s", &Cycle::planned_max_dwell_s)
+      .def_readonly("exit_s", &Cycle::exit_s)
+      .def_readonly("entry_s", &Cycle::entry_s)
+      .def_readonly("actual_inside_s", &Cycle::actual_inside_s)
+      .def_readonly("actual_outside_s", &Cycle::actual_outside_s)
+      .def_readonly("value_at_exit", &Cycle::value_at_exit)
+      .def_readonly("peak_outside", &Cycle::peak_outside)
+      .def_readonly("time_on_path_s", &Cycle::time_on_path_s)
+      .def_readonly("late", &Cycle::late)
+      .def_readonly("threshold_violated", &Cycle::threshold_violated)
+      .def_readonly("bound_violated", &Cycle::bound_violated);
+  DefFieldRepr(cycle, {"index", "excursion_start_s", "planned_max_dwell_s", "exit_s", "entry_s", "late"});
+
+  py::class_<Metrics>(m, "Metrics", "The metrics the dissertation reports (summary.json's \"metrics\").")
+      .def_readonly("cycles", &Metrics::cycles)
+      .def_readonly("mean_max_dwell_s", &Metrics::mean_max_dwell_s)
+      .def_readonly("mean_min_dwell_s", &Metrics::mean_min_dwell_s)
+      .def_readonly("time_outside_inside_ratio", &Metrics::time_outside_inside_ratio)
+      .def_readonly("path_share_of_max_dwell", &Metrics::path_share_of_max_dwell)
+      .def_readonly("peak_e", &Metrics::peak_e)
+      .def_readonly("rms_e", &Metrics::rms_e)
+      .def_readonly("peak_bounded_value", &Metrics::peak_bounded_value)
+      .def_readonly("upper_bound", &Metrics::upper_bound)
+      .def_readonly("threshold", &Metrics::threshold)
+      .def_readonly("ticks", &Metrics::ticks)
+      .def_readonly("simulated_s", &Metrics::simulated_s)
+      .def("violations", &Metrics::violations)
+      .def(
+          "to_dict", [](const Metrics& m) { return JsonToPython(MetricsToJson(m)); },
+          "Every metric, as summary.json's \"metrics\" object.");
+
+  py::class_<SimulationResult>(m, "SimulationResult", "Time series, cycles and metrics of one run.")
+      .def_readonly("series", &SimulationResult::series)
+      .def_readonly("cycles", &SimulationResult::cycles)
+      .def_readonly("metrics", &SimulationResult::metrics)
+      .def("timeseries_csv", [](const SimulationResult& r) { return TableToCsv(r.series); },
+           "timeseries.csv, byte for byte")
+      .def("cycles_csv", [](const SimulationResult& r) { return CyclesToCsv(r.cycles); }, "cycles.csv, byte for byte");
+
+  m.def("table_to_csv", &TableToCsv, "table"_a);
+  m.def("cycles_to_csv", &CyclesToCsv, "cycles"_a);
+  m.def(
+      "metrics_to_json", [](const Metrics& metrics) { return JsonToPython(MetricsToJson(metrics)); }, "metrics"_a);
+  m.def(
+      "simulate",
+      [](const SimulationConfig& config, const models::Drift& plant, const regions::Region& region,
+         supervisor::Supervisor& sup, const Vec& x0, const Vec& x_hat0) {
+        py::gil_scoped_release release;
+        return Simulate(config, plant, region, sup, x0, x_hat0);
+      },
+      "config"_a, "plant"_a, "region"_a, "supervisor"_a, "x0"_a, "x_hat0"_a,
+      "Runs the sampled-data closed loop from x(0) = x0 with the supervisor reset to x_hat(0) = x_hat0.");
+}
+
+}  // namespace dwell::python
