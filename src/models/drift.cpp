@@ -60,7 +60,8 @@ LinearDrift::LinearDrift(Mat A) : A_(std::move(A)), lipschitz_(0.0) {
   lipschitz_ = svd.singularValues()(0);
 }
 
-void LinearDrift::Evaluate(const Vec& x, double /*t*/, Vec& f) const { f.noalias() = A_ * x; }
+// f may alias x: Eigen evaluates the product into a fixed-capacity (stack) temporary first.
+void LinearDrift::Evaluate(const Vec& x, double /*t*/, Vec& f) const { f = A_ * x; }
 
 std::string LinearDrift::Describe() const { return "linear A = " + FormatMatrix(A_); }
 

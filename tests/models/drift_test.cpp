@@ -215,6 +215,12 @@ TEST(Drift, EvaluateDoesNotAllocate) {
     EXPECT_EQ(AllocationCounter::Stop(), 0u) << drift->Describe();
     EXPECT_EQ(f.size(), 6);
   }
+  // In place (f aliases x) is allowed and still allocation-free.
+  Vec y = x;
+  AllocationCounter::Start();
+  linear.Evaluate(y, 0.0, y);
+  EXPECT_EQ(AllocationCounter::Stop(), 0u);
+  EXPECT_EQ(y, 0.5 * x);
   // The counter itself works: a std::string of 100 characters allocates.
   AllocationCounter::Start();
   const std::string long_string(100, 'x');
