@@ -13,3 +13,4 @@ dwell_add_benchmark(supervisor_bench SOURCES supervisor_bench.cpp DEPENDS dwell:
 # A plain executable that steps a ch3-sim supervisor N times, for bench/callgrind_tick.sh.
 add_executable(supervisor_tick_driver supervisor_tick_driver.cpp)
 target_link_libraries(supervisor_tick_driver PRIVATE dwell::scenario dwell::supervisor dwell_options)
+dwell_add_benchmark(sweep_bench SOURCES sweep_bench.cpp DEPENDS dwell::scenario)

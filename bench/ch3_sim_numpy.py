@@ -32,7 +32,8 @@ not equal to, `dwell run ch3-sim` (mean max dwell 2.16 s). Crossing times for
 the physical spells are interpolated linearly between ticks.
 
 Usage: /usr/bin/python3 bench/ch3_sim_numpy.py [--duration S] [--repeat R] [--json]
-Prints simulated seconds per wall-clock second (best of R runs).
+Prints simulated seconds per wall-clock second (best of R runs; per CPU
+second of the process too, steadier on a shared machine).
 """
 
 import argparse
@@ -199,7 +200,7 @@ def simulate(duration=DURATION, seed=1):
     ticks = int(round(duration / T))
     rng = np.random.default_rng(seed)
     disturbances = rng.uniform(D_LOW, D_HIGH, size=(ticks + 1, N))
-    series = np.empty((ticks + 1, 1 + 4 * N + 6))   # t, x, x_hat, x_sigma, v, mode, V, bounded, bound, budget, phase
+    series = np.empty((ticks + 1, 1 + 4 * N + 6))   # t, x, x_hat, x_sigma, v, mode, V, |e|, bound, budget, phase
 
     x = X0.copy()
     # supervisor state
@@ -222,11 +223,9 @@ def simulate(duration=DURATION, seed=1):
     excursion_start = 0.0
     y = np.zeros(N)
     plans = []
-    entries_min = []
     # metrics
     peak_V = 0.0
     inside = True
-    prev_w = norm(x[:2]) - REGION_R
     crossings = []
 
     for k in range(ticks + 1):
@@ -263,7 +262,6 @@ def simulate(duration=DURATION, seed=1):
             last_entry = t
             _, eh, et = last_meas_errors
             min_dwell_s = min_dwell(0.5 * (eh * eh + et * et))
-            entries_min.append(min_dwell_s)
             inside_pending = True
         # 4. planner
         x_sigma, x_sigma_dot, phase = evaluate(t, sch)
@@ -291,7 +289,7 @@ def simulate(duration=DURATION, seed=1):
             max_dwell_s = budget
             exit_errors = errors
             excursion_start = t - already
-            plans.append(budget)
+            plans.append((budget, min_dwell_s, excursion_start))
         x_sigma, x_sigma_dot, phase = evaluate(t, sch)
         # 5. controller (3-10)
         e1 = x_hat - x_sigma
@@ -331,33 +329,41 @@ def simulate(duration=DURATION, seed=1):
         x = rk4_held(x, v + disturbances[k], T)
         w_next = norm(x[:2]) - REGION_R
         if (w_next <= 0.0) != inside:
-            crossings.append((t + T * prev_w_safe(w, w_next), w_next <= 0.0))
+            crossings.append((t + T * crossing_fraction(w, w_next), w_next <= 0.0))
             inside = w_next <= 0.0
-        prev_w = w_next
 
     # ---- metrics ------------------------------------------------------------------
-    outside = []
+    spells = []   # [exit, entry) outside F
     exit_time = None
     for when, entering in crossings:
         if not entering:
             exit_time = when
         elif exit_time is not None:
-            outside.append(when - exit_time)
+            spells.append((exit_time, when))
             exit_time = None
-    del prev_w
+    # As dwell's cycle analysis: per excursion, the longest spell whose exit lies
+    # in its window (start less the detection lag, to the next start); grazes ignored.
+    lag = TIMEOUT + T
+    outside = []
+    for i, plan in enumerate(plans):
+        lo = plan[2] - lag
+        hi = plans[i + 1][2] - lag if i + 1 < len(plans) else math.inf
+        lengths = [b - a for a, b in spells if lo <= a < hi]
+        if lengths:
+            outside.append(max(lengths))
     return {
         "ticks": ticks + 1,
         "simulated_s": ticks * T,
         "excursions": len(plans),
-        "mean_max_dwell_s": float(np.mean(plans)) if plans else 0.0,
-        "mean_min_dwell_s": float(np.mean(entries_min)) if entries_min else 0.0,
+        "mean_max_dwell_s": float(np.mean([p[0] for p in plans])) if plans else 0.0,
+        "mean_min_dwell_s": float(np.mean([p[1] for p in plans])) if plans else 0.0,
         "mean_outside_s": float(np.mean(outside)) if outside else 0.0,
         "peak_V": peak_V,
         "checksum": float(series[:, 1:1 + N].sum()),
     }
 
 
-def prev_w_safe(w0, w1):
+def crossing_fraction(w0, w1):
     """Fraction of the tick at which the witness crosses 0 (linear interpolation)."""
     return w0 / (w0 - w1) if w0 != w1 else 1.0
 
@@ -368,21 +374,24 @@ def main(argv):
     p.add_argument("--repeat", type=int, default=1, help="runs; the fastest is reported")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     a = p.parse_args(argv)
-    best = math.inf
+    best = best_cpu = math.inf
     metrics = None
     for _ in range(a.repeat):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         metrics = simulate(a.duration)
+        best_cpu = min(best_cpu, time.process_time() - start_cpu)
         best = min(best, time.perf_counter() - start)
     metrics["wall_s"] = best
+    metrics["cpu_s"] = best_cpu
     metrics["sim_s_per_s"] = metrics["simulated_s"] / best
+    metrics["sim_s_per_cpu_s"] = metrics["simulated_s"] / best_cpu
     metrics["ns_per_tick"] = 1e9 * best / metrics["ticks"]
     if a.json:
         print(json.dumps(metrics))
     else:
         print(f"ch3-sim in numpy {np.__version__}: {metrics['simulated_s']:g} s simulated in {best:.3f} s wall "
               f"(best of {a.repeat})")
-        print(f"  sim_s_per_s       {metrics['sim_s_per_s']:.2f}")
+        print(f"  sim_s_per_s       {metrics['sim_s_per_s']:.2f}   (per CPU second: {metrics['sim_s_per_cpu_s']:.2f})")
         print(f"  us per tick       {metrics['ns_per_tick'] / 1e3:.1f}")
         print(f"  excursions        {metrics['excursions']}")
         print(f"  mean max dwell    {metrics['mean_max_dwell_s']:.3f} s   (dwell run ch3-sim: 2.16 s)")

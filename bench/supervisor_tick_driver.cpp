@@ -3,13 +3,14 @@
 // Supervisor::Step can be read off callgrind as a difference of two runs
 // (everything before the loop is the same in both and cancels).
 //
-//   supervisor_tick_driver [N] [mode] [scenario]
+//   supervisor_tick_driver [N] [mode] [scenario] [key=value ...]
 //     N         ticks to step (default 30001 = one ch3-sim recording)
 //     mode      replay    a measurement iff x_k ∈ F, as the simulator's sensor (default)
 //               measured  a measurement at every tick
 //               unmeasured no measurement after the first spell of the recording
 //               run       N whole RunScenario() calls instead (profile of the simulator)
 //     scenario  built-in name (default ch3-sim)
+//     key=value scenario overrides, as `dwell run --set` (e.g. timing.crossing_samples=1)
 //
 // The recording is the true state of every tick of one RunScenario() (made
 // before the loop, in both runs). At its end the supervisor is Reset() and
@@ -29,10 +30,13 @@ int main(int argc, char** argv) {
   const std::string mode = argc > 2 ? argv[2] : "replay";
   const std::string name = argc > 3 ? argv[3] : "ch3-sim";
   if (n_ticks < 0 || (mode != "replay" && mode != "measured" && mode != "unmeasured" && mode != "run")) {
-    std::fprintf(stderr, "usage: supervisor_tick_driver [N >= 0] [replay|measured|unmeasured|run] [scenario]\n");
+    std::fprintf(stderr,
+                 "usage: supervisor_tick_driver [N >= 0] [replay|measured|unmeasured|run] [scenario] [key=value ...]\n");
     return 2;
   }
-  const scenario::Scenario s = scenario::LoadScenario(name);
+  std::vector<std::string> overrides;
+  for (int i = 4; i < argc; ++i) overrides.emplace_back(argv[i]);
+  const scenario::Scenario s = scenario::LoadScenario(name, overrides);
   if (mode == "run") {
     double checksum = 0.0;
     for (long i = 0; i < n_ticks; ++i) checksum += scenario::RunScenario(s).metrics.mean_max_dwell_s;

@@ -61,7 +61,14 @@ LinearDrift::LinearDrift(Mat A) : A_(std::move(A)), lipschitz_(0.0) {
 }
 
 // f may alias x: Eigen evaluates the product into a fixed-capacity (stack) temporary first.
-void LinearDrift::Evaluate(const Vec& x, double /*t*/, Vec& f) const { f = A_ * x; }
+void LinearDrift::Evaluate(const Vec& x, double /*t*/, Vec& f) const {
+  if (&f == &x) {
+    f = A_ * x;  // aliased: Eigen evaluates through a temporary (on the stack, Vec has a fixed capacity)
+  } else {
+    f.resize(x.size());
+    f.noalias() = A_ * x;
+  }
+}
 
 std::string LinearDrift::Describe() const { return "linear A = " + FormatMatrix(A_); }
 

@@ -109,14 +109,14 @@ ErrorNorms Supervisor::EstimatedErrors(bool fresh) const {
   return errors;
 }
 
-void Supervisor::OnEntry(double t, const Vec& y) {
+bool Supervisor::OnEntry(double t, const Vec& y) {
   status_.entered = true;
   status_.last_entry_s = t;
   if (reset_design_) {
     // A re-entry while the excursion is still outbound (a graze of the boundary
     // just after leaving) resets x̂ (the estimator did) but keeps the plan: its
     // budget, counted from the earlier reset, is the more conservative one.
-    if (status_.phase == SwitchingPhase::kU0 || status_.phase == SwitchingPhase::kU1) return;
+    if (status_.phase == SwitchingPhase::kU0 || status_.phase == SwitchingPhase::kU1) return false;
     // §4.3: x̂ <- x (done by the estimator) and x_σ restarts at x(t_a); e = ê = ẽ = 0.
     const ErrorNorms zero{};
     const double budget = policy_.MaxDwell(zero);
@@ -128,27 +128,31 @@ void Supervisor::OnEntry(double t, const Vec& y) {
       status_.excursion_start_s = t;
       status_.excursion_began = true;
       ++status_.cycle;
+      return true;
     }
-    return;
+    return false;
   }
   status_.min_dwell_s = policy_.MinDwell(last_measured_errors_);  // (3-16) / (4-10)
   inside_pending_ = true;
+  return false;
 }
 
-void Supervisor::BeginExcursion(double t, const ErrorNorms& errors, double already_elapsed_s) {
+bool Supervisor::BeginExcursion(double t, const ErrorNorms& errors, double already_elapsed_s) {
   const double budget = policy_.MaxDwell(errors) - already_elapsed_s;  // (3-17) / (4-11) / ...
-  if (config_.trajectory->BeginExcursion(t, std::max(budget, 1e-6), schedule_) != planning::ScheduleStatus::kOk) return;
+  if (config_.trajectory->BeginExcursion(t, std::max(budget, 1e-6), schedule_) != planning::ScheduleStatus::kOk) {
+    return false;
+  }
   status_.max_dwell_s = budget;
   exit_errors_ = errors;
   excursion_start_s_ = t - already_elapsed_s;
   status_.excursion_start_s = excursion_start_s_;
   status_.excursion_began = true;
   ++status_.cycle;
+  return true;
 }
 
-void Supervisor::UpdatePlanner(double t, bool feedback, bool fresh) {
-  if (reset_design_) return;  // the reset design's cycle is driven by entries alone
-  const SwitchingPhase phase = config_.trajectory->Evaluate(t, schedule_, status_.x_sigma, status_.x_sigma_dot).phase;
+bool Supervisor::UpdatePlanner(double t, SwitchingPhase phase, bool feedback, bool fresh) {
+  if (reset_design_) return false;  // the reset design's cycle is driven by entries alone
   if (inside_pending_ && (phase == SwitchingPhase::kAtCushion || phase == SwitchingPhase::kIdle)) {
     // The return partition has reached x_ε: the inside phase begins, for what
     // is left of Δt_a counted from the physical entry (or all of it).
@@ -156,21 +160,22 @@ void Supervisor::UpdatePlanner(double t, bool feedback, bool fresh) {
     if (config_.trajectory->BeginInside(t, std::max(0.0, status_.min_dwell_s - elapsed), schedule_) ==
         planning::ScheduleStatus::kOk) {
       inside_pending_ = false;
+      return true;
     }
-    return;
+    return false;
   }
   if (phase == SwitchingPhase::kAwaitingExit && feedback && fresh) {
     // Leave once the threshold holds (2-34); otherwise stay at x_int longer (Remark 3.3).
     const ErrorNorms errors = EstimatedErrors(true);
     const double value = chapter3_ ? errors.LyapunovValue() : errors.e_hat;
-    if (value <= policy_.Threshold()) BeginExcursion(t, errors, 0.0);
-    return;
+    return value <= policy_.Threshold() && BeginExcursion(t, errors, 0.0);
   }
   if (!feedback && (phase == SwitchingPhase::kInside || phase == SwitchingPhase::kAwaitingExit)) {
     // Feedback lost before the planner left: the excursion began at the last measurement.
     inside_pending_ = false;
-    BeginExcursion(t, last_measured_errors_, t - last_measurement_s_);
+    return BeginExcursion(t, last_measured_errors_, t - last_measurement_s_);
   }
+  return false;
 }
 
 const Status& Supervisor::Step(double t, const Measurement* measurement, const Vec* odometry, Vec& command) {
@@ -191,23 +196,22 @@ const Status& Supervisor::Step(double t, const Measurement* measurement, const V
     measured_.reset();
   }
   estimator_.Correct(estimate_, t, measured_);
-  config_.trajectory->Evaluate(t, schedule_, status_.x_sigma, status_.x_sigma_dot);
+  planning::SwitchingSample sample = config_.trajectory->Evaluate(t, schedule_, status_.x_sigma, status_.x_sigma_dot);
   if (fresh) last_measured_errors_ = EstimatedErrors(true);
 
   // 3. Mode: feedback while the newest measurement is recent enough.
   const bool feedback = have_measurement_ && t - last_measurement_s_ <= config_.feedback_timeout_s;
   const Mode previous = status_.mode;
   status_.mode = feedback ? Mode::kFeedback : Mode::kDenied;
-  if (feedback && previous == Mode::kDenied) OnEntry(t, y_);
+  bool replanned = feedback && previous == Mode::kDenied && OnEntry(t, y_);
   if (!feedback && previous == Mode::kFeedback) {
     status_.exited = true;
     status_.last_exit_s = last_measurement_s_;
   }
 
-  // 4. Planner, then x_σ, ẋ_σ.
-  UpdatePlanner(t, feedback, fresh);
-  const planning::SwitchingSample sample =
-      config_.trajectory->Evaluate(t, schedule_, status_.x_sigma, status_.x_sigma_dot);
+  // 4. Planner; x_σ, ẋ_σ again only if the schedule changed this tick.
+  replanned = UpdatePlanner(t, sample.phase, feedback, fresh) || replanned;
+  if (replanned) sample = config_.trajectory->Evaluate(t, schedule_, status_.x_sigma, status_.x_sigma_dot);
   status_.phase = sample.phase;
 
   // 5. Controller.

@@ -117,9 +117,10 @@ class Supervisor {
   int dim() const { return dim_; }
 
  private:
-  void OnEntry(double t, const Vec& y);
-  void BeginExcursion(double t, const ErrorNorms& errors, double already_elapsed_s);
-  void UpdatePlanner(double t, bool feedback, bool fresh);
+  // Each returns true when it changed the trajectory's schedule.
+  bool OnEntry(double t, const Vec& y);
+  bool BeginExcursion(double t, const ErrorNorms& errors, double already_elapsed_s);
+  bool UpdatePlanner(double t, planning::SwitchingPhase phase, bool feedback, bool fresh);
   ErrorNorms EstimatedErrors(bool fresh) const;
 
   SupervisorConfig config_;
