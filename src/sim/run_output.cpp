@@ -36,6 +36,7 @@ nlohmann::json MetricsToJson(const Metrics& m) {
       {"bound_violation_cycles", m.bound_violation_cycles},
       {"threshold_violations", m.threshold_violations},
       {"late_reentries", m.late_reentries},
+      {"min_dwell_shortfalls", m.min_dwell_shortfalls},
       {"violations", m.violations()},
       {"ticks", m.ticks},
       {"simulated_s", m.simulated_s},

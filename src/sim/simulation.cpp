@@ -250,6 +250,7 @@ SimulationResult Simulate(const SimulationConfig& config, const models::Drift& p
   double sum_max = 0, sum_min = 0, sum_out = 0, sum_in = 0, total_on_path = 0, sum_max_completed = 0;
   for (const Cycle& c : cycles) {
     m.late_reentries += c.late ? 1 : 0;
+    m.min_dwell_shortfalls += c.exit_s >= 0.0 && c.actual_inside_s < c.planned_min_dwell_s ? 1 : 0;
     m.threshold_violations += c.threshold_violated ? 1 : 0;
     m.bound_violation_cycles += c.bound_violated ? 1 : 0;
     sum_max += c.planned_max_dwell_s;

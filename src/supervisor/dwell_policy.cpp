@@ -143,7 +143,8 @@ double DwellPolicy::WorstCaseBound(const ErrorNorms& x, double tau) const {
     case DwellCondition::kThm41Reset:
       return theory::Thm41ErrorBound(rates_, {c.e_M, 0.0, x.e_tilde}, tau);
     case DwellCondition::kRem42:
-      return x.e_hat * std::exp(-rates_.lambda_s * tau) + x.e_tilde + c.d_bar * tau;  // Remark 4.2
+      // Remark 4.2's second inequality, the one its maximum dwell solves: ‖ê(t_u)‖ + ‖ẽ(t_u)‖ + d̄ τ.
+      return x.e_hat + x.e_tilde + c.d_bar * tau;
     case DwellCondition::kRem42Reset:
       return x.e_tilde + c.d_bar * tau;
   }

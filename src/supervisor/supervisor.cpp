@@ -112,11 +112,12 @@ ErrorNorms Supervisor::EstimatedErrors(bool fresh) const {
 bool Supervisor::OnEntry(double t, const Vec& y) {
   status_.entered = true;
   status_.last_entry_s = t;
+  // A re-entry while the excursion is still outbound (a graze of the boundary
+  // just after leaving) keeps the plan: with a reset map x̂ is reset (the
+  // estimator did) and the budget counted from the earlier reset is the more
+  // conservative one; with an observer the next real entry computes Δt_a.
+  if (status_.phase == SwitchingPhase::kU0 || status_.phase == SwitchingPhase::kU1) return false;
   if (reset_design_) {
-    // A re-entry while the excursion is still outbound (a graze of the boundary
-    // just after leaving) resets x̂ (the estimator did) but keeps the plan: its
-    // budget, counted from the earlier reset, is the more conservative one.
-    if (status_.phase == SwitchingPhase::kU0 || status_.phase == SwitchingPhase::kU1) return false;
     // §4.3: x̂ <- x (done by the estimator) and x_σ restarts at x(t_a); e = ê = ẽ = 0.
     const ErrorNorms zero{};
     const double budget = policy_.MaxDwell(zero);
@@ -153,7 +154,7 @@ bool Supervisor::BeginExcursion(double t, const ErrorNorms& errors, double alrea
 
 bool Supervisor::UpdatePlanner(double t, SwitchingPhase phase, bool feedback, bool fresh) {
   if (reset_design_) return false;  // the reset design's cycle is driven by entries alone
-  if (inside_pending_ && (phase == SwitchingPhase::kAtCushion || phase == SwitchingPhase::kIdle)) {
+  if (inside_pending_ && feedback && (phase == SwitchingPhase::kAtCushion || phase == SwitchingPhase::kIdle)) {
     // The return partition has reached x_ε: the inside phase begins, for what
     // is left of Δt_a counted from the physical entry (or all of it).
     const double elapsed = config_.min_dwell_clock == MinDwellClock::kPhysicalEntry ? t - status_.last_entry_s : 0.0;

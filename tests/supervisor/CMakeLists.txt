@@ -1,1 +1,7 @@
-# tests of the supervisor layer
+# tests of the supervisor layer: the dwell-time policy against the theory
+# layer, and the per-tick Supervisor driven by hand (no simulator). The
+# supervisor test replaces the global allocation functions to count heap use
+# inside Step(), so it is its own executable; it builds realistic
+# configurations through the scenario layer (tests may use any layer).
+dwell_add_test(supervisor_dwell_policy_test SOURCES dwell_policy_test.cpp DEPENDS dwell::supervisor dwell::theory)
+dwell_add_test(supervisor_test SOURCES supervisor_test.cpp DEPENDS dwell::supervisor dwell::scenario)

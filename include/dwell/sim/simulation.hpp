@@ -81,6 +81,11 @@ struct Metrics {
   int bound_violation_cycles = 0;          ///< excursions with such a tick
   int threshold_violations = 0;            ///< exits with the threshold not met
   int late_reentries = 0;                  ///< excursions that overran Δt_u (incl. one never ended)
+  /// Exits after less time in F than the planned minimum dwell (the agent
+  /// drifted out before the inside phase ended). Not a violation by itself:
+  /// the threshold at exit, which the minimum dwell exists to guarantee, is
+  /// checked separately.
+  int min_dwell_shortfalls = 0;
   /// Violations of the theorems' promises: excursions whose bound was exceeded
   /// (2-33), exits above the threshold (2-34), excursions that overran Δt_u.
   int violations() const { return bound_violation_cycles + threshold_violations + late_reentries; }

@@ -1,0 +1,400 @@
+// The true plant ẋ = f(x, t) + v + d (3-1) and its crossing detection
+// (plant.hpp), against analytic solutions:
+//  - a single integrator (ZeroDrift) at constant velocity through a disc
+//    crosses ∂F at the roots of the line–circle quadratic;
+//  - a chord through a small disc inside ONE Advance gives both crossings;
+//  - a tangential graze is not a crossing (the documented, intended reading:
+//    membership is sampled, and F is closed);
+//  - ẋ = a x + u (LinearDrift) ends at x0 e^{aT} + u (e^{aT} − 1)/a;
+//  - CrossingList keeps at most kCapacity crossings and flags the overflow.
+//
+// Tolerances. Along a straight line the Dormand–Prince interpolant is exact
+// up to rounding (the solution is a degree-1 polynomial and every stage is
+// exact), and TOMS 748 stops at ~4 ulp relative, so crossing times agree with
+// the analytic roots to ~1e-12 s; 1e-9 s leaves three decades of margin and is
+// still far below anything a 1 kHz controller could notice. For the linear
+// drift the integrator's error control (rtol 1e-8, atol 1e-10 per step, with
+// local extrapolation of the 5th-order solution) keeps the global error well
+// below 1e-8 relative over a few seconds.
+
+#include "dwell/sim/plant.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <initializer_list>
+#include <numbers>
+#include <stdexcept>
+#include <vector>
+
+#include "dwell/models/drift.hpp"
+#include "dwell/regions/ball.hpp"
+
+namespace dwell::sim {
+namespace {
+
+Vec MakeVec(std::initializer_list<double> values) {
+  Vec v(static_cast<Eigen::Index>(values.size()));
+  Eigen::Index i = 0;
+  for (double value : values) v(i++) = value;
+  return v;
+}
+
+constexpr double kCrossingTimeTol = 1e-9;  // s; see the header comment
+
+/// Times at which x0 + u t meets the circle |p − c| = r (2-D), smallest first;
+/// empty when the line misses or touches it.
+std::vector<double> LineCircleTimes(const Vec& x0, const Vec& u, const Vec& c, double r) {
+  const Vec p = x0 - c;
+  const double a = u.squaredNorm();
+  const double b = 2.0 * p.dot(u);
+  const double q = p.squaredNorm() - r * r;
+  const double disc = b * b - 4.0 * a * q;
+  if (!(disc > 0.0)) return {};
+  const double s = std::sqrt(disc);
+  return {(-b - s) / (2.0 * a), (-b + s) / (2.0 * a)};
+}
+
+/// Drives the plant over [0, duration] in ticks of `period_s` (as the
+/// simulator does) and collects every crossing.
+std::vector<Crossing> RunTicks(const Plant& plant, Vec& x, double duration_s, double period_s, const Vec& v,
+                               const Vec& d) {
+  std::vector<Crossing> all;
+  CrossingList list;
+  const auto ticks = static_cast<long>(std::llround(duration_s / period_s));
+  for (long k = 0; k < ticks; ++k) {
+    list.clear();
+    plant.Advance(x, static_cast<double>(k) * period_s, static_cast<double>(k + 1) * period_s, v, d, list);
+    EXPECT_FALSE(list.overflowed);
+    for (std::size_t i = 0; i < list.size; ++i) all.push_back(list.items[i]);
+  }
+  return all;
+}
+
+// ---------------------------------------------------------------------------
+// Single integrator through a disc
+
+struct LineCase {
+  const char* name;
+  Vec x0, velocity, center;
+  double radius;
+};
+
+std::vector<LineCase> LineCases() {
+  return {
+      {"axis aligned, centred disc", MakeVec({-2.0, 0.3}), MakeVec({1.0, 0.0}), MakeVec({0.0, 0.0}), 1.0},
+      {"oblique, offset disc", MakeVec({-1.0, -1.0}), MakeVec({0.9, 0.4}), MakeVec({0.5, -0.25}), 0.8},
+      {"fast, nearly tangent chord", MakeVec({3.0, 1.7}), MakeVec({-2.5, -0.05}), MakeVec({0.0, 0.0}), 1.75},
+  };
+}
+
+TEST(PlantSingleIntegrator, CrossingTimesEqualTheLineCircleIntersections) {
+  for (const LineCase& c : LineCases()) {
+    SCOPED_TRACE(c.name);
+    const models::ZeroDrift drift(2);
+    const regions::BallRegion disc(2, {0, 1}, c.center, c.radius);
+    const Plant plant(drift, disc);
+    const std::vector<double> expected = LineCircleTimes(c.x0, c.velocity, c.center, c.radius);
+    ASSERT_EQ(expected.size(), 2u);
+    ASSERT_GT(expected[0], 0.0);  // the cases start outside and reach F after t = 0
+    const double duration = std::ceil(expected[1] + 1.0);
+
+    // (1) in ticks of 10 ms, like the simulator;
+    Vec x = c.x0;
+    const std::vector<Crossing> ticked = RunTicks(plant, x, duration, 0.01, c.velocity, Vec::Zero(2));
+    ASSERT_EQ(ticked.size(), 2u);
+    EXPECT_TRUE(ticked[0].entering);
+    EXPECT_FALSE(ticked[1].entering);
+    EXPECT_NEAR(ticked[0].time_s, expected[0], kCrossingTimeTol);
+    EXPECT_NEAR(ticked[1].time_s, expected[1], kCrossingTimeTol);
+    // The end state is the straight line (exact up to rounding: 1e-12 m).
+    EXPECT_NEAR((x - (c.x0 + duration * c.velocity)).norm(), 0.0, 1e-12 * (1.0 + c.x0.norm() + duration));
+
+    // (2) in one Advance over the whole interval.
+    Vec y = c.x0;
+    CrossingList list;
+    plant.Advance(y, 0.0, duration, c.velocity, Vec::Zero(2), list);
+    ASSERT_EQ(list.size, 2u);
+    EXPECT_FALSE(list.overflowed);
+    EXPECT_TRUE(list.items[0].entering);
+    EXPECT_FALSE(list.items[1].entering);
+    EXPECT_NEAR(list.items[0].time_s, expected[0], kCrossingTimeTol);
+    EXPECT_NEAR(list.items[1].time_s, expected[1], kCrossingTimeTol);
+  }
+}
+
+TEST(PlantSingleIntegrator, DisturbanceAddsToTheCommand) {
+  // ẋ = v + d: the same line as v' = v + d with d = 0.
+  const models::ZeroDrift drift(2);
+  const regions::BallRegion disc(2, {0, 1}, MakeVec({0.0, 0.0}), 1.0);
+  const Plant plant(drift, disc);
+  const Vec x0 = MakeVec({-2.0, 0.3}), v = MakeVec({0.7, 0.0}), d = MakeVec({0.3, 0.0});
+  const std::vector<double> expected = LineCircleTimes(x0, v + d, MakeVec({0.0, 0.0}), 1.0);
+  Vec x = x0;
+  CrossingList list;
+  plant.Advance(x, 0.0, 4.0, v, d, list);
+  ASSERT_EQ(list.size, 2u);
+  EXPECT_NEAR(list.items[0].time_s, expected[0], kCrossingTimeTol);
+  EXPECT_NEAR(list.items[1].time_s, expected[1], kCrossingTimeTol);
+}
+
+TEST(PlantSingleIntegrator, TwoCrossingsInsideOneAdvanceAreBothFound) {
+  // A 5 cm disc crossed on a 9.8 cm chord at 1 m/s: in at ~0.051 s, out at
+  // ~0.149 s, both inside the single interval (0, 0.2].
+  const models::ZeroDrift drift(2);
+  const Vec center = MakeVec({0.0, 0.0});
+  const regions::BallRegion small_disc(2, {0, 1}, center, 0.05);
+  const Plant plant(drift, small_disc);
+  const Vec x0 = MakeVec({-0.1, 0.01}), v = MakeVec({1.0, 0.0});
+  const std::vector<double> expected = LineCircleTimes(x0, v, center, 0.05);
+  ASSERT_EQ(expected.size(), 2u);
+  ASSERT_LT(expected[1] - expected[0], 0.2);
+
+  Vec x = x0;
+  CrossingList list;
+  plant.Advance(x, 0.0, 0.2, v, Vec::Zero(2), list);
+  ASSERT_EQ(list.size, 2u);
+  EXPECT_TRUE(list.items[0].entering);   // F^c -> F
+  EXPECT_FALSE(list.items[1].entering);  // F -> F^c
+  EXPECT_NEAR(list.items[0].time_s, expected[0], kCrossingTimeTol);
+  EXPECT_NEAR(list.items[1].time_s, expected[1], kCrossingTimeTol);
+  EXPECT_LT(list.items[0].time_s, list.items[1].time_s);
+  EXPECT_FALSE(small_disc.Contains(x));  // ended outside again
+
+  // The same chord in a plant started at a non-zero time: times shift with t0.
+  Vec y = x0;
+  list.clear();
+  plant.Advance(y, 5.0, 5.2, v, Vec::Zero(2), list);
+  ASSERT_EQ(list.size, 2u);
+  EXPECT_NEAR(list.items[0].time_s, 5.0 + expected[0], kCrossingTimeTol);
+  EXPECT_NEAR(list.items[1].time_s, 5.0 + expected[1], kCrossingTimeTol);
+}
+
+TEST(PlantSingleIntegrator, AppendsToTheCallersListWithoutClearingIt) {
+  // Advance "appends the region crossings in (t0, t1] to `crossings`".
+  const models::ZeroDrift drift(2);
+  const regions::BallRegion disc(2, {0, 1}, MakeVec({0.0, 0.0}), 0.05);
+  const Plant plant(drift, disc);
+  CrossingList list;
+  list.push({-1.0, true});
+  Vec x = MakeVec({-0.1, 0.0});
+  plant.Advance(x, 0.0, 0.2, MakeVec({1.0, 0.0}), Vec::Zero(2), list);
+  ASSERT_EQ(list.size, 3u);
+  EXPECT_EQ(list.items[0].time_s, -1.0);
+  EXPECT_NEAR(list.items[1].time_s, 0.05, kCrossingTimeTol);
+  EXPECT_NEAR(list.items[2].time_s, 0.15, kCrossingTimeTol);
+}
+
+TEST(PlantSingleIntegrator, CrossingOnATickBoundaryIsReportedOnce) {
+  // In at exactly t = 1 s and out at t = 3 s (x = −2 + t on the x axis, r = 1):
+  // the crossing lies on a tick instant; it belongs to one interval (t0, t1]
+  // (or, after rounding of x, to the next one) and is never reported twice.
+  const models::ZeroDrift drift(2);
+  const regions::BallRegion disc(2, {0, 1}, MakeVec({0.0, 0.0}), 1.0);
+  const Plant plant(drift, disc);
+  Vec x = MakeVec({-2.0, 0.0});
+  const std::vector<Crossing> all = RunTicks(plant, x, 4.0, 0.01, MakeVec({1.0, 0.0}), Vec::Zero(2));
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_TRUE(all[0].entering);
+  EXPECT_NEAR(all[0].time_s, 1.0, kCrossingTimeTol);
+  EXPECT_FALSE(all[1].entering);
+  EXPECT_NEAR(all[1].time_s, 3.0, kCrossingTimeTol);
+}
+
+// ---------------------------------------------------------------------------
+// Tangential grazes: INTENDED behaviour, not a limitation to fix.
+//
+// The plant samples membership (w <= 0, F closed) on each step's interpolant
+// and reports a crossing only when membership differs between two samples;
+// the sensor samples membership the same way, at tick instants. A trajectory
+// that touches ∂F at one instant and never enters the interior changes no
+// sampled membership, so it is not a crossing, and the agent gets no feedback
+// from it. (Only a sample falling exactly on the touching instant — a set of
+// measure zero — sees w = 0, i.e. "inside", and reports an in/out pair at
+// that instant: see TangentPointOnATickInstant below.)
+
+TEST(PlantGraze, ExactlyTangentLineIsNotACrossing) {
+  // The line y = 1 touches the unit circle at (0, 1), at t = 1.2345678901 s,
+  // an instant off the tick grid.
+  const models::ZeroDrift drift(2);
+  const regions::BallRegion disc(2, {0, 1}, MakeVec({0.0, 0.0}), 1.0);
+  const Plant plant(drift, disc);
+  const double touch_s = 1.2345678901;
+  const Vec v = MakeVec({1.0, 0.0});
+  const Vec x0 = MakeVec({-touch_s, 1.0});
+  Vec x = x0;
+  EXPECT_TRUE(RunTicks(plant, x, 3.0, 0.01, v, Vec::Zero(2)).empty());
+  Vec y = x0;
+  CrossingList list;
+  plant.Advance(y, 0.0, 3.0, v, Vec::Zero(2), list);
+  EXPECT_EQ(list.size, 0u);
+  EXPECT_FALSE(list.overflowed);
+}
+
+TEST(PlantGraze, LinePassingAtRadiusPlusOneNanometreIsNotACrossing) {
+  // Closest approach 1e-9 m outside ∂F: w > 0 everywhere, even at a tick
+  // instant right at the closest point (t = 2 s here is on the tick grid).
+  const models::ZeroDrift drift(2);
+  const regions::BallRegion disc(2, {0, 1}, MakeVec({0.0, 0.0}), 1.0);
+  const Plant plant(drift, disc);
+  const Vec v = MakeVec({1.0, 0.0});
+  for (double touch_s : {2.0, 1.2345678901}) {
+    SCOPED_TRACE(touch_s);
+    const Vec x0 = MakeVec({-touch_s, 1.0 + 1e-9});
+    Vec x = x0;
+    EXPECT_TRUE(RunTicks(plant, x, 4.0, 0.01, v, Vec::Zero(2)).empty());
+    Vec y = x0;
+    CrossingList list;
+    plant.Advance(y, 0.0, 4.0, v, Vec::Zero(2), list);
+    EXPECT_EQ(list.size, 0u);
+  }
+}
+
+TEST(PlantGraze, TangentPointOnATickInstantIsAZeroLengthVisit) {
+  // Characterisation of the measure-zero case: when the touching instant IS a
+  // tick (t = 2 s), the state there has w = 0, which the closed F counts as
+  // inside (the sensor would measure at that tick too). The plant reports an
+  // entry and an exit at the same instant, so the visit has zero length.
+  const models::ZeroDrift drift(2);
+  const regions::BallRegion disc(2, {0, 1}, MakeVec({0.0, 0.0}), 1.0);
+  const Plant plant(drift, disc);
+  Vec x = MakeVec({-2.0, 1.0});
+  const std::vector<Crossing> all = RunTicks(plant, x, 4.0, 0.01, MakeVec({1.0, 0.0}), Vec::Zero(2));
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_TRUE(all[0].entering);
+  EXPECT_FALSE(all[1].entering);
+  EXPECT_NEAR(all[0].time_s, 2.0, kCrossingTimeTol);
+  EXPECT_NEAR(all[1].time_s, all[0].time_s, kCrossingTimeTol);
+}
+
+// ---------------------------------------------------------------------------
+// Linear drift ẋ = a x + u, u = v + d constant
+
+TEST(PlantLinearDrift, EndStateMatchesTheMatrixExponential) {
+  // x(T) = x0 e^{aT} + u (e^{aT} − 1)/a componentwise (A = a I). The cases
+  // keep |aT| <= 1.5: the global error is the per-step error (rtol 1e-8)
+  // carried by the growth e^{aT}, so 1e-8 relative holds with margin only
+  // while e^{aT} stays moderate (aT = 6 reaches ~1e-8 itself).
+  const regions::BallRegion huge(3, {0, 1}, MakeVec({0.0, 0.0}), 1e6);  // no crossing
+  struct Case {
+    double a, T;
+  };
+  for (const Case c : {Case{0.5, 0.001}, Case{0.5, 0.5}, Case{0.5, 2.0}, Case{-1.5, 1.0}, Case{2.0, 0.5},
+                       Case{-0.25, 3.0}}) {
+    SCOPED_TRACE(::testing::Message() << "a = " << c.a << ", T = " << c.T);
+    const models::LinearDrift drift(Mat::Identity(3, 3) * c.a);
+    const Plant plant(drift, huge);
+    const Vec x0 = MakeVec({0.1, 0.2, -0.3});
+    const Vec v = MakeVec({0.4, -0.2, 0.05}), d = MakeVec({0.01, 0.02, -0.03});
+    const Vec expected = x0 * std::exp(c.a * c.T) + (v + d) * (std::expm1(c.a * c.T) / c.a);
+    Vec x = x0;
+    CrossingList list;
+    const int steps = plant.Advance(x, 0.0, c.T, v, d, list);
+    EXPECT_GE(steps, 1);
+    EXPECT_EQ(list.size, 0u);
+    // Relative to ‖x(T)‖: a component near zero carries the error of the others.
+    EXPECT_LE((x - expected).norm(), 1e-8 * expected.norm())
+        << "x = " << x.transpose() << ", expected " << expected.transpose();
+  }
+}
+
+TEST(PlantLinearDrift, TickedIntegrationMatchesTheSingleInterval) {
+  // The simulator's 1 ms ticks over 2 s (2000 Advance calls) end where the
+  // analytic solution does, to the same 1e-8 relative.
+  const regions::BallRegion huge(3, {0, 1}, MakeVec({0.0, 0.0}), 1e6);
+  const models::LinearDrift drift(Mat::Identity(3, 3) * 0.5);  // §3.6: A = 0.5 I3
+  const Plant plant(drift, huge);
+  const Vec x0 = MakeVec({0.1, 0.2, 0.0}), u = MakeVec({0.03, -0.01, 0.02});
+  Vec x = x0;
+  const std::vector<Crossing> all = RunTicks(plant, x, 2.0, 0.001, u, Vec::Zero(3));
+  EXPECT_TRUE(all.empty());
+  const Vec expected = x0 * std::exp(1.0) + u * (std::expm1(1.0) / 0.5);
+  EXPECT_LE((x - expected).norm(), 1e-8 * expected.norm());
+}
+
+TEST(PlantLinearDrift, CrossingOutOfTheDiscUnderExponentialGrowth) {
+  // ẋ = a x from x0 = (0.5, 0): leaves the unit disc when 0.5 e^{at} = 1,
+  // t = ln 2 / a. Error control (rtol 1e-8) gives |δx| <~ 1e-8 at speed
+  // a x = a, so the time is good to ~1e-8/a; 1e-7 s is the tolerance.
+  const double a = 0.5;
+  const models::LinearDrift drift(Mat::Identity(2, 2) * a);
+  const regions::BallRegion disc(2, {0, 1}, MakeVec({0.0, 0.0}), 1.0);
+  const Plant plant(drift, disc);
+  Vec x = MakeVec({0.5, 0.0});
+  const std::vector<Crossing> all = RunTicks(plant, x, 2.0, 0.001, Vec::Zero(2), Vec::Zero(2));
+  ASSERT_EQ(all.size(), 1u);
+  EXPECT_FALSE(all[0].entering);
+  EXPECT_NEAR(all[0].time_s, std::log(2.0) / a, 1e-7);
+}
+
+// ---------------------------------------------------------------------------
+// CrossingList capacity
+
+TEST(CrossingList, KeepsTheFirstCapacityCrossingsAndFlagsTheRest) {
+  CrossingList list;
+  for (std::size_t i = 0; i < CrossingList::kCapacity; ++i) list.push({static_cast<double>(i), i % 2 == 0});
+  EXPECT_EQ(list.size, CrossingList::kCapacity);
+  EXPECT_FALSE(list.overflowed);
+  list.push({99.0, true});
+  EXPECT_EQ(list.size, CrossingList::kCapacity);
+  EXPECT_TRUE(list.overflowed);
+  EXPECT_EQ(list.items[CrossingList::kCapacity - 1].time_s, static_cast<double>(CrossingList::kCapacity - 1));
+  list.clear();
+  EXPECT_EQ(list.size, 0u);
+  EXPECT_FALSE(list.overflowed);
+}
+
+TEST(CrossingList, AdvanceOverflowsOnManyCrossingsInOneInterval) {
+  // ẋ = A x with A a rotation generator (ω = 2π rad/s): the unit circle, once
+  // a second. The disc of radius 0.5 about (1, 0) meets it at cos θ = 0.875,
+  // so each revolution enters and leaves once: 20 crossings in 10 s, more
+  // than kCapacity = 16 in a single Advance.
+  const double omega = 2.0 * std::numbers::pi;
+  Mat A = Mat::Zero(2, 2);
+  A(0, 1) = -omega;
+  A(1, 0) = omega;
+  const models::LinearDrift rotation(A);
+  const regions::BallRegion disc(2, {0, 1}, MakeVec({1.0, 0.0}), 0.5);
+  const Plant plant(rotation, disc);
+  Vec x = MakeVec({0.0, 1.0});  // θ0 = π/2, outside the disc
+  CrossingList list;
+  plant.Advance(x, 0.0, 10.0, Vec::Zero(2), Vec::Zero(2), list);
+  EXPECT_TRUE(list.overflowed);
+  ASSERT_EQ(list.size, CrossingList::kCapacity);
+  // Entries at θ = 2π − θc, exits at θ = 2π + θc, θc = acos(0.875), per turn.
+  const double theta_c = std::acos(0.875);
+  for (std::size_t i = 0; i < list.size; ++i) {
+    SCOPED_TRACE(i);
+    const double turn = static_cast<double>(i / 2);
+    const double theta = 2.0 * std::numbers::pi * (turn + 1.0) + (i % 2 == 0 ? -theta_c : theta_c);
+    EXPECT_EQ(list.items[i].entering, i % 2 == 0);
+    // The integrator's phase error grows ~linearly with the turns (rtol 1e-8
+    // per step; observed ~3e-9 s by the 8th turn): 1e-7 s is 30x that.
+    EXPECT_NEAR(list.items[i].time_s, (theta - std::numbers::pi / 2) / omega, 1e-7);
+  }
+  // The state is still integrated to the end: back at (0, 1) after 10 turns
+  // (phase error ~4e-9 s × 2π m/s ≈ 3e-8 m; 1e-6 m tolerance).
+  EXPECT_NEAR((x - MakeVec({0.0, 1.0})).norm(), 0.0, 1e-6);
+}
+
+// ---------------------------------------------------------------------------
+// Construction
+
+TEST(PlantConstruction, RejectsMismatchedDimensionsAndBadTolerances) {
+  const models::ZeroDrift drift3(3);
+  const regions::BallRegion disc2(2, {0, 1}, MakeVec({0.0, 0.0}), 1.0);
+  EXPECT_THROW(Plant(drift3, disc2), std::invalid_argument);
+  const models::ZeroDrift drift2(2);
+  EXPECT_THROW(Plant(drift2, disc2, PlantTolerances{0.0, 1e-8, 8}), std::invalid_argument);
+  EXPECT_THROW(Plant(drift2, disc2, PlantTolerances{1e-10, -1.0, 8}), std::invalid_argument);
+  EXPECT_THROW(Plant(drift2, disc2, PlantTolerances{1e-10, 1e-8, 0}), std::invalid_argument);
+  EXPECT_NO_THROW(Plant(drift2, disc2, PlantTolerances{1e-10, 1e-8, 1}));
+  try {
+    Plant(drift3, disc2);
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("dimension 3"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace dwell::sim

@@ -1,0 +1,219 @@
+// The run directory (run_output.hpp): WriteRunDirectory writes the four
+// files of DESIGN.md ("Outputs of a run") with the contents of the result,
+// through temporary names that never remain; WriteFileAtomically reports a
+// failure with the file's path; the CSV writers are deterministic.
+
+#include "dwell/sim/run_output.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "dwell/scenario/scenario.hpp"
+
+namespace dwell::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// A fresh directory under the system temporary directory, removed at the end.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& tag)
+      : path_(fs::temp_directory_path() /
+              ("dwell-run-output-" + tag + "-" + std::to_string(static_cast<long>(::getpid())))) {
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+/// Names of the entries of `dir` (recursively) containing ".tmp-".
+std::vector<std::string> TemporaryLeftovers(const fs::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.find(".tmp-") != std::string::npos) out.push_back(name);
+  }
+  return out;
+}
+
+TEST(WriteRunDirectory, WritesTheFourFilesWithTheResultsContentsAndNoTemporaries) {
+  TempDir tmp("four");
+  const scenario::Scenario s = scenario::LoadScenario("ch4-reset", {"duration_s=3"});
+  const SimulationResult result = scenario::RunScenario(s);
+  const fs::path dir = tmp.path() / "nested" / "run";  // created if missing
+  WriteRunDirectory(dir, result, s.metadata, s.yaml);
+
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"cycles.csv", "scenario.yaml", "summary.json", "timeseries.csv"}));
+  EXPECT_TRUE(TemporaryLeftovers(tmp.path()).empty());
+
+  EXPECT_EQ(ReadFile(dir / "timeseries.csv"), TableToCsv(result.series));
+  EXPECT_EQ(ReadFile(dir / "cycles.csv"), CyclesToCsv(result.cycles));
+  EXPECT_EQ(ReadFile(dir / "scenario.yaml"), s.yaml);
+  const nlohmann::json summary = nlohmann::json::parse(ReadFile(dir / "summary.json"));
+  EXPECT_EQ(summary.at("metrics"), MetricsToJson(result.metrics));
+  EXPECT_EQ(summary.at("scenario"), "ch4-reset");  // metadata beside the metrics
+  EXPECT_EQ(summary.at("files").at("timeseries"), "timeseries.csv");
+  // One CSV line per recorded tick plus the header.
+  const std::string csv = ReadFile(dir / "timeseries.csv");
+  EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), result.series.rows() + 1);
+}
+
+TEST(WriteRunDirectory, RewritingARunDirectoryReplacesEveryFile) {
+  TempDir tmp("rewrite");
+  const scenario::Scenario s = scenario::LoadScenario("ch4-reset", {"duration_s=2"});
+  const SimulationResult result = scenario::RunScenario(s);
+  WriteRunDirectory(tmp.path(), result, s.metadata, "first\n");
+  WriteRunDirectory(tmp.path(), result, s.metadata, "second\n");
+  EXPECT_EQ(ReadFile(tmp.path() / "scenario.yaml"), "second\n");
+  EXPECT_TRUE(TemporaryLeftovers(tmp.path()).empty());
+}
+
+TEST(WriteFileAtomically, WritesTheTextAndLeavesNoTemporary) {
+  TempDir tmp("atomic");
+  const fs::path file = tmp.path() / "a.txt";
+  WriteFileAtomically(file, "hello\n");
+  EXPECT_EQ(ReadFile(file), "hello\n");
+  WriteFileAtomically(file, "");  // an empty text is a valid file
+  EXPECT_EQ(ReadFile(file), "");
+  EXPECT_TRUE(fs::exists(file));
+  EXPECT_TRUE(TemporaryLeftovers(tmp.path()).empty());
+}
+
+/// what() of the std::runtime_error `write` throws; fails the test if none.
+template <class F>
+std::string RuntimeErrorOf(F&& write) {
+  try {
+    write();
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no std::runtime_error";
+  return "";
+}
+
+TEST(WriteFileAtomically, UnwritableDirectoryThrowsWithThePath) {
+  TempDir tmp("unwritable");
+  // A directory that does not exist (root can write anywhere, so this is the
+  // portable way to be refused).
+  const fs::path missing = tmp.path() / "no-such-dir" / "summary.json";
+  std::string message = RuntimeErrorOf([&] { WriteFileAtomically(missing, "{}"); });
+  EXPECT_NE(message.find(missing.string()), std::string::npos) << message;
+  EXPECT_FALSE(fs::exists(missing));
+
+  // A "directory" that is a regular file.
+  const fs::path plain = tmp.path() / "plain";
+  WriteFileAtomically(plain, "x");
+  const fs::path under_file = plain / "timeseries.csv";
+  message = RuntimeErrorOf([&] { WriteFileAtomically(under_file, "t\n"); });
+  EXPECT_NE(message.find(under_file.string()), std::string::npos) << message;
+
+  // A read-only directory (only meaningful when not running as root).
+  if (::geteuid() != 0) {
+    const fs::path locked = tmp.path() / "locked";
+    fs::create_directories(locked);
+    fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec);
+    const fs::path target = locked / "cycles.csv";
+    message = RuntimeErrorOf([&] { WriteFileAtomically(target, "c\n"); });
+    EXPECT_NE(message.find(target.string()), std::string::npos) << message;
+    fs::permissions(locked, fs::perms::owner_all);
+  }
+  EXPECT_TRUE(TemporaryLeftovers(tmp.path()).empty());
+}
+
+TEST(WriteFileAtomically, FailedRenameRemovesTheTemporaryAndNamesTheTarget) {
+  // The target is an existing non-empty directory: the temporary is written,
+  // the rename fails, and the temporary must not be left behind.
+  TempDir tmp("rename");
+  const fs::path target = tmp.path() / "occupied";
+  fs::create_directories(target / "child");
+  const std::string message = RuntimeErrorOf([&] { WriteFileAtomically(target, "data"); });
+  EXPECT_NE(message.find(target.string()), std::string::npos) << message;
+  EXPECT_TRUE(fs::is_directory(target));
+  EXPECT_TRUE(TemporaryLeftovers(tmp.path()).empty());
+}
+
+TEST(WriteRunDirectory, UncreatableDirectoryThrowsWithThePath) {
+  TempDir tmp("uncreatable");
+  const fs::path plain = tmp.path() / "plain";
+  WriteFileAtomically(plain, "x");
+  const SimulationResult empty;
+  try {
+    WriteRunDirectory(plain / "run", empty, nlohmann::json::object(), "");
+    ADD_FAILURE() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find((plain / "run").string()), std::string::npos) << e.what();
+  }
+}
+
+TEST(TableToCsv, HeaderThenOneLinePerRowWithTwelveSignificantDigits) {
+  Table table;
+  table.columns = {"t", "x_0"};
+  table.values = {0.0, 1.0 / 3.0, 0.01, -2.5e-7, 1e6, 123456789.123456789};
+  ASSERT_EQ(table.rows(), 3u);
+  EXPECT_EQ(TableToCsv(table), "t,x_0\n0,0.333333333333\n0.01,-2.5e-07\n1000000,123456789.123\n");
+  EXPECT_EQ(TableToCsv(Table{}), "\n");  // no columns, no rows
+}
+
+TEST(CyclesToCsv, HasAHeaderAndFifteenFieldsPerCycle) {
+  Cycle c;
+  c.index = 2;
+  c.planned_max_dwell_s = 16.25;
+  c.late = true;
+  const std::string csv = CyclesToCsv({c, c});
+  std::istringstream lines(csv);
+  std::string line;
+  int n = 0;
+  while (std::getline(lines, line)) {
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 14) << line;
+    if (n > 0) {
+      EXPECT_EQ(line.rfind("2,", 0), 0u) << line;
+      EXPECT_NE(line.find(",16.25,"), std::string::npos) << line;
+      EXPECT_NE(line.find(",1,0,0"), std::string::npos) << line;  // late, threshold, bound
+    }
+    ++n;
+  }
+  EXPECT_EQ(n, 3);
+}
+
+TEST(MetricsToJson, ViolationsAreTheSumOfTheirKinds) {
+  Metrics m;
+  m.bound_violation_cycles = 2;
+  m.threshold_violations = 3;
+  m.late_reentries = 5;
+  const nlohmann::json j = MetricsToJson(m);
+  EXPECT_EQ(j.at("violations"), 10);
+  EXPECT_EQ(j.at("late_reentries"), 5);
+}
+
+}  // namespace
+}  // namespace dwell::sim
