@@ -75,7 +75,7 @@ Timing TimeSweep(std::size_t jobs) {
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu_s = ProcessCpuSeconds() - cpu0;
   benchmark::DoNotOptimize(report.summary.data());
-  fs::remove_all(dir);
+  fs::remove_all(dir.parent_path());
   return {wall_s, cpu_s};
 }
 

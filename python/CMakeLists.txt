@@ -15,7 +15,9 @@ find_package(Python 3 COMPONENTS Interpreter Development.Module REQUIRED)
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 2.10 CONFIG REQUIRED)
 
-pybind11_add_module(_dwell MODULE
+# NO_EXTRAS: no LTO (the dwell layer libraries are not LTO objects, and LTO
+# triples the link time); hidden visibility is set below instead.
+pybind11_add_module(_dwell MODULE NO_EXTRAS
   src/module.cpp
   src/theory.cpp
   src/models.cpp
@@ -34,4 +36,5 @@ target_link_libraries(_dwell PRIVATE dwell::scenario dwell::sim dwell::superviso
 target_compile_definitions(_dwell PRIVATE DWELL_VERSION="${PROJECT_VERSION}")
 set_target_properties(_dwell PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python
-  CXX_VISIBILITY_PRESET hidden)
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)

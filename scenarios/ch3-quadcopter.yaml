@@ -36,6 +36,7 @@ dwell:
   e_T: 0.14
   bound_mapping: e      # V = (b/2)^2, as Section 3.6's V_M = 0.2025; docs/FIDELITY.md
 planner:
+  min_inside_s: 2.0     # alpha of Remark 3.3: the cushion-to-x_int traverse takes >= 2 s (~0.3 m/s, the path's speed)
   weights: [0, 0.4, 0.2, 0.4]
   intermediate_scale: 0.7   # x_int = 0.7 x_b replaces x_b in (3-24)
 disturbance:               # a slowly varying push (wind, odometry bias): redrawn every 5 s

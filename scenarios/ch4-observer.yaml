@@ -34,6 +34,7 @@ dwell:
   e_M: 0.9
   ehat_T: 0.14
 planner:
+  min_inside_s: 2.0     # alpha of Remark 3.3: the cushion-to-x_int traverse takes >= 2 s (~0.3 m/s, the path's speed)
   weights: [0, 0.4, 0.3, 0.3]
 disturbance:               # a slowly varying push (wind, odometry bias): redrawn every 5 s
   kind: norm_bounded

@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libboost-dev libboost-math-dev
   libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
+  python3 python3-numpy python3-matplotlib python3-pytest
 )
 
 missing=()

@@ -1,8 +1,9 @@
 # The CLI is a thin layer over dwell_cli's testable Run(); main() only forwards.
-add_library(dwell_cli STATIC cli.cpp budget_command.cpp run_command.cpp)
+add_library(dwell_cli STATIC cli.cpp budget_command.cpp run_command.cpp sweep_command.cpp report_command.cpp)
 target_include_directories(dwell_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dwell_cli PUBLIC dwell::theory dwell::scenario CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_definitions(dwell_cli PRIVATE DWELL_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(dwell_cli PRIVATE DWELL_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")  # dwell report: python/dwell/report
 
 add_executable(dwell main.cpp)
 target_link_libraries(dwell PRIVATE dwell_cli)

@@ -7,6 +7,7 @@
 #include <ostream>
 
 #include "cli.hpp"
+#include "report_command.hpp"
 #include "dwell/scenario/scenario.hpp"
 #include "dwell/sim/run_output.hpp"
 
@@ -20,6 +21,7 @@ struct RunOptions {
   std::optional<std::uint64_t> seed;
   std::optional<double> duration_s;
   bool quiet = false;
+  bool no_report = false;
 };
 
 void PrintSummary(std::ostream& out, const scenario::Scenario& s, const sim::Metrics& m, const std::string& dir) {
@@ -59,6 +61,7 @@ std::function<int()> AddRunCommand(CLI::App& app, std::ostream& out, std::ostrea
   run->add_option("--duration", o->duration_s, "simulated time in seconds (overrides duration_s)");
   run->add_option("--set", o->overrides, "override a scenario key, e.g. --set dwell.V_T=2e-4 (repeatable)");
   run->add_flag("-q,--quiet", o->quiet, "print only the run directory");
+  run->add_flag("--no-report", o->no_report, "do not make the figures and report.html (needs Python with matplotlib)");
   return [o, &out, &err]() -> int {
     std::vector<std::string> overrides = o->overrides;
     if (o->seed) overrides.push_back(fmt::format("seed={}", *o->seed));
@@ -72,6 +75,8 @@ std::function<int()> AddRunCommand(CLI::App& app, std::ostream& out, std::ostrea
     } else {
       PrintSummary(out, s, result.metrics, dir);
     }
+    // The data is written; a report that cannot be made is said once and is not a failure of the run.
+    if (!o->no_report) MakeReport(dir, o->quiet ? err : out, err, false);
     (void)err;
     return kOk;
   };

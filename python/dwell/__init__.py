@@ -1,14 +1,32 @@
 """dwell: agents that leave the region where they get state feedback.
 
 Python side of the `dwell` project (Chen 2018, *A Switched Systems Framework
-for Nonlinear Dynamic Systems with Intermittent State Feedback*). Pure Python
-for now; compiled bindings come later.
+for Nonlinear Dynamic Systems with Intermittent State Feedback*).
 
 Subpackages:
     dwell.report  read a run directory written by `dwell run` and write its
-                  figures (PNG + SVG) and an offline report.html.
+                  figures (PNG + SVG) and an offline report.html (pure Python:
+                  numpy + matplotlib, no compiled module needed).
+
+The API over the compiled bindings (`dwell.run`, `dwell.load`, `dwell.theory`,
+...) lives in dwell._api and is imported on first use, so `import dwell` and
+dwell.report work where `_dwell` is not built.
 """
+
+from typing import Any
 
 __version__ = "0.1.0"
 
-__all__ = ["__version__"]
+
+def __getattr__(name: str) -> Any:
+    # Lazily forward public names to the compiled API; private and dunder probes
+    # (copy, pickle, inspect, the import system's own "_api" lookup) stay plain misses.
+    if name.startswith("_"):
+        raise AttributeError(f"module 'dwell' has no attribute '{name}'")
+    import importlib
+
+    api = importlib.import_module("dwell._api")  # ImportError naming _dwell when the bindings are not built
+    try:
+        return getattr(api, name)
+    except AttributeError:
+        raise AttributeError(f"module 'dwell' has no attribute '{name}'") from None

@@ -101,12 +101,12 @@ inline py::object JsonToPython(const nlohmann::json& j) {
     case nlohmann::json::value_t::array: {
       py::list out;
       for (const auto& item : j) out.append(JsonToPython(item));
-      return std::move(out);
+      return out;
     }
     case nlohmann::json::value_t::object: {
       py::dict out;
       for (const auto& [key, item] : j.items()) out[py::str(key)] = JsonToPython(item);
-      return std::move(out);
+      return out;
     }
     default: return py::none();  // binary, discarded
   }

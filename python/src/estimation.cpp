@@ -132,8 +132,8 @@ void InitEstimation(py::module_& m) {
       },
       "measured_state"_a, "Reset map x_hat <- x (Section 4.3, 'Utilizing Reset Maps').");
 
-  py::class_<EstimatorConfig> config(m, "EstimatorConfig", "Correction mode and RK4 substeps per tick.");
-  config.def_readwrite("correction", &EstimatorConfig::correction)
+  py::class_<EstimatorConfig> config_cls(m, "EstimatorConfig", "Correction mode and RK4 substeps per tick.");
+  config_cls.def_readwrite("correction", &EstimatorConfig::correction)
       .def_readwrite("substeps", &EstimatorConfig::substeps)
       .def(
           "validate",
@@ -142,8 +142,8 @@ void InitEstimation(py::module_& m) {
             return c.IsValid(&error) ? std::string() : error;
           },
           "Empty when valid, else the one-line reason.");
-  DefKeywordInit(config, {"correction", "substeps"});
-  DefFieldRepr(config, {"correction", "substeps"});
+  DefKeywordInit(config_cls, {"correction", "substeps"});
+  DefFieldRepr(config_cls, {"correction", "substeps"});
 
   py::class_<EstimatorStatus>(m, "EstimatorStatus", "Flags of one per-tick call (several may be set).")
       .def(py::init<>())
@@ -166,10 +166,10 @@ void InitEstimation(py::module_& m) {
         return "EstimatorStatus(" + (flags.empty() ? std::string("clean") : flags) + ")";
       });
 
-  py::class_<EstimatorState> state(m, "EstimatorState",
+  py::class_<EstimatorState> state_cls(m, "EstimatorState",
                                    "The estimator's mutable values (made by Estimator.make_state). Vector fields\n"
                                    "read as copies: assign a whole array to change one.");
-  state.def_readwrite("time_s", &EstimatorState::time_s)
+  state_cls.def_readwrite("time_s", &EstimatorState::time_s)
       .def_readwrite("x_hat", &EstimatorState::x_hat)
       .def_readwrite("mode", &EstimatorState::mode)
       .def_readwrite("v_r", &EstimatorState::v_r, "v_r applied over the current tick (3-6)/(4-19)")
@@ -180,7 +180,7 @@ void InitEstimation(py::module_& m) {
       .def_readwrite("left_feedback", &EstimatorState::left_feedback)
       .def_readwrite("reset_applied", &EstimatorState::reset_applied)
       .def("copy", [](const EstimatorState& s) { return s; });
-  DefFieldRepr(state, {"time_s", "x_hat", "mode"});
+  DefFieldRepr(state_cls, {"time_s", "x_hat", "mode"});
 
   py::class_<Estimator>(m, "Estimator",
                         "Switched estimator: observer while measured (p = a), predictor otherwise (p = u), or the\n"

@@ -66,4 +66,12 @@ PYBIND11_MODULE(_dwell, m) {
   dwell::python::InitSim(sim);
   dwell::python::InitScenario(scenario);
   dwell::python::InitSweep(sweep);
+
+  // `import _dwell.sweep` and pickling of the submodules' types find them by
+  // their dotted names (def_submodule does not register them).
+  py::dict modules = py::module_::import("sys").attr("modules");
+  for (const py::module_* sub : {&theory, &models, &regions, &estimation, &control, &planning, &supervisor, &sim,
+                                 &scenario, &sweep}) {
+    modules[sub->attr("__name__")] = *sub;  // "_dwell.theory", ...
+  }
 }

@@ -128,9 +128,9 @@ void InitPlanning(py::module_& m) {
   DefFieldRepr(options, {"cushion_depth_m", "partition_weights", "blend", "intermediate_scale",
                          "intermediate_components", "min_inside_duration_s"});
 
-  py::class_<SwitchingSchedule> schedule(m, "SwitchingSchedule",
+  py::class_<SwitchingSchedule> schedule_cls(m, "SwitchingSchedule",
                                          "The caller-owned schedule of one agent's trajectory (written by begin_*).");
-  schedule.def(py::init<>())
+  schedule_cls.def(py::init<>())
       .def_readwrite("mode", &SwitchingSchedule::mode)
       .def_readwrite("inside_start_s", &SwitchingSchedule::inside_start_s)
       .def_readwrite("inside_duration_s", &SwitchingSchedule::inside_duration_s)
@@ -139,14 +139,14 @@ void InitPlanning(py::module_& m) {
       .def_readwrite("partition_bounds_s", &SwitchingSchedule::partition_bounds_s, "b0..b4 of (3-24)")
       .def_readwrite("reset_anchor", &SwitchingSchedule::reset_anchor)
       .def("copy", [](const SwitchingSchedule& s) { return s; });
-  DefFieldRepr(schedule, {"mode", "inside_start_s", "inside_duration_s", "excursion_start_s", "excursion_budget_s"});
+  DefFieldRepr(schedule_cls, {"mode", "inside_start_s", "inside_duration_s", "excursion_start_s", "excursion_budget_s"});
 
-  py::class_<SwitchingSample> sample(m, "SwitchingSample", "The phase at an evaluated time and how far along it is.");
-  sample.def(py::init<>())
+  py::class_<SwitchingSample> sample_cls(m, "SwitchingSample", "The phase at an evaluated time and how far along it is.");
+  sample_cls.def(py::init<>())
       .def_readonly("phase", &SwitchingSample::phase)
       .def_readonly("phase_time_left_s", &SwitchingSample::phase_time_left_s)
       .def_readonly("rho", &SwitchingSample::rho, "rho of (3-24); 1 in holds");
-  DefFieldRepr(sample, {"phase", "phase_time_left_s", "rho"});
+  DefFieldRepr(sample_cls, {"phase", "phase_time_left_s", "rho"});
 
   py::class_<ReferencePoints>(m, "ReferencePoints", "g, x_b, x_int, x_eps and their derivatives at one time.")
       .def(py::init<>())

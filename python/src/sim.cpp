@@ -75,8 +75,8 @@ void InitSim(py::module_& m) {
   DefKeywordInit(tolerances, {"absolute", "relative", "samples_per_step"});
   DefFieldRepr(tolerances, {"absolute", "relative", "samples_per_step"});
 
-  py::class_<SimulationConfig> config(m, "SimulationConfig", "Duration, control period, disturbance, sensor, seed.");
-  config.def_readwrite("duration_s", &SimulationConfig::duration_s)
+  py::class_<SimulationConfig> config_cls(m, "SimulationConfig", "Duration, control period, disturbance, sensor, seed.");
+  config_cls.def_readwrite("duration_s", &SimulationConfig::duration_s)
       .def_readwrite("control_period_s", &SimulationConfig::control_period_s)
       .def_readwrite("disturbance", &SimulationConfig::disturbance)
       .def_readwrite("sensor", &SimulationConfig::sensor)
@@ -85,9 +85,9 @@ void InitSim(py::module_& m) {
       .def_readwrite("record_every", &SimulationConfig::record_every)
       .def_readwrite("seed", &SimulationConfig::seed)
       .def("validate", &SimulationConfig::Validate);
-  DefKeywordInit(config, {"duration_s", "control_period_s", "disturbance", "sensor", "odometry", "plant",
+  DefKeywordInit(config_cls, {"duration_s", "control_period_s", "disturbance", "sensor", "odometry", "plant",
                           "record_every", "seed"});
-  DefFieldRepr(config, {"duration_s", "control_period_s", "record_every", "seed"});
+  DefFieldRepr(config_cls, {"duration_s", "control_period_s", "record_every", "seed"});
 
   py::class_<Table>(m, "Table", "Named columns with row-major values (timeseries.csv).")
       .def_readonly("columns", &Table::columns)
@@ -128,7 +128,7 @@ void InitSim(py::module_& m) {
       .def_readonly("simulated_s", &Metrics::simulated_s)
       .def("violations", &Metrics::violations)
       .def(
-          "to_dict", [](const Metrics& m) { return JsonToPython(MetricsToJson(m)); },
+          "to_dict", [](const Metrics& metrics) { return JsonToPython(MetricsToJson(metrics)); },
           "Every metric, as summary.json's \"metrics\" object.");
 
   py::class_<SimulationResult>(m, "SimulationResult", "Time series, cycles and metrics of one run.")

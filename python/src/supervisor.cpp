@@ -28,10 +28,6 @@ void RequireDim(const char* what, const Vec& v, int dim) {
   }
 }
 
-void ThrowIfInvalid(const std::string& error, const char* prefix) {
-  if (!error.empty()) throw py::value_error(std::string(prefix) + error);
-}
-
 }  // namespace
 
 void InitSupervisor(py::module_& m) {
@@ -108,18 +104,18 @@ void InitSupervisor(py::module_& m) {
   clock.value("physical_entry", MinDwellClock::kPhysicalEntry).value("end_of_return", MinDwellClock::kEndOfReturn);
   DefEnumText(clock, {{"physical_entry", MinDwellClock::kPhysicalEntry}, {"end_of_return", MinDwellClock::kEndOfReturn}});
 
-  py::class_<Measurement> measurement(m, "Measurement", "A measurement of the full state, time-stamped by the sensor.");
-  measurement.def(py::init([](double time_s, const Vec& state) { return Measurement{time_s, state}; }), "time_s"_a,
+  py::class_<Measurement> measurement_cls(m, "Measurement", "A measurement of the full state, time-stamped by the sensor.");
+  measurement_cls.def(py::init([](double time_s, const Vec& state) { return Measurement{time_s, state}; }), "time_s"_a,
                   "state"_a)
       .def_readwrite("time_s", &Measurement::time_s)
       .def_readwrite("state", &Measurement::state);
-  DefFieldRepr(measurement, {"time_s", "state"});
+  DefFieldRepr(measurement_cls, {"time_s", "state"});
 
-  py::class_<SupervisorConfig> config(m, "SupervisorConfig",
+  py::class_<SupervisorConfig> config_cls(m, "SupervisorConfig",
                                       "Everything a Supervisor needs: model, switching trajectory, dwell policy,\n"
                                       "observer and controller constants, feedback timeout. Scenario.supervisor\n"
                                       "gives a scenario's.");
-  config
+  config_cls
       .def_property(
           "model", [](const SupervisorConfig& c) { return std::const_pointer_cast<models::Drift>(c.model); },
           [](SupervisorConfig& c, std::shared_ptr<models::Drift> d) { c.model = std::move(d); },
@@ -138,9 +134,9 @@ void InitSupervisor(py::module_& m) {
       .def_readwrite("min_dwell_clock", &SupervisorConfig::min_dwell_clock)
       .def("validate", &SupervisorConfig::Validate, "Empty when valid, else one line naming the field.")
       .def("copy", [](const SupervisorConfig& c) { return c; });
-  DefKeywordInit(config, {"model", "trajectory", "dwell", "observer_form", "observer_d_bar", "observer_epsilon",
+  DefKeywordInit(config_cls, {"model", "trajectory", "dwell", "observer_form", "observer_d_bar", "observer_epsilon",
                           "controller_epsilon", "estimator_substeps", "feedback_timeout_s", "min_dwell_clock"});
-  DefFieldRepr(config, {"dwell", "observer_form", "observer_d_bar", "feedback_timeout_s"});
+  DefFieldRepr(config_cls, {"dwell", "observer_form", "observer_d_bar", "feedback_timeout_s"});
 
   py::class_<Status> status(m, "Status", "Snapshot after a step(): mode, planner phase, budget, bounds, x_hat,\n"
                                          "x_sigma, x_sigma_dot and the command.");

@@ -63,7 +63,7 @@ TEST(DwellList, ShowsEachBuiltinScenarioOnOneLine) {
 
 TEST(DwellRun, WritesTheRunDirectoryAndASummary) {
   const fs::path dir = ScratchDir("ch4-reset");
-  const Result r = RunBinary({"run", "ch4-reset", "--duration", "40", "--seed", "3", "-o", dir.string()});
+  const Result r = RunBinary({"run", "ch4-reset", "--duration", "40", "--seed", "3", "--no-report", "-o", dir.string()});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("ch4-reset (seed 3, 40 s simulated"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("results in " + dir.string()), std::string::npos) << r.out;
@@ -84,13 +84,13 @@ TEST(DwellRun, WritesTheRunDirectoryAndASummary) {
 
 TEST(DwellRun, SameScenarioAndSeedGiveByteIdenticalFiles) {
   const fs::path a = ScratchDir("a"), b = ScratchDir("b");
-  ASSERT_EQ(RunBinary({"run", "ch3-sim", "--duration", "6", "-o", a.string(), "-q"}).code, 0);
-  ASSERT_EQ(RunBinary({"run", "ch3-sim", "--duration", "6", "-o", b.string(), "-q"}).code, 0);
+  ASSERT_EQ(RunBinary({"run", "ch3-sim", "--duration", "6", "-o", a.string(), "-q", "--no-report"}).code, 0);
+  ASSERT_EQ(RunBinary({"run", "ch3-sim", "--duration", "6", "-o", b.string(), "-q", "--no-report"}).code, 0);
   for (const char* file : {"timeseries.csv", "cycles.csv", "summary.json", "scenario.yaml"}) {
     EXPECT_EQ(Slurp(a / file), Slurp(b / file)) << file;
   }
   const fs::path c = ScratchDir("c");
-  ASSERT_EQ(RunBinary({"run", "ch3-sim", "--duration", "6", "--seed", "2", "-o", c.string(), "-q"}).code, 0);
+  ASSERT_EQ(RunBinary({"run", "ch3-sim", "--duration", "6", "--seed", "2", "-o", c.string(), "-q", "--no-report"}).code, 0);
   EXPECT_NE(Slurp(a / "timeseries.csv"), Slurp(c / "timeseries.csv"));  // the seed matters
 }
 

@@ -1,1 +1,2 @@
 dwell_add_test(scenario_test SOURCES scenario_test.cpp yaml_reader_test.cpp DEPENDS dwell::scenario)
+dwell_add_test(sweep_test SOURCES sweep_test.cpp DEPENDS dwell::scenario dwell_cli)

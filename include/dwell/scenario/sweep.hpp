@@ -72,7 +72,8 @@ std::size_t GridPointOf(const SweepSpec& spec, std::size_t index);
 /// The axis values of grid point `point`, one per axis.
 std::vector<std::string> GridValues(const SweepSpec& spec, std::size_t point);
 
-/// Seed of sample `index`: SplitMix64 of the master seed mixed with the index.
+/// Seed of sample `index`: SplitMix64(SplitMix64(master_seed) ^ SplitMix64(index))
+/// (sim/random.hpp); the scenario then derives its streams from it (StreamSeed).
 std::uint64_t SampleSeed(std::uint64_t master_seed, std::size_t index);
 
 /// The overrides that define sample `index`: spec.overrides, then the grid
@@ -161,6 +162,9 @@ struct PointSummary {
 };
 
 /// Summaries of `rows` (sorted by index) grouped by grid point, ascending.
+/// Computed from the rows as FormatRow writes them (12 significant digits),
+/// so it is a function of the results table: rows fresh from RunSample and
+/// the same rows parsed back from results.csv give the same summary.
 std::vector<PointSummary> Summarize(const SweepSpec& spec, const std::vector<SampleRow>& rows);
 
 struct SweepReport {

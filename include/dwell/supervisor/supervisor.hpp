@@ -87,7 +87,9 @@ struct Status {
   double excursion_start_s = 0.0; ///< when the budget clock of the current / last excursion started
   double min_dwell_s = 0.0;       ///< Δt_a of the current cycle
   double max_dwell_s = 0.0;       ///< Δt_u of the current / last excursion
-  double budget_left_s = 0.0;     ///< in F: minimum dwell left; outside: maximum dwell left (< 0: late)
+  /// Maximum dwell left while an excursion is under way (from its start until the
+  /// return partition has reached the cushion; < 0: late), else minimum dwell left.
+  double budget_left_s = 0.0;
   double bounded_value = 0.0;     ///< V_σ or ‖e‖ as estimated (in F, from the measurement)
   double worst_case_bound = 0.0;  ///< outside: bound propagated from the excursion start; in F: bounded_value
   double upper_bound = 0.0;       ///< V_M or e_M

@@ -18,7 +18,7 @@ Figures (after the dissertation):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
@@ -27,6 +27,7 @@ from matplotlib.collections import LineCollection, PolyCollection
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
+from matplotlib.ticker import FuncFormatter, MaxNLocator
 
 from . import style
 from .decimate import DEFAULT_POINTS, change_indices, minmax_indices, runs_by_value, spans
@@ -164,8 +165,28 @@ def label_line(ax: Axes, y: float, text: str, color: str, above: bool = True) ->
                 bbox=dict(boxstyle="square,pad=0.1", facecolor="white", edgecolor="none", alpha=0.7))
 
 
-def fmt(value: float) -> str:
+_SUPERSCRIPT = str.maketrans("-0123456789", "\u207b\u2070\u00b9\u00b2\u00b3\u2074\u2075\u2076\u2077\u2078\u2079")
+
+
+def power_of_ten(value: float, _pos: Any = None) -> str:
+    """Log-axis tick label as plain text (10⁻⁴): no mathtext, which is slow to lay out."""
+    if value <= 0:
+        return ""
+    exponent = math.log10(value)
+    if abs(exponent - round(exponent)) < 1e-9:
+        return "10" + str(int(round(exponent))).translate(_SUPERSCRIPT)
     return f"{value:.3g}"
+
+
+def finite_max(values: np.ndarray) -> float:
+    """Largest finite value, 0 when there is none (an all-NaN or empty column)."""
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v)]
+    return float(v.max()) if v.size else 0.0
+
+
+def fmt(value: float) -> str:
+    return f"{value:.4g}"
 
 
 # --- the bounds each signal inherits from the bounded quantity ---------------------
@@ -207,19 +228,26 @@ def implied_limits(run: Run, signal: str) -> List[Limit]:
     return out
 
 
-def draw_limits(ax: Axes, limits: Sequence[Limit], peak: float) -> float:
-    """Draws the limits; returns the y top. A bound far above the signal stays off-scale, noted at the top."""
+def draw_limits(ax: Axes, limits: Sequence[Limit], peak: float, drawn: Optional[set] = None) -> float:
+    """Draws the limits; returns the y top. A bound far above the signal stays off-scale, noted at the top.
+    The kinds of the limits drawn as lines are added to `drawn`."""
     top = peak * 1.12 if peak > 0 else 1.0
     shown = [lim for lim in limits if lim.value <= 4.0 * max(peak, 1e-300)]
     top = max([top] + [lim.value * 1.1 for lim in shown])
+    above = []
     for lim in limits:
         line = style.LINE[lim.kind]
         if lim.value <= top:
+            if drawn is not None:
+                drawn.add(lim.kind)
             ax.axhline(lim.value, zorder=2, **line)
             label_line(ax, lim.value, lim.label, line["color"])
         else:
-            ax.annotate(f"{lim.label} (off scale) \u2191", xy=(1.0, 1.0), xycoords="axes fraction", xytext=(-3, -3),
-                        textcoords="offset points", ha="right", va="top", fontsize=8, color=line["color"])
+            above.append(lim.label)
+    if above:
+        ax.annotate(", ".join(above) + " (above the plot) \u2191", xy=(1.0, 1.0), xycoords="axes fraction",
+                    xytext=(-3, -3), textcoords="offset points", ha="right", va="top", fontsize=8, color=style.BOUND,
+                    bbox=dict(boxstyle="square,pad=0.1", facecolor="white", edgecolor="none", alpha=0.7))
     return top
 
 
@@ -227,7 +255,7 @@ def draw_limits(ax: Axes, limits: Sequence[Limit], peak: float) -> float:
 
 
 def _trajectory_caption(run: Run) -> str:
-    parts = ["Top-down view of the state components {} and {}.".format(*["$x_{%d}$" % c for c in (run.plane() or [0, 1])])]
+    parts = ["Top-down view of the state components {} and {}.".format(*[f"x_{c}" for c in (run.plane() or [0, 1])])]
     region = (run.region or {}).get("description")
     path = (run.path or {}).get("description")
     if region:
@@ -237,7 +265,7 @@ def _trajectory_caption(run: Run) -> str:
     parts.append("Blue: the " + ("switching" if run.design.startswith("chapter3") else "auxiliary") +
                  " trajectory; the agent's path is green while it has feedback and red while it has none "
                  "(mode as the supervisor knows it); circle: start, square: end.")
-    return " ".join(parts).replace("$x_{", "x_{").replace("}$", "}")
+    return " ".join(parts)
 
 
 @register_figure("trajectory", "Trajectory", order=10, caption=_trajectory_caption,
@@ -253,10 +281,12 @@ def trajectory_figure(run: Run) -> Figure:
     ax.set_aspect("equal", adjustable="datalim")
     if ctx.extent:
         pts = np.vstack(ctx.extent)
-        lo, hi = np.nanmin(pts, axis=0), np.nanmax(pts, axis=0)
-        pad = 0.06 * float(np.max(hi - lo)) if np.all(np.isfinite(hi - lo)) and np.max(hi - lo) > 0 else 1.0
-        ax.set_xlim(lo[0] - pad, hi[0] + pad)
-        ax.set_ylim(lo[1] - pad, hi[1] + pad)
+        pts = pts[np.all(np.isfinite(pts), axis=1)]
+        if len(pts):
+            lo, hi = pts.min(axis=0), pts.max(axis=0)
+            pad = 0.06 * float(np.max(hi - lo)) if np.max(hi - lo) > 0 else 1.0
+            ax.set_xlim(lo[0] - pad, hi[0] + pad)
+            ax.set_ylim(lo[1] - pad, hi[1] + pad)
     ax.set_xlabel(f"$x_{{{plane[0]}}}$ (m)")
     ax.set_ylabel(f"$x_{{{plane[1]}}}$ (m)")
     duration = float(run.series["t"][-1]) if len(run.series) else 0.0
@@ -294,9 +324,8 @@ def errors_figure(run: Run) -> Figure:
         have_crossings = draw_crossings(ax, run) or have_crossings
         plot_signal(ax, t, y, color=spec["color"], linewidth=1.0, zorder=3)
         limits = implied_limits(run, name)
-        kinds.update(lim.kind for lim in limits)
-        peak = float(np.nanmax(y)) if len(y) else 0.0
-        top = draw_limits(ax, limits, peak)
+        peak = finite_max(y)
+        top = draw_limits(ax, limits, peak, kinds)
         ax.set_ylim(0.0, top)
         ax.set_ylabel(f"{spec['label']} (m)")
         finish_time_axis(ax, t)
@@ -339,17 +368,21 @@ def bounded_figure(run: Run) -> Figure:
         y = series[signal]
     spec = style.SIGNALS[signal]
     ub, th = run.upper_bound, run.threshold
-    log = th is not None and ub is not None and ub / th >= 100.0
-    fig = new_figure(3.8)
-    (ax,), legend_ax = stacked_axes(fig, 1, legend_height=0.2)
+    # Log scale when a linear one would flatten the signal or the threshold against zero.
+    peak_y = finite_max(y)
+    log = ub is not None and ub > 0 and ((th is not None and ub / th >= 20.0) or 0.0 < peak_y < 0.1 * ub)
+    fig = new_figure(4.0)
+    (ax,), legend_ax = stacked_axes(fig, 1, legend_height=0.3)
     shade_modes(ax, t, series.get("mode"))
-    handles = mode_handles() if "mode" in series else []
+    context = mode_handles() if "mode" in series else []
     if draw_crossings(ax, run):
-        handles.append(crossing_handle())
+        context.append(crossing_handle())
+    handles: List[Any] = []
     floor = None
     if log:
         positive = y[y > 0]
-        floor = max(min(float(np.min(positive)) if positive.size else th, th) * 0.3, th * 1e-4)
+        reference = th if th is not None else ub * 1e-3
+        floor = max(min(float(np.min(positive)) if positive.size else reference, reference) * 0.3, reference * 1e-4)
     def shown(values: np.ndarray) -> np.ndarray:
         return np.maximum(values, floor) if floor is not None else values
     line = plot_signal(ax, t, shown(y), color=spec["color"], linewidth=1.1, zorder=4, label=spec["label"])[0]
@@ -374,15 +407,16 @@ def bounded_figure(run: Run) -> Figure:
         handles.append(Line2D([], [], label=f"${names[1]}$ (threshold)", **style.LINE["threshold"]))
     if log:
         ax.set_yscale("log")
-        ax.set_ylim(floor, max(float(np.nanmax(y)), ub or 0.0) * 2.0)
+        ax.yaxis.set_major_formatter(FuncFormatter(power_of_ten))
+        ax.set_ylim(floor, max(peak_y, ub or 0.0) * 2.0)
     else:
-        peak = max([float(np.nanmax(y))] + ([float(np.nanmax(series["bound"]))] if "bound" in series else []) + [ub or 0.0])
+        peak = max([peak_y] + ([finite_max(series["bound"])] if "bound" in series else []) + [ub or 0.0])
         ax.set_ylim(0.0, peak * 1.1 if peak > 0 else 1.0)
     ax.set_ylabel(spec["label"] + unit + (" (log scale)" if log else ""))
     ax.set_xlabel("t (s)")
     finish_time_axis(ax, t)
-    ax.set_title(f"{run.title}: " + ("$V_\\sigma$ with $V_M$ and $V_T$" if q == "V" else "$\\|e\\|$ with $e_M$" + (" and $\\hat{e}_T$" if th else "")))
-    legend_below(legend_ax, handles, ncols=4)
+    ax.set_title(f"{run.title}: " + ("$V_\\sigma$ with $V_M$ and $V_T$" if q == "V" else "$\\Vert e\\Vert $ with $e_M$" + (" and $\\hat{e}_T$" if th else "")))
+    legend_below(legend_ax, handles + context, ncols=3)
     return fig
 
 
@@ -405,40 +439,53 @@ def _phase_table(run: Run) -> Dict[int, Dict[str, str]]:
 
 
 @register_figure("budget", "Dwell budget", order=40, columns=("t", "budget_left"),
-                 caption=("The dwell budget left: inside F the minimum dwell time still to serve (green), outside F the "
-                          "maximum dwell time still allowed (red; below zero means late). Lower panel: the planner's "
-                          "phase (inside, awaiting exit, the partitions u1 to the path, u2 on it, u3 back, at the cushion)."),
-                 dissertation="(dwell times of Tables 3-1, 3-2 over time)")
+                 caption=("The dwell budget left as the supervisor counts it: during an excursion the maximum dwell "
+                          "time still allowed (red; the excursion may end inside F, below zero means late), otherwise "
+                          "the minimum dwell time still to serve in F (green). Background: mode. Lower panel: the "
+                          "planner's phase (inside F, awaiting exit, the partitions u1 to the path, u2 on it, u3 back "
+                          "to the cushion)."),
+                 dissertation="")
 def budget_figure(run: Run) -> Figure:
     t = time_axis(run)
     series = run.series
     budget = series["budget_left"]
     mode = series.get("mode")
     phase = series.get("phase")
-    fig = new_figure(4.3 if phase is not None else 3.4)
+    fig = new_figure(4.6 if phase is not None else 3.4)
     if phase is not None:
-        (ax, lane), legend_ax = stacked_axes(fig, 2, legend_height=0.75, height_ratios=[4.2, 0.55])
+        (ax, lane), legend_ax = stacked_axes(fig, 2, legend_height=0.9, height_ratios=[4.2, 0.55])
     else:
         (ax,), legend_ax = stacked_axes(fig, 1, legend_height=0.3)
         lane = None
     shade_modes(ax, t, mode)
     handles: List[Any] = []
     idx = minmax_indices(budget, DEFAULT_POINTS)
-    if mode is not None:
-        changes = change_indices(mode)
+    # What the budget counts: the maximum dwell left during an excursion (which may end
+    # inside F), else the minimum dwell left (supervisor.cpp, Status::budget_left_s).
+    if phase is not None:
+        counting = np.isin(phase, style.EXCURSION_PHASES).astype(float)
+        if mode is not None:
+            counting[(phase == 7) & (mode == 0)] = 0.0  # back at the cushion with feedback
+    else:
+        counting = mode
+    if counting is not None:
+        changes = change_indices(counting)
         keep = np.unique(np.concatenate((idx, changes, np.maximum(changes - 1, 0))))
         pts = np.column_stack((t[keep], budget[keep]))
-        pieces = runs_by_value(pts, mode[keep])
+        pieces = runs_by_value(pts, counting[keep])
         ax.add_collection(LineCollection([p for p, _ in pieces], colors=[style.MODE_COLORS.get(int(m), "#777") for _, m in pieces],
                                          linewidths=1.2, zorder=3))
-        handles += [Line2D([], [], color=style.FEEDBACK, linewidth=1.2, label="minimum dwell left (in $\\mathcal{F}$)"),
-                    Line2D([], [], color=style.DENIED, linewidth=1.2, label="maximum dwell left (outside)")]
+        present = {int(v) for _, v in pieces}
+        if 0 in present:
+            handles.append(Line2D([], [], color=style.FEEDBACK, linewidth=1.2, label="minimum dwell left"))
+        if 1 in present:
+            handles.append(Line2D([], [], color=style.DENIED, linewidth=1.2, label="maximum dwell left (excursion)"))
     else:
         handles += ax.plot(t[idx], budget[idx], color="#333333", linewidth=1.2, label="budget left")
     if draw_crossings(ax, run):
         handles.append(crossing_handle())
     ax.axhline(0.0, color="#000000", linewidth=0.8, zorder=2)
-    lo, hi = float(np.nanmin(budget)), float(np.nanmax(budget))
+    lo, hi = -finite_max(-budget), finite_max(budget)
     ax.set_ylim(min(0.0, lo) - 0.04 * max(hi - min(0.0, lo), 1e-9), hi * 1.08 if hi > 0 else 1.0)
     ax.set_ylabel("dwell budget left (s)")
     ax.set_title(f"{run.title}: dwell budget")
@@ -461,7 +508,7 @@ def budget_figure(run: Run) -> Figure:
                           label=table.get(p, {"name": f"phase {p}"})["name"]) for p in sorted(boxes)]
         bottom = lane
     bottom.set_xlabel("t (s)")
-    legend_below(legend_ax, handles, ncols=4)
+    legend_below(legend_ax, handles, ncols=3)
     return fig
 
 
@@ -478,31 +525,49 @@ def dwell_figure(run: Run) -> Figure:
     c = run.cycles
     assert c is not None
     k = c["cycle"]
-    fig = new_figure(4.2)
-    top, bottom = fig.subplots(2, 1, sharex=True)
-    w = 0.38
+    fig = new_figure(4.6)
+    (top, bottom), legend_ax = stacked_axes(fig, 2, legend_height=0.3)
     planned_in, actual_in = c["planned_min_dwell_s"], c["actual_inside_s"]
     planned_out, actual_out = c["planned_max_dwell_s"], c["actual_outside_s"]
     ongoing = c["entry_s"] < 0
-    top.bar(k - w / 2, planned_in, w, color="white", edgecolor=style.FEEDBACK, linewidth=1.2, label="planned minimum dwell")
-    top.bar(k + w / 2, actual_in, w, color=style.FEEDBACK, alpha=0.8, label="actual time inside")
-    bottom.bar(k - w / 2, planned_out, w, color="white", edgecolor=style.DENIED, linewidth=1.2, label="planned maximum dwell")
     done = ~ongoing
-    bottom.bar(k[done] + w / 2, actual_out[done], w, color=style.DENIED, alpha=0.8, label="actual time outside")
-    if np.any(ongoing):
-        t_end = float(run.series["t"][-1])
-        so_far = np.where(c["exit_s"][ongoing] >= 0, t_end - c["exit_s"][ongoing], 0.0)
-        bottom.bar(k[ongoing] + w / 2, so_far, w, color="white", edgecolor=style.DENIED, hatch="////", linewidth=0.8,
-                   label="outside at the end of the run")
+    t_end = float(run.series["t"][-1])
+    so_far = np.where(c["exit_s"][ongoing] >= 0, t_end - c["exit_s"][ongoing], 0.0)
+    if len(k) <= 40:  # bars, as readable as a table
+        w = 0.38
+        top.bar(k - w / 2, planned_in, w, color="white", edgecolor=style.FEEDBACK, linewidth=1.2, label="planned minimum dwell")
+        top.bar(k + w / 2, actual_in, w, color=style.FEEDBACK, alpha=0.8, label="actual time inside")
+        bottom.bar(k - w / 2, planned_out, w, color="white", edgecolor=style.DENIED, linewidth=1.2, label="planned maximum dwell")
+        bottom.bar(k[done] + w / 2, actual_out[done], w, color=style.DENIED, alpha=0.8, label="actual time outside")
+        if np.any(ongoing):
+            bottom.bar(k[ongoing] + w / 2, so_far, w, color="white", edgecolor=style.DENIED, hatch="////", linewidth=0.8,
+                       label="outside at the end of the run")
+        offset = w / 2
+    else:  # too many cycles for bars: planned as a line, actual as dots
+        top.plot(k, planned_in, color=style.FEEDBACK, linewidth=1.0, drawstyle="steps-mid", label="planned minimum dwell")
+        top.plot(k, actual_in, linestyle="none", marker="o", markersize=2.5, color=style.FEEDBACK, alpha=0.7,
+                 label="actual time inside")
+        bottom.plot(k, planned_out, color=style.DENIED, linewidth=1.0, drawstyle="steps-mid", label="planned maximum dwell")
+        bottom.plot(k[done], actual_out[done], linestyle="none", marker="o", markersize=2.5, color=style.DENIED, alpha=0.7,
+                    label="actual time outside")
+        if np.any(ongoing):
+            bottom.plot(k[ongoing], so_far, linestyle="none", marker="o", markersize=4, markerfacecolor="white",
+                        color=style.DENIED, label="outside at the end of the run")
+        offset = 0.0
     if "late" in c and np.any(c["late"] > 0):
         late = c["late"] > 0
-        bottom.plot(k[late] + w / 2, actual_out[late], linestyle="none", marker="v", color="black", label="late re-entry")
+        bottom.plot(k[late] + offset, actual_out[late], linestyle="none", marker="v", color="black", label="late re-entry")
     top.set_ylabel("inside $\\mathcal{F}$ (s)")
     bottom.set_ylabel("outside $\\mathcal{F}$ (s)")
     bottom.set_xlabel("cycle")
     for ax in (top, bottom):
-        ax.legend(loc="lower right", fontsize=7.5, ncols=3)
-        ax.set_ylim(0, ax.get_ylim()[1] * 1.25)
-    bottom.set_xticks(k)
+        ax.set_ylim(0, ax.get_ylim()[1] * 1.05)
+        ax.grid(axis="x", visible=False)
+    handles = top.get_legend_handles_labels()[0] + bottom.get_legend_handles_labels()[0]
+    legend_below(legend_ax, handles, ncols=3)
+    bottom.xaxis.set_major_locator(MaxNLocator(nbins=20, integer=True))
+    if len(planned_in) and np.all(planned_in == 0):
+        top.annotate("planned minimum dwell: 0 s in every cycle", xy=(1.0, 1.0), xycoords="axes fraction",
+                     xytext=(-3, -3), textcoords="offset points", ha="right", va="top", fontsize=8, color=style.FEEDBACK)
     top.set_title(f"{run.title}: planned and actual dwell times")
     return fig

@@ -85,7 +85,11 @@ def _in_plane(ctx: LayerContext, components: Optional[Sequence[int]]) -> Optiona
         return None
 
 
-REGION_STYLE = dict(facecolor=style.REGION_FACE, edgecolor=style.REGION_EDGE, linewidth=0.9, zorder=0)
+def add_region_patch(ctx: LayerContext, make: Callable[..., Any]) -> None:
+    """Adds a region shape as an outline under a borderless face: where members of a union
+    overlap, each face hides the others' outlines, so only the union's boundary shows."""
+    ctx.ax.add_patch(make(facecolor="none", edgecolor=style.REGION_EDGE, linewidth=1.8, zorder=0.1))
+    ctx.ax.add_patch(make(facecolor=style.REGION_FACE, edgecolor="none", linewidth=0.0, zorder=0.2))
 
 
 @register_region_shape("disc")
@@ -96,7 +100,7 @@ def draw_disc(ctx: LayerContext, g: Dict[str, Any]) -> bool:
     center = np.asarray(g.get("center", [0.0] * (max(where) + 1)), dtype=float)
     c = (center[where[0]], center[where[1]])
     r = float(g["radius"])
-    ctx.ax.add_patch(Circle(c, r, **REGION_STYLE))
+    add_region_patch(ctx, lambda **kw: Circle(c, r, **kw))
     ctx.extent.append(np.array([[c[0] - r, c[1] - r], [c[0] + r, c[1] + r]]))
     return True
 
@@ -107,7 +111,7 @@ def draw_polygon(ctx: LayerContext, g: Dict[str, Any]) -> bool:
     if where is None:
         return False
     v = np.asarray(g["vertices"], dtype=float)[:, where]
-    ctx.ax.add_patch(Polygon(v, closed=True, **REGION_STYLE))
+    add_region_patch(ctx, lambda **kw: Polygon(v, closed=True, **kw))
     ctx.extent.append(v)
     return True
 

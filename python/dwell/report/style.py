@@ -24,24 +24,25 @@ SHADE_ALPHA = 0.10
 
 # One colour per signal, the same in every figure.
 SIGNALS: Dict[str, Dict[str, str]] = {
-    "e":       {"color": "#0b3d91", "label": r"$\|e\|$",         "name": "tracking error  e = x − x_σ"},
-    "e_hat":   {"color": "#ff7f0e", "label": r"$\|\hat{e}\|$",   "name": "estimate tracking error  ê = x̂ − x_σ"},
-    "e_tilde": {"color": "#9467bd", "label": r"$\|\tilde{e}\|$", "name": "estimation error  ẽ = x − x̂"},
-    "z":       {"color": "#17a2b8", "label": r"$\|z\|$",         "name": "composite error  z = [ê; ẽ]"},
+    "e":       {"color": "#0b3d91", "label": r"$\Vert e\Vert $",         "name": "tracking error  e = x − x_σ"},
+    "e_hat":   {"color": "#ff7f0e", "label": r"$\Vert \hat{e}\Vert $",   "name": "estimate tracking error  ê = x̂ − x_σ"},
+    "e_tilde": {"color": "#9467bd", "label": r"$\Vert \tilde{e}\Vert $", "name": "estimation error  ẽ = x − x̂"},
+    "z":       {"color": "#17a2b8", "label": r"$\Vert z\Vert $",         "name": "composite error  z = [ê; ẽ]"},
     "V":       {"color": "#222222", "label": r"$V_\sigma$",      "name": "Lyapunov-like function  V_σ = ½‖z‖²"},
 }
 
 # Planner phases (timeseries.csv column "phase"); summary.json may override with "phases".
 PHASES: Dict[int, Dict[str, str]] = {
-    0: {"name": "idle", "color": "#ffffff"},
-    1: {"name": "inside F", "color": "#b7e4b0"},
-    2: {"name": "awaiting exit", "color": "#fdd49e"},
-    3: {"name": "u0", "color": "#fcbba1"},
-    4: {"name": "u1: to the path", "color": "#fc9272"},
-    5: {"name": "u2: on the path", "color": "#de2d26"},
-    6: {"name": "u3: return", "color": "#fb6a4a"},
-    7: {"name": "at cushion", "color": "#9ecae1"},
+    0: {"name": "idle", "color": "#f0f0f0"},
+    1: {"name": r"inside $\mathcal{F}$", "color": "#a1d99b"},
+    2: {"name": "awaiting exit", "color": "#fee391"},
+    3: {"name": "u0: hold", "color": "#d9d9d9"},
+    4: {"name": "u1: to the path", "color": "#9ecae1"},
+    5: {"name": "u2: on the path", "color": "#3182bd"},
+    6: {"name": "u3: to the cushion", "color": "#bcbddc"},
+    7: {"name": "at the cushion", "color": "#bf9b7a"},
 }
+EXCURSION_PHASES = (3, 4, 5, 6, 7)  # the budget counts the maximum dwell left in these
 
 LINE = {
     "bound": {"color": BOUND, "linestyle": (0, (6, 3)), "linewidth": 1.2},
@@ -72,7 +73,7 @@ RC: Dict[str, Any] = {
     "legend.framealpha": 0.9,
     "legend.edgecolor": "#cccccc",
     "savefig.dpi": 200,
-    "figure.dpi": 100,
+    "figure.dpi": 200,             # = savefig.dpi: layout and PNG share text metrics
     "path.simplify": True,
     "svg.hashsalt": "dwell",       # reproducible SVG ids
     "svg.fonttype": "path",

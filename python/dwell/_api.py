@@ -1,0 +1,420 @@
+"""Python surface of the compiled `_dwell` module.
+
+Load a scenario (a built-in name, a YAML file, YAML text or a dict), override
+any key, run it, and get a :class:`Result` whose time series are numpy arrays
+in python-control's layout: one row per signal, one column per time point
+(``result.x`` has shape ``(n, N)``, ``result.t`` shape ``(N,)``), with
+``to_pandas()``, the events table (one row per excursion, as cycles.csv) and
+the summary dict (summary.json's metadata and metrics)::
+
+    import dwell
+    result = dwell.run("ch3-sim", {"dwell.V_T": 2e-4}, duration_s=10)
+    result.x.shape                 # (3, 10001)
+    result.to_pandas()             # the columns of timeseries.csv
+    result.summary["metrics"]["mean_max_dwell_s"]
+
+The building blocks are the C++ layers, one submodule each (``dwell.theory``,
+``dwell.models``, ``dwell.regions``, ``dwell.estimation``, ``dwell.control``,
+``dwell.planning``, ``dwell.supervisor``, ``dwell.sim``); a supervisor can be
+stepped by hand::
+
+    scenario = dwell.load("ch4-reset")
+    sup = scenario.make_supervisor()          # reset to (0, x_hat0)
+    status = sup.step(0.0, measurement=scenario.x0)
+    status.command, status.mode, status.budget_left_s
+
+Errors are the CLI's one-line messages: :class:`InvalidParameter` (a
+ValueError with a ``parameter`` attribute) for a bad scenario, key or value,
+ValueError for other invalid arguments, TypeError for wrong argument types.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import re
+from collections.abc import Iterable, Mapping
+from typing import Any
+
+import numpy as np
+
+import _dwell
+
+theory = _dwell.theory
+models = _dwell.models
+regions = _dwell.regions
+estimation = _dwell.estimation
+control = _dwell.control
+planning = _dwell.planning
+supervisor = _dwell.supervisor
+sim = _dwell.sim
+scenario = _dwell.scenario
+InvalidParameter = _dwell.InvalidParameter
+
+__all__ = [
+    "InvalidParameter",
+    "Result",
+    "Scenario",
+    "SweepResult",
+    "SweepSpec",
+    "builtin_scenarios",
+    "control",
+    "estimation",
+    "load",
+    "make_spec",
+    "models",
+    "parse",
+    "planning",
+    "regions",
+    "run",
+    "scenario",
+    "sim",
+    "supervisor",
+    "sweep",
+    "theory",
+]
+
+# ---------------------------------------------------------------------------
+# Overrides: Python values -> "key=value" with the value as YAML text
+# ---------------------------------------------------------------------------
+
+
+def yaml_value(value: Any) -> str:
+    """A Python value as YAML flow text, as one would type it after ``--set key=``.
+
+    str is passed through unchanged (it is YAML already: ``"sliding_mode"``,
+    ``"[0, 0.3, 0.4, 0.3]"``); bool -> true/false; None -> null; numbers in
+    their shortest round-trip form (integral floats without ``.0``, as the
+    CLI's ``--duration 5``); sequences and numpy arrays -> ``[a, b, ...]``;
+    mappings -> ``{k: v, ...}``.
+    """
+    if isinstance(value, str):
+        return value
+    if isinstance(value, (bool, np.bool_)):
+        return "true" if value else "false"
+    if value is None:
+        return "null"
+    if isinstance(value, (int, np.integer)):
+        return str(int(value))
+    if isinstance(value, (float, np.floating)):
+        v = float(value)
+        if math.isnan(v):
+            return ".nan"
+        if math.isinf(v):
+            return ".inf" if v > 0 else "-.inf"
+        text = repr(v)
+        return text[:-2] if text.endswith(".0") else text
+    if isinstance(value, np.ndarray):
+        return yaml_value(value.tolist())
+    if isinstance(value, Mapping):
+        return "{" + ", ".join(f"{k}: {yaml_value(v)}" for k, v in value.items()) + "}"
+    if isinstance(value, Iterable):
+        return "[" + ", ".join(yaml_value(v) for v in value) + "]"
+    raise TypeError(f"cannot write {type(value).__name__} {value!r} as a scenario value")
+
+
+def _flatten(prefix: str, value: Any, out: list[str]) -> None:
+    if isinstance(value, Mapping):
+        if not value:
+            raise ValueError(f"override {prefix!r}: empty mapping")
+        for k, v in value.items():
+            if not isinstance(k, str):
+                raise TypeError(f"override keys must be str, got {type(k).__name__} {k!r}")
+            _flatten(f"{prefix}.{k}" if prefix else k, v, out)
+    else:
+        out.append(f"{prefix}={yaml_value(value)}")
+
+
+def override_strings(overrides: Any = None, *, seed: int | None = None,
+                     duration_s: float | None = None) -> list[str]:
+    """Overrides as the C++ loader takes them: ``["key=value", ...]``.
+
+    ``overrides`` is a mapping (dotted keys, or nested mappings flattened to
+    dotted keys: ``{"dwell": {"V_T": 2e-4}}`` is ``dwell.V_T=0.0002``), a
+    single ``"key=value"`` string, or an iterable of such strings or of
+    ``(key, value)`` pairs. ``seed`` and ``duration_s`` are the CLI's
+    ``--seed`` and ``--duration`` and come last.
+    """
+    out: list[str] = []
+    if overrides is None:
+        pass
+    elif isinstance(overrides, Mapping):
+        _flatten("", overrides, out)
+    elif isinstance(overrides, str):
+        out.append(overrides)
+    elif isinstance(overrides, Iterable):
+        for item in overrides:
+            if isinstance(item, str):
+                out.append(item)
+            elif isinstance(item, tuple) and len(item) == 2 and isinstance(item[0], str):
+                _flatten(item[0], item[1], out)
+            else:
+                raise TypeError(f"override {item!r}: expected 'key=value' or a (key, value) pair")
+    else:
+        raise TypeError(f"overrides: expected a mapping or 'key=value' strings, got {type(overrides).__name__}")
+    if seed is not None:
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+            raise TypeError(f"seed must be an int, got {type(seed).__name__} {seed!r}")
+        out.append(f"seed={int(seed)}")
+    if duration_s is not None:
+        out.append(f"duration_s={yaml_value(float(duration_s))}")
+    return out
+
+
+def _json_default(value: Any) -> Any:
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    raise TypeError(f"scenario dict: cannot write {type(value).__name__} {value!r}")
+
+
+# ---------------------------------------------------------------------------
+# Scenario
+# ---------------------------------------------------------------------------
+
+
+def builtin_scenarios() -> list[str]:
+    """Names of the built-in scenarios (``dwell list``), sorted."""
+    return list(_dwell.scenario.builtin_scenarios().keys())
+
+
+class Scenario:
+    """A validated scenario (wraps ``_dwell.scenario.Scenario``).
+
+    Attributes mirror the C++ struct: ``name``, ``description``, ``source``,
+    ``yaml`` (the text after overrides, saved as scenario.yaml), ``dim``,
+    ``plant`` and ``model`` (Drift), ``region`` (Region), ``path`` (Path),
+    ``supervisor`` (SupervisorConfig), ``simulation`` (SimulationConfig),
+    ``x0``, ``x_hat0`` (numpy arrays) and ``metadata`` (dict).
+    """
+
+    def __init__(self, cpp: _dwell.scenario.Scenario):
+        if not isinstance(cpp, _dwell.scenario.Scenario):
+            raise TypeError("Scenario wraps a _dwell.scenario.Scenario; use dwell.load() or dwell.parse()")
+        self._cpp = cpp
+
+    # Read-only views of the C++ scenario.
+    name = property(lambda self: self._cpp.name)
+    description = property(lambda self: self._cpp.description)
+    source = property(lambda self: self._cpp.source)
+    yaml = property(lambda self: self._cpp.yaml)
+    dim = property(lambda self: self._cpp.dim)
+    plant = property(lambda self: self._cpp.plant)
+    model = property(lambda self: self._cpp.model)
+    region = property(lambda self: self._cpp.region)
+    path = property(lambda self: self._cpp.path)
+    supervisor = property(lambda self: self._cpp.supervisor)
+    simulation = property(lambda self: self._cpp.simulation)
+    x0 = property(lambda self: self._cpp.x0)
+    x_hat0 = property(lambda self: self._cpp.x_hat0)
+    metadata = property(lambda self: self._cpp.metadata)
+
+    @property
+    def cpp(self) -> _dwell.scenario.Scenario:
+        """The wrapped ``_dwell.scenario.Scenario``."""
+        return self._cpp
+
+    def with_overrides(self, overrides: Any = None, *, seed: int | None = None,
+                       duration_s: float | None = None) -> "Scenario":
+        """A new scenario: this one's YAML with more overrides applied."""
+        return Scenario(_dwell.scenario.parse_scenario(
+            self._cpp.yaml, self._cpp.source, override_strings(overrides, seed=seed, duration_s=duration_s)))
+
+    def to_dict(self) -> dict:
+        """The scenario (after overrides) as a plain dict; ``dwell.load(d)`` reloads it. Needs PyYAML."""
+        import yaml  # python3-yaml (a dependency of python3-distributed)
+
+        return yaml.safe_load(self._cpp.yaml)
+
+    def make_supervisor(self, reset: bool = True) -> _dwell.supervisor.Supervisor:
+        """A fresh Supervisor with this scenario's configuration, reset to (t = 0, x_hat0) unless ``reset=False``.
+
+        Step it with ``sup.step(t, measurement=y_or_None, odometry=None)``; the
+        simulator measures ``x`` at every tick where the true state is in F.
+        """
+        sup = self._cpp.make_supervisor()
+        if reset:
+            sup.reset(0.0, self._cpp.x_hat0)
+        return sup
+
+    def run(self) -> "Result":
+        """Simulates the scenario (the C++ RunScenario, GIL released)."""
+        return Result(self, self._cpp.run())
+
+    def __repr__(self) -> str:
+        return f"<dwell.Scenario {self.name} from {self.source}>"
+
+    def __reduce__(self):
+        return (Scenario, (self._cpp,))
+
+
+def load(source: Any, overrides: Any = None, *, seed: int | None = None, duration_s: float | None = None,
+         name: str = "<dict>") -> Scenario:
+    """Loads a scenario: a built-in name (``dwell.builtin_scenarios()``), a path to a YAML file
+    (str or os.PathLike), or a dict with the keys of a scenario file (docs/SCENARIOS.md).
+
+    ``overrides`` as :func:`override_strings` (``{"dwell.V_T": 2e-4}``,
+    ``["disturbance.scale=3"]``); ``seed`` / ``duration_s`` as ``dwell run
+    --seed / --duration``. ``name`` names a dict in error messages. Raises
+    :class:`InvalidParameter` (a ValueError) with the CLI's message.
+    """
+    strings = override_strings(overrides, seed=seed, duration_s=duration_s)
+    if isinstance(source, Mapping):
+        text = json.dumps(source, indent=2, default=_json_default, allow_nan=False)  # JSON is YAML
+        return Scenario(_dwell.scenario.parse_scenario(text, name, strings))
+    if isinstance(source, os.PathLike):
+        source = os.fspath(source)
+    if not isinstance(source, str):
+        raise TypeError(f"scenario source: expected a name, a path or a dict, got {type(source).__name__}")
+    return Scenario(_dwell.scenario.load_scenario(source, strings))
+
+
+def parse(text: str, overrides: Any = None, *, source: str = "<string>", seed: int | None = None,
+          duration_s: float | None = None) -> Scenario:
+    """Parses scenario YAML text (``source`` names it in error messages)."""
+    if not isinstance(text, str):
+        raise TypeError(f"scenario text: expected str, got {type(text).__name__}")
+    return Scenario(_dwell.scenario.parse_scenario(
+        text, source, override_strings(overrides, seed=seed, duration_s=duration_s)))
+
+
+def run(source: Any, overrides: Any = None, *, seed: int | None = None, duration_s: float | None = None) -> "Result":
+    """``load(source, overrides, ...)`` then ``run()``; a Scenario is run as it is (with overrides applied)."""
+    if isinstance(source, Scenario):
+        scenario_ = source if (overrides is None and seed is None and duration_s is None) else \
+            source.with_overrides(overrides, seed=seed, duration_s=duration_s)
+    else:
+        scenario_ = load(source, overrides, seed=seed, duration_s=duration_s)
+    return scenario_.run()
+
+
+# ---------------------------------------------------------------------------
+# Result
+# ---------------------------------------------------------------------------
+
+_VECTOR_COLUMN = re.compile(r"^(?P<signal>.+)_(?P<index>\d+)$")
+
+#: cycles.csv's columns, in order: (name, Cycle attribute, dtype).
+EVENT_COLUMNS = (
+    ("cycle", "index", np.int64),
+    ("inside_start_s", "inside_start_s", np.float64),
+    ("planned_min_dwell_s", "planned_min_dwell_s", np.float64),
+    ("actual_inside_s", "actual_inside_s", np.float64),
+    ("excursion_start_s", "excursion_start_s", np.float64),
+    ("planned_max_dwell_s", "planned_max_dwell_s", np.float64),
+    ("exit_s", "exit_s", np.float64),
+    ("entry_s", "entry_s", np.float64),
+    ("actual_outside_s", "actual_outside_s", np.float64),
+    ("value_at_exit", "value_at_exit", np.float64),
+    ("peak_outside", "peak_outside", np.float64),
+    ("time_on_path_s", "time_on_path_s", np.float64),
+    ("late", "late", np.bool_),
+    ("threshold_violated", "threshold_violated", np.bool_),
+    ("bound_violated", "bound_violated", np.bool_),
+)
+
+
+class Result:
+    """One run: time series as numpy arrays, the events table and the summary.
+
+    Layout follows python-control's TimeResponseData: ``t`` (alias ``time``)
+    has shape (N,); a vector signal has shape (n, N), one row per component
+    (``x`` alias ``states``: the true state; ``x_hat``; ``x_sigma``; ``v``
+    alias ``inputs``: the command); a scalar signal has shape (N,) (``mode``
+    0 = a / 1 = u, ``inside``, ``phase``, ``cycle``, ``e``, ``e_hat``,
+    ``e_tilde``, ``z``, ``V``, ``bounded``, ``bound``, ``budget_left``).
+    Every signal is in ``signals`` by name; ``columns`` and ``values`` (shape
+    (columns, N)) are timeseries.csv's table, one row per column.
+    """
+
+    def __init__(self, scenario_: Scenario, cpp: _dwell.sim.SimulationResult):
+        self.scenario = scenario_
+        self._cpp = cpp
+        series = cpp.series
+        self.columns: list[str] = list(series.columns)
+        table = series.values  # (N, columns), a copy
+        self.values: np.ndarray = np.ascontiguousarray(table.T)  # (columns, N)
+        self.values.setflags(write=False)
+        self.signals: dict[str, np.ndarray] = {}
+        groups: dict[str, list[tuple[int, int]]] = {}
+        for column, name in enumerate(self.columns):
+            match = _VECTOR_COLUMN.match(name)
+            if match:
+                groups.setdefault(match["signal"], []).append((int(match["index"]), column))
+            else:
+                self.signals[name] = self.values[column]
+        for signal, members in groups.items():
+            members.sort()
+            if [i for i, _ in members] != list(range(len(members))):
+                raise RuntimeError(f"time series: components of {signal} are not 0..n-1")
+            self.signals[signal] = self.values[[c for _, c in members]]
+            self.signals[signal].setflags(write=False)
+        self.cycles = list(cpp.cycles)
+        self.metrics: dict = cpp.metrics.to_dict()
+        self.summary: dict = scenario_.cpp.summary(cpp)
+
+    # python-control names and ours.
+    t = property(lambda self: self.signals["t"])
+    time = t
+    x = property(lambda self: self.signals["x"])
+    states = x
+    x_hat = property(lambda self: self.signals["x_hat"])
+    x_sigma = property(lambda self: self.signals["x_sigma"])
+    v = property(lambda self: self.signals["v"])
+    inputs = v
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        signals = self.__dict__.get("signals")
+        if signals is not None and name in signals:
+            return signals[name]
+        raise AttributeError(f"{type(self).__name__} has no attribute or signal {name!r}")
+
+    @property
+    def cpp(self) -> _dwell.sim.SimulationResult:
+        """The wrapped ``_dwell.sim.SimulationResult``."""
+        return self._cpp
+
+    @property
+    def events(self) -> dict[str, np.ndarray]:
+        """The events table (cycles.csv): one entry per excursion, column name -> 1-D array."""
+        return {name: np.array([getattr(c, attr) for c in self.cycles], dtype=dtype)
+                for name, attr, dtype in EVENT_COLUMNS}
+
+    def to_pandas(self):
+        """The time series as a pandas DataFrame with timeseries.csv's columns (``t`` first)."""
+        import pandas as pd
+
+        return pd.DataFrame(self.values.T.copy(), columns=self.columns)
+
+    def events_to_pandas(self):
+        """The events table as a pandas DataFrame with cycles.csv's columns."""
+        import pandas as pd
+
+        return pd.DataFrame(self.events)
+
+    def timeseries_csv(self) -> str:
+        """timeseries.csv, byte for byte as ``dwell run`` writes it."""
+        return self._cpp.timeseries_csv()
+
+    def cycles_csv(self) -> str:
+        """cycles.csv, byte for byte as ``dwell run`` writes it."""
+        return self._cpp.cycles_csv()
+
+    def write(self, directory: str | os.PathLike) -> str:
+        """Writes the run directory (timeseries.csv, cycles.csv, scenario.yaml, summary.json) as ``dwell run -o``."""
+        directory = os.fspath(directory)
+        self.scenario.cpp.write_run_directory(directory, self._cpp)
+        return directory
+
+    def __len__(self) -> int:
+        return self.values.shape[1]
+
+    def __repr__(self) -> str:
+        return (f"<dwell.Result {self.scenario.name}: {len(self)} samples, {self.metrics['cycles']} cycles, "
+                f"{self.metrics['violations']} violations>")
+
+
+# Sweeps (dwell/_sweep.py), last: that module imports this one's helpers lazily.
+from ._sweep import SweepResult, SweepSpec, make_spec, sweep  # noqa: E402

@@ -1,0 +1,231 @@
+"""Monte-Carlo sweeps from Python: locally on threads, or on a Dask cluster
+(``dwell.sweep``; this module is private so that the name ``dwell.sweep`` is
+the function, never a submodule).
+
+A sample is the pure C++ function ``run_sample(spec, index)`` (its seed is
+``sample_seed(master_seed, index)``, never anything that depends on which
+worker runs it) and ``format_row`` is the one place a row becomes text, so
+the results table assembled here, sorted by index, is byte-identical to the
+``results.csv`` that ``dwell sweep`` writes, for any ``--jobs``, any thread
+pool and any Dask cluster::
+
+    import dwell
+    spec = {"scenario": "ch3-sim", "samples": 8, "duration_s": 5,
+            "grid": {"disturbance.scale": ["1", "2"]}}
+    local = dwell.sweep(spec)                       # threads on this machine
+    from distributed import Client, LocalCluster
+    with LocalCluster(n_workers=2) as cluster, Client(cluster) as client:
+        remote = dwell.sweep(spec, client=client)   # the same sweep on Dask workers
+    assert local.table == remote.table
+    local.to_pandas()
+
+Dask workers must be able to ``import dwell`` and ``_dwell`` (the same
+build), and read the scenario when it is a YAML path rather than a built-in.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Iterable, Mapping
+from concurrent.futures import ThreadPoolExecutor
+from typing import Any
+
+import _dwell
+
+# dwell._api imports this module at its end (and re-exports sweep, SweepResult,
+# SweepSpec, make_spec as dwell.<name>); its helpers are imported where used,
+# so there is no import cycle whichever module is imported first.
+
+_sw = _dwell.sweep
+SweepSpec = _sw.SweepSpec
+SampleRow = _sw.SampleRow
+
+__all__ = ["SampleRow", "SweepResult", "SweepSpec", "make_spec", "sweep"]
+
+_SPEC_KEYS = {"scenario", "overrides", "grid", "samples", "samples_per_point", "seed", "master_seed", "duration_s"}
+
+
+def _invalid(parameter: str, message: str) -> Exception:
+    error = _dwell.InvalidParameter(message)
+    error.parameter = parameter
+    return error
+
+
+def _grid_axes(grid: Any) -> list:
+    """Grid axes from {key: [values]}, ["key=v1,v2", ...] or GridAxis objects. Values that are not str
+    are written as YAML (:func:`dwell.yaml_value`); a str is used verbatim, so it appears in the table
+    exactly as given (as `dwell sweep --grid key=v1,v2` does)."""
+    from ._api import yaml_value
+
+    if grid is None:
+        return []
+    axes = []
+    if isinstance(grid, Mapping):
+        for key, values in grid.items():
+            if isinstance(values, (str, bytes)) or not isinstance(values, Iterable):
+                raise TypeError(f"grid axis {key!r}: expected a list of values, got {values!r}")
+            axes.append(_sw.GridAxis(str(key), [yaml_value(v) for v in values]))
+        return axes
+    for axis in grid:
+        if isinstance(axis, str):
+            axes.append(_sw.parse_grid_axis(axis))
+        elif isinstance(axis, _sw.GridAxis):
+            axes.append(axis)
+        else:
+            raise TypeError(f"grid axis {axis!r}: expected 'key=v1,v2,...' or a GridAxis")
+    return axes
+
+
+def make_spec(spec: Any) -> SweepSpec:
+    """A :class:`SweepSpec` from a SweepSpec (returned as is) or a dict.
+
+    Dict keys (the CLI's names, or the C++ field names): ``scenario`` (built-in
+    name or YAML path), ``samples`` / ``samples_per_point`` (``-n``), ``grid``
+    ({key: [values]} or ["key=v1,v2"]), ``overrides`` (as for
+    :func:`dwell.load`, ``--set``), ``seed`` / ``master_seed`` (``--seed``),
+    ``duration_s`` (``--duration``). Raises InvalidParameter (ValueError) for a
+    malformed spec, TypeError for an unknown key.
+    """
+    from ._api import override_strings
+
+    if isinstance(spec, SweepSpec):
+        return spec
+    if not isinstance(spec, Mapping):
+        raise TypeError(f"sweep spec: expected a SweepSpec or a dict, got {type(spec).__name__}")
+    unknown = sorted(set(spec) - _SPEC_KEYS)
+    if unknown:
+        raise TypeError(f"sweep spec: unknown key(s) {', '.join(map(repr, unknown))}; expected: "
+                        + ", ".join(sorted(_SPEC_KEYS)))
+    for a, b in (("samples", "samples_per_point"), ("seed", "master_seed")):
+        if a in spec and b in spec:
+            raise TypeError(f"sweep spec: give {a!r} or {b!r}, not both")
+    if "scenario" not in spec:
+        raise _invalid("scenario", "sweep: no scenario given (a built-in name or a YAML file)")
+    scenario = spec["scenario"]
+    if isinstance(scenario, os.PathLike):
+        scenario = os.fspath(scenario)
+    out = SweepSpec(scenario=scenario,
+                    overrides=override_strings(spec.get("overrides"), duration_s=spec.get("duration_s")),
+                    grid=_grid_axes(spec.get("grid")))
+    samples = spec.get("samples", spec.get("samples_per_point", 1))
+    seed = spec.get("seed", spec.get("master_seed", 1))
+    for name, value in (("samples", samples), ("seed", seed)):
+        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+            raise _invalid(name, f"sweep: {name} = {value!r}; expected an integer >= {1 if name == 'samples' else 0}")
+    out.samples_per_point = samples
+    out.master_seed = seed
+    return out
+
+
+def _spec_state(spec: SweepSpec) -> tuple:
+    """Plain-data form of a spec (what the Dask tasks carry)."""
+    return (spec.scenario, list(spec.overrides), [(a.key, list(a.values)) for a in spec.grid],
+            spec.samples_per_point, spec.master_seed)
+
+
+def _spec_from_state(state: tuple) -> SweepSpec:
+    scenario, overrides, grid, samples, seed = state
+    return SweepSpec(scenario=scenario, overrides=overrides, grid=[_sw.GridAxis(k, v) for k, v in grid],
+                     samples_per_point=samples, master_seed=seed)
+
+
+def run_sample_line(index: int, state: tuple) -> tuple[int, str]:
+    """One sample's CSV line (the Dask task; also usable with any executor)."""
+    return index, _sw.format_row(_sw.run_sample(_spec_from_state(state), index))
+
+
+class SweepResult:
+    """The rows of a sweep, sorted by index, and the results table built from them.
+
+    ``table`` is results.csv's text, byte for byte; ``rows`` the SampleRows;
+    ``to_pandas()`` the table as a DataFrame; ``summary()`` the per grid point
+    statistics (summary.csv's content) as dicts.
+    """
+
+    def __init__(self, spec: SweepSpec, lines: list[tuple[int, str]]):
+        self.spec = spec
+        lines = sorted(lines)
+        expected = list(range(_sw.sample_count(spec)))
+        if [i for i, _ in lines] != expected:
+            raise RuntimeError("sweep: the executor did not return every sample exactly once")
+        self.header: str = _sw.format_header(spec)
+        self.lines: list[str] = [line for _, line in lines]
+        self.table: str = self.header + "\n" + "".join(line + "\n" for line in self.lines)
+        self._rows = None
+
+    @property
+    def rows(self) -> list:
+        """The SampleRows (parsed back from their lines: parse_row is format_row's exact inverse)."""
+        if self._rows is None:
+            self._rows = [_sw.parse_row(line, len(self.spec.grid)) for line in self.lines]
+        return self._rows
+
+    def summary(self) -> list[dict]:
+        """Per grid point: samples, violations, worst and mean peak/bound, mean dwell times."""
+        fields = ("grid_point", "grid_values", "samples", "samples_with_violations", "violations",
+                  "bound_violations", "threshold_violations", "late_reentries", "cycles", "max_peak_over_bound",
+                  "mean_peak_over_bound", "mean_max_dwell_s", "mean_min_dwell_s", "mean_rms_e", "max_peak_e")
+        return [{f: getattr(p, f) for f in fields} for p in _sw.summarize(self.spec, self.rows)]
+
+    def to_pandas(self):
+        """results.csv as a pandas DataFrame."""
+        import io
+
+        import pandas as pd
+
+        return pd.read_csv(io.StringIO(self.table))
+
+    def write(self, path: str | os.PathLike) -> str:
+        """Writes the table to `path` atomically (temporary file in the same directory, then rename)."""
+        path = os.fspath(path)
+        directory = os.path.dirname(os.path.abspath(path))
+        fd, temporary = tempfile.mkstemp(prefix=".results-", suffix=".tmp", dir=directory)
+        try:
+            with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
+                f.write(self.table)
+            os.replace(temporary, path)
+        except BaseException:
+            if os.path.exists(temporary):
+                os.remove(temporary)
+            raise
+        return path
+
+    def __len__(self) -> int:
+        return len(self.lines)
+
+    def __repr__(self) -> str:
+        return f"<dwell.SweepResult {self.spec.scenario}: {len(self)} samples, {len(self.spec.grid)} grid axes>"
+
+
+def sweep(spec: Any, client: Any = None, *, jobs: int | None = None) -> SweepResult:
+    """Runs every sample of `spec` (a SweepSpec or a dict, see :func:`make_spec`).
+
+    Without `client`: on `jobs` local threads (default: one per CPU; the C++
+    samples release the GIL). With a ``distributed.Client``: one task per
+    sample on the cluster's workers (``client.map``). Either way the rows are
+    sorted by index and formatted by the C++ FormatRow, so ``result.table`` is
+    byte-identical to the ``results.csv`` of ``dwell sweep`` with any ``--jobs``.
+    The spec and every grid point's scenario are validated here first, so a bad
+    key or value raises InvalidParameter (a ValueError) in the caller.
+    """
+    spec = make_spec(spec)
+    _sw.check_spec(spec)
+    count = _sw.sample_count(spec)
+    state = _spec_state(spec)
+    if client is not None:
+        if jobs is not None:
+            raise TypeError("sweep: jobs applies to local runs; the Dask cluster decides its own parallelism")
+        futures = client.map(run_sample_line, range(count), state=state, pure=True)
+        lines = client.gather(futures)
+    else:
+        if jobs is None:
+            jobs = os.cpu_count() or 1
+        if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+            raise ValueError(f"sweep: jobs = {jobs!r}; expected an integer >= 1")
+        if jobs == 1 or count <= 1:
+            lines = [run_sample_line(i, state) for i in range(count)]
+        else:
+            with ThreadPoolExecutor(max_workers=min(jobs, count)) as pool:
+                lines = list(pool.map(lambda i: run_sample_line(i, state), range(count)))
+    return SweepResult(spec, list(lines))

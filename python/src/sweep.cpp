@@ -1,0 +1,229 @@
+/// include/dwell/scenario/sweep.hpp: Monte-Carlo sweeps. A sample is the pure
+/// function (spec, index) -> SampleRow and FormatRow is the one place a row
+/// becomes text, so the Python package builds the results table from
+/// run_sample + format_row on any executor (local threads, Dask workers) and
+/// gets the bytes `dwell sweep` writes. run_sample and run_sweep release the GIL.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "common.hpp"
+#include "dwell/scenario/scenario.hpp"
+#include "dwell/scenario/sweep.hpp"
+
+namespace dwell::python {
+
+using namespace pybind11::literals;
+
+namespace {
+
+using scenario::GridAxis;
+using scenario::SweepSpec;
+
+py::tuple SpecState(const SweepSpec& s) {
+  py::list grid;
+  for (const auto& a : s.grid) grid.append(py::make_tuple(a.key, a.values));
+  return py::make_tuple(s.scenario, s.overrides, grid, s.samples_per_point, s.master_seed);
+}
+
+SweepSpec SpecFromState(const py::tuple& t) {
+  if (t.size() != 5) throw std::runtime_error("SweepSpec: invalid pickled state");
+  SweepSpec s;
+  s.scenario = t[0].cast<std::string>();
+  s.overrides = t[1].cast<std::vector<std::string>>();
+  for (const auto& axis : t[2].cast<py::list>()) {
+    const auto pair = axis.cast<py::tuple>();
+    s.grid.push_back(GridAxis{pair[0].cast<std::string>(), pair[1].cast<std::vector<std::string>>()});
+  }
+  s.samples_per_point = t[3].cast<std::size_t>();
+  s.master_seed = t[4].cast<std::uint64_t>();
+  return s;
+}
+
+void RequireIndex(const SweepSpec& spec, std::size_t index) {
+  const std::size_t n = scenario::SampleCount(spec);
+  if (index >= n) {
+    throw py::index_error("sample index " + std::to_string(index) + " out of range: the sweep has " +
+                          std::to_string(n) + " samples");
+  }
+}
+
+}  // namespace
+
+void InitSweep(py::module_& m) {
+  using namespace dwell::scenario;
+
+  py::class_<GridAxis> axis(m, "GridAxis", "One grid axis: a scenario key and its values (YAML text each).");
+  axis.def(py::init([](std::string key, std::vector<std::string> values) { return GridAxis{std::move(key), std::move(values)}; }),
+           "key"_a, "values"_a)
+      .def_readwrite("key", &GridAxis::key)
+      .def_readwrite("values", &GridAxis::values);
+  DefFieldRepr(axis, {"key", "values"});
+  m.def("parse_grid_axis", &ParseGridAxis, "text"_a,
+        "'key=v1,v2,...' as `dwell sweep --grid`; commas inside [...] or {...} do not split.");
+
+  py::class_<SweepSpec> spec(m, "SweepSpec",
+                             "What a sweep computes: scenario, overrides for every sample, grid axes, samples per\n"
+                             "grid point, master seed. Sample i is replicate i % samples_per_point of grid point\n"
+                             "i // samples_per_point (last axis fastest); its seed is sample_seed(master_seed, i).");
+  spec.def_readwrite("scenario", &SweepSpec::scenario, "built-in name or YAML path")
+      .def_readwrite("overrides", &SweepSpec::overrides, "'key=value' applied to every sample ('seed' not allowed)")
+      .def_readwrite("grid", &SweepSpec::grid)
+      .def_readwrite("samples_per_point", &SweepSpec::samples_per_point)
+      .def_readwrite("master_seed", &SweepSpec::master_seed)
+      .def(py::pickle(&SpecState, &SpecFromState));
+  DefKeywordInit(spec, {"scenario", "overrides", "grid", "samples_per_point", "master_seed"});
+  DefFieldRepr(spec, {"scenario", "overrides", "grid", "samples_per_point", "master_seed"});
+
+  m.def("validate_spec", &ValidateSpec, "spec"_a,
+        "InvalidParameter naming the field when the spec is malformed (does not load the scenario).");
+  m.def(
+      "check_spec",
+      [](const SweepSpec& s) {
+        ValidateSpec(s);
+        for (std::size_t point = 0; point < GridPointCount(s); ++point) {
+          (void)LoadScenario(s.scenario, SampleOverrides(s, point * s.samples_per_point));
+        }
+      },
+      "spec"_a,
+      "validate_spec, then loads every grid point's scenario once (as run_sweep does before any sample runs),\n"
+      "so a bad scenario, key or value raises here, in the caller, not on a worker.");
+  m.def("grid_point_count", &GridPointCount, "spec"_a);
+  m.def("sample_count", &SampleCount, "spec"_a, "grid points x samples_per_point");
+  m.def(
+      "grid_point_of",
+      [](const SweepSpec& s, std::size_t index) {
+        RequireIndex(s, index);
+        return GridPointOf(s, index);
+      },
+      "spec"_a, "index"_a);
+  m.def(
+      "grid_values",
+      [](const SweepSpec& s, std::size_t point) {
+        if (point >= GridPointCount(s)) throw py::index_error("grid point " + std::to_string(point) + " out of range");
+        return GridValues(s, point);
+      },
+      "spec"_a, "point"_a);
+  m.def("sample_seed", &SampleSeed, "master_seed"_a, "index"_a,
+        "Seed of sample `index`: SplitMix64 of the master seed mixed with the index.");
+  m.def(
+      "sample_overrides",
+      [](const SweepSpec& s, std::size_t index) {
+        RequireIndex(s, index);
+        return SampleOverrides(s, index);
+      },
+      "spec"_a, "index"_a, "spec.overrides, the grid point's 'key=value's, then 'seed=<sample seed>'.");
+
+  py::class_<SampleRow> row(m, "SampleRow", "One result row: sample identity and its metrics.");
+  row.def_readonly("index", &SampleRow::index)
+      .def_readonly("seed", &SampleRow::seed)
+      .def_readonly("grid_point", &SampleRow::grid_point)
+      .def_readonly("grid_values", &SampleRow::grid_values)
+      .def_readonly("cycles", &SampleRow::cycles)
+      .def_readonly("violations", &SampleRow::violations)
+      .def_readonly("bound_violations", &SampleRow::bound_violations, "(2-33)")
+      .def_readonly("threshold_violations", &SampleRow::threshold_violations, "(2-34)")
+      .def_readonly("late_reentries", &SampleRow::late_reentries)
+      .def_readonly("peak_over_bound", &SampleRow::peak_over_bound)
+      .def_readonly("peak_bounded_value", &SampleRow::peak_bounded_value)
+      .def_readonly("upper_bound", &SampleRow::upper_bound)
+      .def_readonly("mean_max_dwell_s", &SampleRow::mean_max_dwell_s)
+      .def_readonly("mean_min_dwell_s", &SampleRow::mean_min_dwell_s)
+      .def_readonly("rms_e", &SampleRow::rms_e)
+      .def_readonly("peak_e", &SampleRow::peak_e)
+      .def("format", &FormatRow, "The row's CSV line (no newline), as results.csv.")
+      .def(py::pickle(
+          [](const SampleRow& r) { return py::make_tuple(FormatRow(r), r.grid_values.size()); },
+          [](const py::tuple& t) { return ParseRow(t[0].cast<std::string>(), t[1].cast<std::size_t>()); }));
+  DefFieldRepr(row, {"index", "seed", "grid_point", "cycles", "violations", "peak_over_bound"});
+
+  m.def(
+      "run_sample",
+      [](const SweepSpec& s, std::size_t index) {
+        RequireIndex(s, index);
+        py::gil_scoped_release release;
+        return RunSample(s, index);
+      },
+      "spec"_a, "index"_a,
+      "Runs sample `index`: loads the scenario with sample_overrides(spec, index) and simulates it. Pure:\n"
+      "same arguments, same row, on any thread, process or machine with the same build. GIL released.");
+  m.def("format_header", py::overload_cast<const SweepSpec&>(&FormatHeader), "spec"_a,
+        "results.csv header (no newline).");
+  m.def("format_header", py::overload_cast<const std::vector<std::string>&>(&FormatHeader), "grid_keys"_a);
+  m.def("format_row", &FormatRow, "row"_a, "One CSV line (no newline); the single source of a row's text.");
+  m.def("parse_row", &ParseRow, "line"_a, "grid_axes"_a, "Inverse of format_row.");
+
+  py::class_<Shard> shard(m, "Shard", "Shard k/N runs the sample indices i with i % N == k - 1.");
+  shard.def(py::init([](std::size_t index, std::size_t count) { return Shard{index, count}; }), "index"_a = 0,
+            "count"_a = 1, "index is 0-based")
+      .def_readwrite("index", &Shard::index)
+      .def_readwrite("count", &Shard::count)
+      .def("__str__", &Shard::ToString);
+  DefFieldRepr(shard, {"index", "count"});
+  m.def("parse_shard", &ParseShard, "text"_a, "'k/N' with 1 <= k <= N.");
+  m.def("shard_indices", &ShardIndices, "spec"_a, "shard"_a);
+
+  py::class_<PointSummary>(m, "PointSummary", "Statistics of one grid point over its samples.")
+      .def_readonly("grid_point", &PointSummary::grid_point)
+      .def_readonly("grid_values", &PointSummary::grid_values)
+      .def_readonly("samples", &PointSummary::samples)
+      .def_readonly("samples_with_violations", &PointSummary::samples_with_violations)
+      .def_readonly("violations", &PointSummary::violations)
+      .def_readonly("bound_violations", &PointSummary::bound_violations)
+      .def_readonly("threshold_violations", &PointSummary::threshold_violations)
+      .def_readonly("late_reentries", &PointSummary::late_reentries)
+      .def_readonly("cycles", &PointSummary::cycles)
+      .def_readonly("max_peak_over_bound", &PointSummary::max_peak_over_bound)
+      .def_readonly("mean_peak_over_bound", &PointSummary::mean_peak_over_bound)
+      .def_readonly("mean_max_dwell_s", &PointSummary::mean_max_dwell_s)
+      .def_readonly("mean_min_dwell_s", &PointSummary::mean_min_dwell_s)
+      .def_readonly("mean_rms_e", &PointSummary::mean_rms_e)
+      .def_readonly("max_peak_e", &PointSummary::max_peak_e);
+  m.def("summarize", &Summarize, "spec"_a, "rows"_a, "Per grid point statistics of `rows` (sorted by index).");
+
+  py::class_<SweepProgress>(m, "SweepProgress")
+      .def_readonly("done", &SweepProgress::done)
+      .def_readonly("total", &SweepProgress::total)
+      .def_readonly("resumed", &SweepProgress::resumed);
+  py::class_<SweepReport>(m, "SweepReport")
+      .def_readonly("total", &SweepReport::total)
+      .def_readonly("resumed", &SweepReport::resumed)
+      .def_readonly("computed", &SweepReport::computed)
+      .def_readonly("wall_s", &SweepReport::wall_s)
+      .def_readonly("summary", &SweepReport::summary);
+
+  m.def(
+      "run_sweep",
+      [](const SweepSpec& s, const std::string& directory, std::size_t jobs, const Shard& which,
+         const std::optional<py::function>& on_progress) {
+        SweepOptions options;
+        options.jobs = jobs;
+        options.shard = which;
+        if (on_progress) {
+          std::shared_ptr<py::function> held(new py::function(*on_progress), [](py::function* p) {
+            py::gil_scoped_acquire gil;
+            delete p;
+          });
+          options.on_progress = [held](const SweepProgress& p) {
+            py::gil_scoped_acquire gil;
+            (*held)(p);
+          };
+        }
+        py::gil_scoped_release release;
+        return RunSweep(s, std::filesystem::path(directory), options);
+      },
+      "spec"_a, "directory"_a, "jobs"_a = 1, "shard"_a = Shard{}, "on_progress"_a = py::none(),
+      "The C++ sweep engine (as `dwell sweep`): runs or resumes `shard` into `directory` on `jobs` threads\n"
+      "(results.csv, timings.csv, summary.json/.csv, sweep.json). GIL released.");
+  m.def(
+      "merge_sweeps",
+      [](const std::vector<std::string>& shards, const std::string& output) {
+        std::vector<std::filesystem::path> paths(shards.begin(), shards.end());
+        py::gil_scoped_release release;
+        return MergeSweeps(paths, std::filesystem::path(output));
+      },
+      "shards"_a, "output"_a, "Merges the finished shard directories of one sweep into `output`.");
+}
+
+}  // namespace dwell::python

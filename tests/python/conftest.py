@@ -1,0 +1,122 @@
+"""Shared fixtures for the Python tests: the `dwell` binary and run directories made with it.
+
+The binary comes from DWELL_BINARY (scripts/test.sh sets it to
+build/release/apps/dwell/dwell); without it the newest build/*/apps/dwell/dwell
+is used. Run directories are made once per session into a temporary
+directory; tests that damage one work on a copy.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+from typing import Callable, Dict, List, Optional
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+PYTHON_DIR = ROOT / "python"
+if str(PYTHON_DIR) not in sys.path:
+    sys.path.insert(0, str(PYTHON_DIR))
+
+
+def find_binary() -> Optional[Path]:
+    named = os.environ.get("DWELL_BINARY")
+    if named:
+        path = Path(named)
+        if not path.is_absolute():
+            path = ROOT / path
+        return path if path.is_file() else None
+    candidates = [p for p in (ROOT / "build").glob("*/apps/dwell/dwell") if p.is_file() and os.access(p, os.X_OK)]
+    return max(candidates, key=lambda p: p.stat().st_mtime) if candidates else None
+
+
+def builtin_scenarios(binary: Optional[Path]) -> List[str]:
+    if binary is not None:
+        listing = subprocess.run([str(binary), "list"], capture_output=True, text=True, check=False)
+        names = [line.split()[0] for line in listing.stdout.splitlines() if line.strip()]
+        if listing.returncode == 0 and names:
+            return names
+    return sorted(p.stem for p in (ROOT / "scenarios").glob("*.yaml"))
+
+
+def pytest_generate_tests(metafunc: pytest.Metafunc) -> None:
+    # Tests taking `builtin_scenario` run once per built-in scenario of `dwell list`.
+    if "builtin_scenario" in metafunc.fixturenames:
+        metafunc.parametrize("builtin_scenario", builtin_scenarios(find_binary()))
+
+
+@pytest.fixture(scope="session")
+def dwell_binary() -> Path:
+    binary = find_binary()
+    if binary is None:
+        pytest.fail("no dwell binary: build it (cmake --preset release && cmake --build --preset release) "
+                    "or set DWELL_BINARY to its path" +
+                    (f" (DWELL_BINARY={os.environ['DWELL_BINARY']} does not exist)" if os.environ.get("DWELL_BINARY") else ""),
+                    pytrace=False)
+    return binary
+
+
+def _help(binary: Path, *args: str) -> str:
+    return subprocess.run([str(binary), *args, "--help"], capture_output=True, text=True, check=False).stdout
+
+
+@pytest.fixture(scope="session")
+def run_has_no_report_flag(dwell_binary: Path) -> bool:
+    return "--no-report" in _help(dwell_binary, "run")
+
+
+@pytest.fixture(scope="session")
+def cli_has_report(dwell_binary: Path) -> bool:
+    listing = _help(dwell_binary)
+    return any(line.strip().startswith("report") for line in listing.splitlines())
+
+
+@pytest.fixture(scope="session")
+def make_run(tmp_path_factory: pytest.TempPathFactory, dwell_binary: Path, run_has_no_report_flag: bool
+             ) -> Callable[..., Path]:
+    """make_run(scenario, *extra_args) -> a run directory (data only), made once per session."""
+    made: Dict[tuple, Path] = {}
+    base = tmp_path_factory.mktemp("runs")
+
+    def make(scenario: str, *extra: str) -> Path:
+        key = (scenario, *extra)
+        if key not in made:
+            directory = base / f"{scenario}-{len(made)}"
+            args = [str(dwell_binary), "run", scenario, "-o", str(directory), "-q", *extra]
+            if run_has_no_report_flag:
+                args.append("--no-report")
+            done = subprocess.run(args, capture_output=True, text=True, check=False)
+            assert done.returncode == 0, f"{' '.join(args)} failed ({done.returncode}): {done.stderr}"
+            made[key] = directory
+        return made[key]
+
+    return make
+
+
+@pytest.fixture
+def copy_run(make_run: Callable[..., Path], tmp_path: Path) -> Callable[..., Path]:
+    """copy_run(scenario) -> a private copy of the scenario's run directory, free to damage."""
+    def copy(scenario: str, *extra: str) -> Path:
+        target = tmp_path / f"{scenario}-copy"
+        shutil.copytree(make_run(scenario, *extra), target)
+        for generated in ("figures", "report.html"):
+            path = target / generated
+            if path.is_dir():
+                shutil.rmtree(path)
+            elif path.exists():
+                path.unlink()
+        return target
+    return copy
+
+
+def report_env(extra_path: Optional[str] = None) -> Dict[str, str]:
+    """Environment for `python3 -m dwell.report`: the package on PYTHONPATH (after extra_path, if any)."""
+    env = dict(os.environ)
+    parts = [p for p in (extra_path, str(PYTHON_DIR), env.get("PYTHONPATH")) if p]
+    env["PYTHONPATH"] = os.pathsep.join(parts)
+    env.pop("DWELL_REPORT_PROG", None)
+    return env

@@ -1,0 +1,150 @@
+"""dwell.sweep: the results table is byte-identical for local threads (any
+count), a Dask LocalCluster with two workers, the C++ engine in-process
+(RunSweep, --jobs 1 and 2) and the `dwell sweep` command line.
+
+Skipped when `_dwell` is not built; the Dask tests are skipped without
+Debian's python3-distributed, the CLI ones without a `dwell` binary in the
+same build tree (or DWELL_BINARY).
+"""
+
+from __future__ import annotations
+
+import os
+import pickle
+import subprocess
+from pathlib import Path
+
+import pytest
+
+_dwell = pytest.importorskip("_dwell")
+dsweep = pytest.importorskip("dwell._sweep")
+
+SPEC = {
+    "scenario": "ch3-sim",
+    "samples": 3,
+    "seed": 11,
+    "duration_s": 4,
+    "overrides": {"dwell.V_T": 2e-4},
+    "grid": {"disturbance.scale": ["1", "2.5"]},
+}
+CLI_ARGS = ["ch3-sim", "-n", "3", "--seed", "11", "--duration", "4", "--set", "dwell.V_T=0.0002",
+            "--grid", "disturbance.scale=1,2.5"]
+
+
+def cli_binary() -> Path | None:
+    same_build = Path(_dwell.__file__).resolve().parent.parent / "apps" / "dwell" / "dwell"
+    if same_build.is_file() and os.access(same_build, os.X_OK):
+        return same_build
+    named = os.environ.get("DWELL_BINARY")
+    return Path(named) if named and Path(named).is_file() else None
+
+
+@pytest.fixture(scope="module")
+def local_table() -> str:
+    result = dsweep.sweep(SPEC, jobs=1)
+    assert len(result) == 6
+    return result.table
+
+
+def test_dwell_sweep_is_the_function():
+    import dwell
+    import dwell._api as api
+
+    assert api.sweep is dsweep.sweep and api.SweepResult is dsweep.SweepResult
+    assert callable(dwell.sweep) and dwell.sweep is dsweep.sweep  # the package forwards to dwell._api
+
+
+def test_spec_from_a_dict_matches_the_cli_spec():
+    spec = dsweep.make_spec(SPEC)
+    assert spec.scenario == "ch3-sim" and spec.samples_per_point == 3 and spec.master_seed == 11
+    assert spec.overrides == ["dwell.V_T=0.0002", "duration_s=4"]  # --set first, then --duration, as the CLI
+    assert [(a.key, a.values) for a in spec.grid] == [("disturbance.scale", ["1", "2.5"])]
+    assert _dwell.sweep.sample_count(spec) == 6 and _dwell.sweep.grid_point_of(spec, 4) == 1
+    assert _dwell.sweep.sample_overrides(spec, 4)[-1] == f"seed={_dwell.sweep.sample_seed(11, 4)}"
+    clone = pickle.loads(pickle.dumps(spec))
+    assert (clone.scenario, clone.overrides, clone.samples_per_point) == (spec.scenario, spec.overrides, 3)
+    same = dsweep.make_spec({"scenario": "ch3-sim", "samples_per_point": 3, "master_seed": 11,
+                             "overrides": ["dwell.V_T=0.0002"], "duration_s": 4,
+                             "grid": ["disturbance.scale=1,2.5"]})
+    assert _dwell.sweep.format_header(same) == _dwell.sweep.format_header(spec)
+
+
+def test_local_tables_are_identical_for_any_thread_count(local_table):
+    assert dsweep.sweep(SPEC, jobs=2).table == local_table
+    assert dsweep.sweep(SPEC, jobs=5).table == local_table
+    lines = local_table.splitlines()
+    assert lines[0].startswith("index,seed,grid_point,disturbance.scale,cycles,violations,")
+    assert [line.split(",")[0] for line in lines[1:]] == [str(i) for i in range(6)]
+    assert [line.split(",")[3] for line in lines[1:]] == ["1"] * 3 + ["2.5"] * 3
+
+
+def test_local_table_equals_the_cpp_engine_with_one_and_two_jobs(local_table, tmp_path):
+    spec = dsweep.make_spec(SPEC)
+    for jobs in (1, 2):
+        directory = tmp_path / f"jobs{jobs}"
+        report = _dwell.sweep.run_sweep(spec, str(directory), jobs=jobs)
+        assert report.total == 6 and report.computed == 6
+        assert (directory / "results.csv").read_text() == local_table
+
+
+def test_local_table_equals_dwell_sweep_on_the_command_line(local_table, tmp_path):
+    binary = cli_binary()
+    if binary is None:
+        pytest.skip("no dwell binary in this build tree (and DWELL_BINARY unset)")
+    listing = subprocess.run([str(binary), "--help"], capture_output=True, text=True, check=False).stdout
+    if not any(line.strip().startswith("sweep") for line in listing.splitlines()):
+        pytest.skip(f"{binary} has no 'sweep' command yet (the in-process C++ engine is compared above)")
+    for jobs in ("1", "2"):
+        out = tmp_path / f"cli{jobs}"
+        done = subprocess.run([str(binary), "sweep", *CLI_ARGS, "--jobs", jobs, "-o", str(out), "-q"],
+                              capture_output=True, text=True, check=False)
+        assert done.returncode == 0, done.stderr
+        assert (out / "results.csv").read_bytes() == local_table.encode()
+
+
+# Debian 12's distributed 2022.12 with its tornado 6.2 warns on every cluster start.
+@pytest.mark.filterwarnings("ignore:make_current is deprecated:DeprecationWarning")
+@pytest.mark.parametrize("processes", [True, False], ids=["processes", "threads"])
+def test_dask_local_cluster_with_two_workers_gives_the_same_table(local_table, processes):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=processes, dashboard_address=None,
+                                  silence_logs=40) as cluster, distributed.Client(cluster) as client:
+        assert len(client.scheduler_info()["workers"]) == 2
+        result = dsweep.sweep(SPEC, client=client)
+        workers = client.run(lambda: __import__("_dwell").__file__)
+        assert len(workers) == 2
+    assert result.table == local_table
+
+
+def test_result_table_tools(local_table, tmp_path):
+    pd = pytest.importorskip("pandas")
+    result = dsweep.sweep(SPEC, jobs=2)
+    frame = result.to_pandas()
+    assert isinstance(frame, pd.DataFrame) and len(frame) == 6
+    assert list(frame.columns) == local_table.splitlines()[0].split(",")
+    assert [r.index for r in result.rows] == list(range(6))
+    assert [r.format() for r in result.rows] == local_table.splitlines()[1:]
+    assert pickle.loads(pickle.dumps(result.rows[4])).format() == result.rows[4].format()
+    summary = result.summary()
+    assert [p["grid_values"] for p in summary] == [["1"], ["2.5"]] and all(p["samples"] == 3 for p in summary)
+    path = result.write(tmp_path / "results.csv")
+    assert Path(path).read_text() == local_table
+
+
+def test_bad_specs_raise_in_the_caller():
+    with pytest.raises(_dwell.InvalidParameter, match="estimator.gain = -1; expected > 0"):
+        dsweep.sweep(dict(SPEC, overrides={"estimator.gain": -1}))
+    with pytest.raises(ValueError, match="seed"):
+        dsweep.sweep(dict(SPEC, overrides=["seed=3"]))
+    with pytest.raises(ValueError, match="no such built-in scenario"):
+        dsweep.sweep(dict(SPEC, scenario="no-such"))
+    with pytest.raises(ValueError, match="disturbance.scale"):
+        dsweep.sweep(dict(SPEC, grid={"disturbance.scale": ["-1"]}))
+    with pytest.raises(TypeError, match="unknown key"):
+        dsweep.make_spec(dict(SPEC, sample=3))
+    with pytest.raises(ValueError, match="samples"):
+        dsweep.sweep(dict(SPEC, samples=0))
+    with pytest.raises(ValueError, match="jobs"):
+        dsweep.sweep(SPEC, jobs=0)
+    with pytest.raises(IndexError):
+        _dwell.sweep.run_sample(dsweep.make_spec(SPEC), 6)

@@ -1,0 +1,461 @@
+// Monte-Carlo sweeps: a sample is a pure function of (spec, index); the
+// results table is byte-identical for any thread count, for merged shards and
+// after an interrupted run is resumed; the dwell-time promises hold inside
+// the assumed disturbance bound and break outside it.
+#include "dwell/scenario/sweep.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "dwell/error.hpp"
+#include "dwell/scenario/scenario.hpp"
+#include "sweep_command.hpp"
+
+namespace dwell::scenario {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path ScratchRoot() { return fs::temp_directory_path() / ("dwell-sweep-test-" + std::to_string(::getpid())); }
+
+fs::path Scratch(const std::string& name) {
+  const fs::path dir = ScratchRoot() / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir.parent_path());
+  return dir;
+}
+
+/// Removes this process's scratch directories after the last test.
+class RemoveScratch : public ::testing::Environment {
+ public:
+  void TearDown() override { fs::remove_all(ScratchRoot()); }
+};
+[[maybe_unused]] ::testing::Environment* const kRemoveScratch = ::testing::AddGlobalTestEnvironment(new RemoveScratch);
+
+std::string Slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void Spit(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::stringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+/// Small and fast: ch4-reset for 20 s, two grid points × 5 samples.
+SweepSpec SmallSpec() {
+  SweepSpec spec;
+  spec.scenario = "ch4-reset";
+  spec.overrides = {"duration_s=20"};
+  spec.grid = {{"disturbance.scale", {"1", "2"}}};
+  spec.samples_per_point = 5;
+  spec.master_seed = 7;
+  return spec;
+}
+
+SweepOptions Jobs(std::size_t jobs, Shard shard = {}) {
+  SweepOptions o;
+  o.jobs = jobs;
+  o.shard = shard;
+  return o;
+}
+
+// ---- the sample list ------------------------------------------------------
+
+TEST(SweepSpec, GridAxisSplitsAtTopLevelCommasOnly) {
+  const GridAxis a = ParseGridAxis("disturbance.scale=1, 2.5 ,3");
+  EXPECT_EQ(a.key, "disturbance.scale");
+  EXPECT_EQ(a.values, (std::vector<std::string>{"1", "2.5", "3"}));
+  const GridAxis w = ParseGridAxis("planner.weights=[0,0.3,0.4,0.3],[0,0.4,0.3,0.3]");
+  EXPECT_EQ(w.values, (std::vector<std::string>{"[0,0.3,0.4,0.3]", "[0,0.4,0.3,0.3]"}));
+  for (const char* bad : {"disturbance.scale", "=1,2", "k=", "k=1,,2", "k=1,"}) {
+    EXPECT_THROW(ParseGridAxis(bad), InvalidParameter) << bad;
+  }
+}
+
+TEST(SweepSpec, ShardSyntax) {
+  const Shard s = ParseShard("2/4");
+  EXPECT_EQ(s.index, 1u);
+  EXPECT_EQ(s.count, 4u);
+  EXPECT_EQ(s.ToString(), "2/4");
+  for (const char* bad : {"0/4", "5/4", "1/0", "2", "a/b", "1/2/3", "-1/2", ""}) {
+    EXPECT_THROW(ParseShard(bad), InvalidParameter) << bad;
+  }
+}
+
+TEST(SweepSpec, RejectsSeedOverridesAndDuplicateAxes) {
+  SweepSpec spec = SmallSpec();
+  spec.overrides.push_back("seed=3");
+  EXPECT_THROW(ValidateSpec(spec), InvalidParameter);
+  spec = SmallSpec();
+  spec.grid.push_back({"disturbance.scale", {"4"}});
+  EXPECT_THROW(ValidateSpec(spec), InvalidParameter);
+  spec = SmallSpec();
+  spec.samples_per_point = 0;
+  EXPECT_THROW(ValidateSpec(spec), InvalidParameter);
+  EXPECT_NO_THROW(ValidateSpec(SmallSpec()));
+}
+
+TEST(SweepSpec, IndexNamesGridPointAndReplicateLastAxisFastest) {
+  SweepSpec spec;
+  spec.scenario = "ch4-reset";
+  spec.grid = {{"a", {"1", "2"}}, {"b", {"x", "y", "z"}}};
+  spec.samples_per_point = 4;
+  EXPECT_EQ(GridPointCount(spec), 6u);
+  EXPECT_EQ(SampleCount(spec), 24u);
+  EXPECT_EQ(GridPointOf(spec, 0), 0u);
+  EXPECT_EQ(GridPointOf(spec, 7), 1u);
+  EXPECT_EQ(GridValues(spec, 1), (std::vector<std::string>{"1", "y"}));
+  EXPECT_EQ(GridValues(spec, 3), (std::vector<std::string>{"2", "x"}));
+  const auto o = SampleOverrides(spec, 13);  // point 3, replicate 1
+  EXPECT_EQ(o, (std::vector<std::string>{"a=2", "b=x", "seed=" + std::to_string(SampleSeed(spec.master_seed, 13))}));
+}
+
+TEST(SweepSpec, SampleSeedsDependOnMasterSeedAndIndexOnly) {
+  std::set<std::uint64_t> seeds;
+  for (std::size_t i = 0; i < 1000; ++i) seeds.insert(SampleSeed(1, i));
+  EXPECT_EQ(seeds.size(), 1000u);
+  EXPECT_EQ(SampleSeed(1, 5), SampleSeed(1, 5));
+  EXPECT_NE(SampleSeed(1, 5), SampleSeed(2, 5));
+}
+
+TEST(SweepRow, FormatAndParseRoundTripWithQuotedGridValues) {
+  SampleRow r;
+  r.index = 12;
+  r.seed = 18446744073709551615ULL;
+  r.grid_point = 2;
+  r.grid_values = {"[0,0.3,0.4,0.3]", "1"};
+  r.cycles = 3;
+  r.violations = 1;
+  r.bound_violations = 1;
+  r.peak_over_bound = 1.0 / 3.0;
+  r.peak_bounded_value = 0.3;
+  r.upper_bound = 0.9;
+  r.mean_max_dwell_s = 18;
+  r.rms_e = 1e-7;
+  r.peak_e = 2.5;
+  const std::string line = FormatRow(r);
+  EXPECT_EQ(line, "12,18446744073709551615,2,\"[0,0.3,0.4,0.3]\",1,3,1,1,0,0,0.333333333333,0.3,0.9,18,0,1e-07,2.5");
+  EXPECT_EQ(FormatRow(ParseRow(line, 2)), line);
+  EXPECT_THROW(ParseRow(line, 1), std::invalid_argument);
+  EXPECT_THROW(ParseRow("12,1,2,x,1,3,1,1,0,0,0.33333333333333,0.3,0.9,18,0,1e-07,2.5", 2), std::invalid_argument);
+  EXPECT_EQ(FormatHeader(std::vector<std::string>{"planner.weights", "disturbance.scale"}),
+            "index,seed,grid_point,planner.weights,disturbance.scale,cycles,violations,bound_violations,"
+            "threshold_violations,late_reentries,peak_over_bound,peak_bounded_value,upper_bound,mean_max_dwell_s,"
+            "mean_min_dwell_s,rms_e,peak_e");
+}
+
+// ---- determinism ----------------------------------------------------------
+
+TEST(Sweep, ResultsAreByteIdenticalForOneAndTwoThreads) {
+  SweepSpec spec;  // ch3-sim: the benchmark scenario, short runs
+  spec.scenario = "ch3-sim";
+  spec.overrides = {"duration_s=5"};
+  spec.grid = {{"disturbance.scale", {"1", "3"}}};
+  spec.samples_per_point = 4;
+  const fs::path one = Scratch("jobs1"), two = Scratch("jobs2");
+  const SweepReport r1 = RunSweep(spec, one, Jobs(1));
+  const SweepReport r2 = RunSweep(spec, two, Jobs(2));
+  EXPECT_EQ(r1.computed, 8u);
+  EXPECT_EQ(r2.computed, 8u);
+  const std::string table = Slurp(one / "results.csv");
+  EXPECT_EQ(table, Slurp(two / "results.csv"));
+  EXPECT_EQ(Slurp(one / "summary.csv"), Slurp(two / "summary.csv"));
+  EXPECT_EQ(Slurp(one / "summary.json"), Slurp(two / "summary.json"));
+  const auto lines = Lines(table);
+  ASSERT_EQ(lines.size(), 9u);
+  EXPECT_EQ(lines[0], FormatHeader(spec));
+  for (std::size_t i = 0; i < 8; ++i) EXPECT_EQ(lines[i + 1].substr(0, lines[i + 1].find(',')), std::to_string(i));
+  EXPECT_EQ(table.find("wall"), std::string::npos);  // timings live in timings.csv
+  EXPECT_EQ(Lines(Slurp(two / "timings.csv")).size(), 9u);
+}
+
+TEST(Sweep, SampleRerunAloneEqualsItsRow) {
+  const SweepSpec spec = SmallSpec();
+  const fs::path dir = Scratch("rerun");
+  const SweepReport report = RunSweep(spec, dir, Jobs(2));
+  const auto lines = Lines(Slurp(dir / "results.csv"));
+  std::vector<SampleRow> rows;
+  for (std::size_t i = 0; i < SampleCount(spec); ++i) {
+    rows.push_back(RunSample(spec, i));
+    EXPECT_EQ(FormatRow(rows.back()), lines[i + 1]) << i;
+  }
+  // The summary of fresh rows equals the one written from the table (both use the rows' text).
+  const auto summary = Summarize(spec, rows);
+  ASSERT_EQ(summary.size(), report.summary.size());
+  for (std::size_t p = 0; p < summary.size(); ++p) {
+    EXPECT_EQ(summary[p].mean_peak_over_bound, report.summary[p].mean_peak_over_bound);
+    EXPECT_EQ(summary[p].mean_rms_e, report.summary[p].mean_rms_e);
+    EXPECT_EQ(summary[p].samples, 5u);
+  }
+  // ... and equals a plain `dwell run` of the same overrides (the sweep's
+  // decimation of the unused time series does not touch the metrics).
+  const sim::Metrics m = RunScenario(LoadScenario(spec.scenario, SampleOverrides(spec, 6))).metrics;
+  const SampleRow row = RunSample(spec, 6);
+  EXPECT_EQ(row.peak_over_bound, m.peak_over_bound);
+  EXPECT_EQ(row.rms_e, m.rms_e);
+  EXPECT_EQ(row.cycles, m.cycles);
+  EXPECT_EQ(row.seed, SampleSeed(spec.master_seed, 6));
+  EXPECT_THROW(RunSample(spec, SampleCount(spec)), InvalidParameter);
+}
+
+TEST(Sweep, MergedShardsEqualTheUnshardedTable) {
+  const SweepSpec spec = SmallSpec();
+  const fs::path whole = Scratch("whole");
+  RunSweep(spec, whole, Jobs(2));
+  std::vector<fs::path> shards;
+  std::size_t rows = 0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    shards.push_back(Scratch("shard" + std::to_string(k + 1)));
+    const SweepReport r = RunSweep(spec, shards.back(), Jobs(1, Shard{k, 3}));
+    rows += r.total;
+  }
+  EXPECT_EQ(rows, SampleCount(spec));
+  // Shard 2/3 holds exactly the indices i % 3 == 1.
+  const auto second = Lines(Slurp(shards[1] / "results.csv"));
+  ASSERT_EQ(second.size(), 4u);  // header + indices 1, 4, 7
+  EXPECT_EQ(second[1].substr(0, 2), "1,");
+  EXPECT_EQ(second[2].substr(0, 2), "4,");
+  EXPECT_EQ(second[3].substr(0, 2), "7,");
+
+  const fs::path merged = Scratch("merged");
+  const SweepReport m = MergeSweeps({shards[2], shards[0], shards[1]}, merged);
+  EXPECT_EQ(m.total, SampleCount(spec));
+  EXPECT_EQ(Slurp(merged / "results.csv"), Slurp(whole / "results.csv"));
+  EXPECT_EQ(Slurp(merged / "summary.csv"), Slurp(whole / "summary.csv"));
+  EXPECT_EQ(Slurp(merged / "summary.json"), Slurp(whole / "summary.json"));
+  // The merged directory is a finished unsharded sweep: resuming it runs nothing.
+  EXPECT_EQ(RunSweep(spec, merged, Jobs(2)).computed, 0u);
+  EXPECT_EQ(Slurp(merged / "results.csv"), Slurp(whole / "results.csv"));
+
+  EXPECT_THROW(MergeSweeps({shards[0], shards[1]}, Scratch("m2")), InvalidParameter);             // 3/3 missing
+  EXPECT_THROW(MergeSweeps({shards[0], shards[0], shards[1]}, Scratch("m3")), InvalidParameter);  // twice
+  EXPECT_THROW(MergeSweeps({shards[0], whole}, Scratch("m4")), InvalidParameter);                 // 1/3 with 1/1
+}
+
+// ---- resume ---------------------------------------------------------------
+
+TEST(Sweep, ResumeRecomputesExactlyTheMissingSamples) {
+  const SweepSpec spec = SmallSpec();
+  const fs::path reference = Scratch("reference");
+  RunSweep(spec, reference, Jobs(2));
+  const std::string expected = Slurp(reference / "results.csv");
+
+  // An interrupted run: the journal lost three whole lines (samples 2, 5, 8)
+  // and the line being written when it stopped (sample 9, cut mid-number).
+  const fs::path dir = Scratch("resume");
+  RunSweep(spec, dir, Jobs(1));
+  const auto lines = Lines(Slurp(dir / "results.partial.csv"));
+  std::string journal;
+  std::string cut;
+  for (const auto& line : lines) {
+    const std::string index = line.substr(0, line.find(','));
+    if (index == "2" || index == "5" || index == "8") continue;
+    if (index == "9") {
+      cut = line.substr(0, line.size() / 2);
+      continue;
+    }
+    journal += line + "\n";
+  }
+  journal += cut;  // no newline: a truncated last line
+  Spit(dir / "results.partial.csv", journal);
+  fs::remove(dir / "results.csv");
+
+  std::vector<SweepProgress> progress;
+  SweepOptions options = Jobs(2);
+  options.on_progress = [&](const SweepProgress& p) { progress.push_back(p); };
+  const SweepReport r = RunSweep(spec, dir, options);
+  EXPECT_EQ(r.resumed, 6u);
+  EXPECT_EQ(r.computed, 4u);
+  ASSERT_FALSE(progress.empty());
+  EXPECT_EQ(progress.front().done, 6u);
+  EXPECT_EQ(progress.back().done, 10u);
+  EXPECT_EQ(progress.back().total, 10u);
+  EXPECT_EQ(Slurp(dir / "results.csv"), expected);
+
+  // The journal continued on a line boundary: exactly the missing samples were appended.
+  const auto after = Lines(Slurp(dir / "results.partial.csv"));
+  ASSERT_EQ(after.size(), 11u);
+  std::set<std::string> appended;
+  for (std::size_t k = 7; k < after.size(); ++k) appended.insert(after[k].substr(0, after[k].find(',')));
+  EXPECT_EQ(appended, (std::set<std::string>{"2", "5", "8", "9"}));
+
+  // A finished sweep resumed again runs nothing and rewrites the same table.
+  EXPECT_EQ(RunSweep(spec, dir, Jobs(2)).computed, 0u);
+  EXPECT_EQ(Slurp(dir / "results.csv"), expected);
+}
+
+TEST(Sweep, ResumingWithOtherArgumentsNamesTheDifference) {
+  const SweepSpec spec = SmallSpec();
+  const fs::path dir = Scratch("mismatch");
+  SweepSpec one = spec;
+  one.grid = {{"disturbance.scale", {"1"}}};
+  one.samples_per_point = 1;
+  RunSweep(one, dir, Jobs(1));
+  const auto message = [&](SweepSpec other, Shard shard = {}) -> std::string {
+    try {
+      RunSweep(other, dir, Jobs(1, shard));
+    } catch (const InvalidParameter& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  SweepSpec s = one;
+  s.samples_per_point = 2;
+  EXPECT_NE(message(s).find("--samples 1, this invocation has --samples 2"), std::string::npos) << message(s);
+  s = one;
+  s.master_seed = 8;
+  EXPECT_NE(message(s).find("--seed"), std::string::npos) << message(s);
+  s = one;
+  s.grid = {{"disturbance.scale", {"2"}}};
+  EXPECT_NE(message(s).find("--grid disturbance.scale=1"), std::string::npos) << message(s);
+  s = one;
+  s.overrides = {"duration_s=21"};
+  EXPECT_NE(message(s).find("--set duration_s=20"), std::string::npos) << message(s);
+  EXPECT_NE(message(one, Shard{0, 2}).find("--shard 1/1"), std::string::npos);
+  EXPECT_EQ(message(one), "no error");
+}
+
+TEST(Sweep, BadScenarioOrGridValueFailsBeforeAnySampleRuns) {
+  SweepSpec spec = SmallSpec();
+  spec.scenario = "no-such-scenario";
+  const fs::path dir = Scratch("bad");
+  EXPECT_THROW(RunSweep(spec, dir, Jobs(1)), InvalidParameter);
+  spec = SmallSpec();
+  spec.grid = {{"disturbance.scale", {"1", "-2"}}};  // the second point is invalid
+  EXPECT_THROW(RunSweep(spec, dir, Jobs(2)), InvalidParameter);
+  EXPECT_FALSE(fs::exists(dir / "results.partial.csv"));
+}
+
+// ---- the theorems' promises, statistically ---------------------------------
+
+// Hypothesis: with the disturbance inside the bound the design assumes
+// (scale 1) no sample breaks a dwell-time promise; three times above it
+// (scale 3) violations are reported. This is the CI-sized part of the study
+// in docs/VALIDATION.md (hundreds of samples; the 1000-seed study is
+// scripts/validation_study.sh). The seeds are fixed (master seed 11), so the
+// outcome is deterministic; the margins below say it is not an accident of
+// those seeds:
+//  - ch4-reset, 60 s (three to four excursions of Δt_u = 18 s each): at scale
+//    1 the largest ‖e‖/e_M is 0.68 here and 0.74 over 1000 seeds of 120 s, far
+//    from 1. At scale 3 the error grows three times as fast in the same
+//    budget; 78 % of these samples exceed e_M (98 % at 120 s), so all 100
+//    missing it is out of the question.
+//  - ch3-sim, 10 s (about three excursions): at scale 1 peak V/V_M stays
+//    below 0.07 and every exit meets V_T. At scale 3 the disturbance exceeds
+//    the sliding-mode gain d̄ = 0.06 per component, the observer no longer
+//    converges inside F, and every sample exits above V_T (2-34) — the bound
+//    V_M itself is never reached (peak 0.78 V_M over 1000 seeds).
+SweepReport HypothesisSweep(const std::string& scenario, const std::string& duration_s, std::size_t samples) {
+  SweepSpec spec;
+  spec.scenario = scenario;
+  spec.overrides = {"duration_s=" + duration_s};
+  spec.grid = {{"disturbance.scale", {"1", "3"}}};
+  spec.samples_per_point = samples;
+  spec.master_seed = 11;
+  return RunSweep(spec, Scratch("hypothesis-" + scenario), Jobs(2));
+}
+
+TEST(SweepHypothesis, Ch4ResetViolatesOnlyAboveTheAssumedDisturbanceBound) {
+  const SweepReport r = HypothesisSweep("ch4-reset", "60", 100);
+  ASSERT_EQ(r.summary.size(), 2u);
+  const PointSummary& inside = r.summary[0];
+  const PointSummary& above = r.summary[1];
+  EXPECT_EQ(inside.grid_values, std::vector<std::string>{"1"});
+  EXPECT_EQ(inside.samples, 100u);
+  EXPECT_EQ(inside.violations, 0);
+  EXPECT_LT(inside.max_peak_over_bound, 0.8);
+  EXPECT_GE(inside.cycles, 300);
+  EXPECT_GT(above.samples_with_violations, 50u);
+  EXPECT_GT(above.bound_violations, 0);
+  EXPECT_GT(above.max_peak_over_bound, 1.0);
+}
+
+TEST(SweepHypothesis, Ch3SimViolatesOnlyAboveTheAssumedDisturbanceBound) {
+  const SweepReport r = HypothesisSweep("ch3-sim", "10", 50);
+  ASSERT_EQ(r.summary.size(), 2u);
+  const PointSummary& inside = r.summary[0];
+  const PointSummary& above = r.summary[1];
+  EXPECT_EQ(inside.samples, 50u);
+  EXPECT_EQ(inside.violations, 0);
+  EXPECT_LT(inside.max_peak_over_bound, 0.1);
+  EXPECT_GE(inside.cycles, 100);
+  EXPECT_GT(above.samples_with_violations, 25u);
+  EXPECT_GT(above.threshold_violations, 0);
+}
+
+// ---- the command ----------------------------------------------------------
+
+struct Command {
+  int code;
+  std::string out, err;
+};
+
+/// `dwell sweep ...` through AddSweepCommand (cli.cpp's dispatch maps what it throws to exit codes).
+Command RunCommand(std::vector<std::string> args) {
+  CLI::App app{"dwell", "dwell"};
+  std::stringstream out, err;
+  const auto run = cli::AddSweepCommand(app, out, err);
+  args.insert(args.begin(), "sweep");
+  std::reverse(args.begin(), args.end());
+  app.parse(args);
+  const int code = run();
+  return {code, out.str(), err.str()};
+}
+
+TEST(SweepCommand, SweepsShardsAndMergesAndIsQuietOffATerminal) {
+  const fs::path whole = Scratch("cli-whole"), s1 = Scratch("cli-s1"), s2 = Scratch("cli-s2"), merged = Scratch("cli-m");
+  const std::vector<std::string> base = {"ch4-reset", "--samples", "3", "--grid", "disturbance.scale=1,2",
+                                         "--duration", "10", "--seed", "5"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = base;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  };
+  const Command c = RunCommand(with({"-j", "2", "-o", whole.string()}));
+  EXPECT_EQ(c.code, 0);
+  EXPECT_NE(c.out.find("6 samples"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("results in " + whole.string()), std::string::npos) << c.out;
+  EXPECT_EQ(c.err, "");  // not a terminal: no progress bar
+  EXPECT_EQ(RunCommand(with({"--shard", "1/2", "-q", "-o", s1.string()})).out, s1.string() + "\n");
+  EXPECT_EQ(RunCommand(with({"--shard", "2/2", "-q", "-o", s2.string()})).code, 0);
+  EXPECT_EQ(RunCommand({"--merge", s1.string(), s2.string(), "-o", merged.string()}).code, 0);
+  EXPECT_EQ(Slurp(merged / "results.csv"), Slurp(whole / "results.csv"));
+  EXPECT_EQ(Slurp(merged / "summary.json"), Slurp(whole / "summary.json"));
+}
+
+TEST(SweepCommand, BadArgumentsAreInvalidArgument) {
+  const std::string dir = Scratch("cli-bad").string();
+  const std::vector<std::vector<std::string>> bad = {
+      {"ch4-reset", "--samples", "2", "--grid", "disturbance.scale", "-o", dir},
+      {"ch4-reset", "--samples", "2", "--shard", "3/2", "-o", dir},
+      {"ch4-reset", "--samples", "2", "--jobs", "0", "-o", dir},
+      {"nope", "--samples", "2", "-o", dir},
+      {"ch4-reset", "-o", dir},
+      {"--merge", dir, "--samples", "2", "-o", dir},
+  };
+  for (const auto& args : bad) {
+    EXPECT_THROW(RunCommand(args), std::invalid_argument) << args[0] << " " << args[1];
+  }
+}
+
+}  // namespace
+}  // namespace dwell::scenario
