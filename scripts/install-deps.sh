@@ -10,6 +10,7 @@ packages=(
   libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
   python3 python3-numpy python3-matplotlib python3-pytest
+  python3-dev pybind11-dev python3-pandas python3-distributed python3-yaml
 )
 
 missing=()
