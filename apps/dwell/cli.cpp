@@ -11,6 +11,7 @@
 #include "dwell/theory/budget.hpp"
 #include "report_command.hpp"
 #include "run_command.hpp"
+#include "sweep_command.hpp"
 
 namespace dwell::cli {
 
@@ -32,6 +33,7 @@ int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   const auto run_run = AddRunCommand(app, out, err);
   const auto run_list = AddListCommand(app, out);
   const auto run_report = AddReportCommand(app, out, err);
+  const auto run_sweep = AddSweepCommand(app, out, err);
 
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 consumes from the back
   try {
@@ -56,6 +58,7 @@ int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     if (app.got_subcommand("run")) return run_run();
     if (app.got_subcommand("list")) return run_list();
     if (app.got_subcommand("report")) return run_report();
+    if (app.got_subcommand("sweep")) return run_sweep();
   } catch (const std::invalid_argument& e) {
     err << "dwell: error: " << e.what() << '\n';
     return kUsage;
