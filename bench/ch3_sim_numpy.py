@@ -263,10 +263,11 @@ def simulate(duration=DURATION, seed=1):
             _, eh, et = last_meas_errors
             min_dwell_s = min_dwell(0.5 * (eh * eh + et * et))
             inside_pending = True
-        # 4. planner
-        x_sigma, x_sigma_dot, phase = evaluate(t, sch)
+        # 4. planner (x_sigma evaluated once per tick, again only if the schedule changed: as dwell's Step)
         begin = None
-        if inside_pending and phase in (AT_CUSHION, IDLE):
+        replanned = False
+        if inside_pending and feedback and phase in (AT_CUSHION, IDLE):
+            replanned = True
             sch.mode = S_INSIDE
             sch.inside_start = t
             sch.inside_duration = max(max(0.0, min_dwell_s - (t - last_entry)), ALPHA)
@@ -290,7 +291,9 @@ def simulate(duration=DURATION, seed=1):
             exit_errors = errors
             excursion_start = t - already
             plans.append((budget, min_dwell_s, excursion_start))
-        x_sigma, x_sigma_dot, phase = evaluate(t, sch)
+            replanned = True
+        if replanned:
+            x_sigma, x_sigma_dot, phase = evaluate(t, sch)
         # 5. controller (3-10)
         e1 = x_hat - x_sigma
         v = x_sigma_dot - A * x_hat - K1 * e1
