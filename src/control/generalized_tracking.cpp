@@ -3,7 +3,7 @@
 #include <cmath>
 #include <utility>
 
-#include "validate.hpp"
+#include "dwell/math/validate.hpp"
 
 namespace dwell::control {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <utility>
 
-#include "validate.hpp"
+#include "dwell/math/validate.hpp"
 
 namespace dwell::control {
 namespace {

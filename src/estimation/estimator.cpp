@@ -5,7 +5,7 @@
 #include <utility>
 
 #include "dwell/estimation/update_laws.hpp"
-#include "validate.hpp"
+#include "dwell/math/validate.hpp"
 
 namespace dwell::estimation {
 namespace {

@@ -1,6 +1,6 @@
 #include "dwell/estimation/robustifying_term.hpp"
 
-#include "validate.hpp"
+#include "dwell/math/validate.hpp"
 
 namespace dwell::estimation {
 namespace {

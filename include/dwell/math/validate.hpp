@@ -1,10 +1,8 @@
 #pragma once
-// Construction-time checks for the estimation layer. Each failure is one line
+// Construction-time checks shared by the estimation and control layers. Each failure is one line
 // naming where, the parameter, its value and the rule, e.g.
-//   "observer robustifying term (3-6)/(4-19): gain = [[1, 0], [0, -1]] is invalid;
+//   "holonomic tracking controller (3-10): k1 = [[1, 0], [0, -1]] is invalid;
 //    expected symmetric positive definite (min eigenvalue -1)".
-// (The control layer keeps its own copy: estimation and control are peers and
-// may not include each other; math would be the common home for a shared one.)
 
 #include <fmt/format.h>
 
@@ -17,7 +15,7 @@
 #include "dwell/error.hpp"
 #include "dwell/math/vector.hpp"
 
-namespace dwell::estimation::detail {
+namespace dwell::detail {
 
 [[noreturn]] inline void Fail(std::string_view where, std::string_view name, std::string_view value,
                               std::string_view expected) {
@@ -86,4 +84,4 @@ inline Mat ScalarGain(std::string_view where, std::string_view name, int dim, do
   return Mat::Identity(dim, dim) * k;
 }
 
-}  // namespace dwell::estimation::detail
+}  // namespace dwell::detail
