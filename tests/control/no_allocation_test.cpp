@@ -1,10 +1,10 @@
 // The controllers' per-tick Compute touches no heap (see
-// tests/estimation/counting_allocator.hpp for how allocations are counted).
+// tests/support/allocation_counter.hpp for how allocations are counted).
 #include <gtest/gtest.h>
 
 #include <memory>
 
-#include "../estimation/counting_allocator.hpp"
+#include "../support/allocation_counter.hpp"
 #include "../estimation/test_support.hpp"
 #include "dwell/control/generalized_tracking.hpp"
 #include "dwell/control/holonomic_tracking.hpp"

@@ -1,7 +1,7 @@
 // The per-tick estimation code touches no heap: Boost.Odeint's runge_kutta4 over
 // the fixed-capacity Vec keeps its stages inline, and every per-tick call of
 // the Estimator works on preallocated state. Counted with replaced global
-// allocation functions (counting_allocator.hpp), which also see Eigen's malloc.
+// allocation functions (tests/support/allocation_counter.hpp), which also see Eigen's malloc.
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -9,7 +9,7 @@
 #include <optional>
 #include <vector>
 
-#include "counting_allocator.hpp"
+#include "../support/allocation_counter.hpp"
 #include "dwell/estimation/estimator.hpp"
 #include "dwell/estimation/update_laws.hpp"
 #include "test_support.hpp"

@@ -13,13 +13,14 @@
 #include <random>
 #include <string>
 
-#include "allocation_counter.hpp"
+#include "../support/allocation_counter.hpp"
 #include "dwell/error.hpp"
 
 namespace dwell::models {
 namespace {
 
-using dwell::testing::AllocationCounter;
+using dwell::testing::StartCounting;
+using dwell::testing::StopCounting;
 
 Vec RandomVec(std::mt19937_64& rng, int n, double scale = 10.0) {
   std::uniform_real_distribution<double> u(-scale, scale);
@@ -202,7 +203,7 @@ TEST(FunctionDrift, RejectsBadParameters) {
 // --- Real-time contract --------------------------------------------------------
 
 TEST(Drift, EvaluateDoesNotAllocate) {
-  if (!AllocationCounter::Supported()) GTEST_SKIP() << "allocation counting needs glibc without ASan";
+  if (!kAllocationCountingAvailable) GTEST_SKIP() << "allocation counting needs glibc without ASan";
   const ZeroDrift zero(6);
   const LinearDrift linear(0.5 * Mat::Identity(6, 6));
   const FunctionDrift function(6, [](const Vec& x, double t, Vec& f) { f = -t * x; }, 1.0, "decay");
@@ -210,21 +211,21 @@ TEST(Drift, EvaluateDoesNotAllocate) {
   const Vec x = Vec::Constant(6, 1.5);
   Vec f;
   for (const Drift* drift : drifts) {
-    AllocationCounter::Start();
+    StartCounting();
     for (int k = 0; k < 100; ++k) drift->Evaluate(x, 0.1 * k, f);
-    EXPECT_EQ(AllocationCounter::Stop(), 0u) << drift->Describe();
+    EXPECT_EQ(StopCounting(), 0) << drift->Describe();
     EXPECT_EQ(f.size(), 6);
   }
   // In place (f aliases x) is allowed and still allocation-free.
   Vec y = x;
-  AllocationCounter::Start();
+  StartCounting();
   linear.Evaluate(y, 0.0, y);
-  EXPECT_EQ(AllocationCounter::Stop(), 0u);
+  EXPECT_EQ(StopCounting(), 0);
   EXPECT_EQ(y, 0.5 * x);
   // The counter itself works: a std::string of 100 characters allocates.
-  AllocationCounter::Start();
+  StartCounting();
   const std::string long_string(100, 'x');
-  EXPECT_GT(AllocationCounter::Stop(), 0u);
+  EXPECT_GT(StopCounting(), 0);
   EXPECT_EQ(long_string.size(), 100u);
 }
 

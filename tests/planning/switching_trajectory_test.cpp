@@ -21,40 +21,11 @@
 #include "dwell/planning/switching_trajectory.hpp"
 #include "dwell/regions/ball.hpp"
 
-// ---- allocation counter -----------------------------------------------------------
-// This binary interposes malloc/calloc/realloc (glibc lets an executable do so)
-// and counts calls made while counting is on: operator new and Eigen both end
-// in malloc. Off under AddressSanitizer, which owns malloc.
-#if defined(__SANITIZE_ADDRESS__) || !defined(__GLIBC__)
-#define DWELL_PLANNING_COUNT_ALLOCATIONS 0
-#else
-#define DWELL_PLANNING_COUNT_ALLOCATIONS 1
-#endif
+// Counts heap use inside Evaluate / Begin* (tests/support; off under ASan).
+#include "../support/allocation_counter.hpp"
 
-namespace {
-thread_local bool g_counting = false;
-thread_local long g_allocations = 0;
-}  // namespace
-
-#if DWELL_PLANNING_COUNT_ALLOCATIONS
-extern "C" {
-void* __libc_malloc(std::size_t size) noexcept;
-void* __libc_calloc(std::size_t count, std::size_t size) noexcept;
-void* __libc_realloc(void* pointer, std::size_t size) noexcept;
-void* malloc(std::size_t size) noexcept {
-  if (g_counting) ++g_allocations;
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  if (g_counting) ++g_allocations;
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) noexcept {
-  if (g_counting) ++g_allocations;
-  return __libc_realloc(pointer, size);
-}
-}
-#endif
+using dwell::testing::StartCounting;
+using dwell::testing::StopCounting;
 
 namespace dwell::planning {
 namespace {
@@ -597,22 +568,20 @@ TEST(SwitchingTrajectory, EnumsRoundTripToStrings) {
 }
 
 TEST(SwitchingTrajectory, BeginAndEvaluateDoNotAllocate) {
-  if (!DWELL_PLANNING_COUNT_ALLOCATIONS) GTEST_SKIP() << "allocation counting needs glibc without ASan";
+  if (!kAllocationCountingAvailable) GTEST_SKIP() << "allocation counting needs glibc without ASan";
   const SwitchingTrajectory tr = MakeTrajectory(AllConfigs()[1]);
   SwitchingSchedule s = tr.MakeSchedule();
   Vec x, x_dot;
   const Vec anchor{{0.1, 0.2, 0.0}};
   ReferencePoints p;
   // The counter sees a real allocation.
-  g_allocations = 0;
-  g_counting = true;
+  StartCounting();
   void* volatile probe = std::malloc(64);
-  g_counting = false;
+  const long probe_count = StopCounting();
   std::free(probe);
-  ASSERT_EQ(g_allocations, 1);
+  ASSERT_EQ(probe_count, 1);
 
-  g_allocations = 0;
-  g_counting = true;
+  StartCounting();
   double sum = 0.0;
   ScheduleStatus status = tr.BeginInside(0.0, 0.3, s);
   for (int i = 0; i < 100; ++i) sum += tr.Evaluate(0.01 * i, s, x, x_dot).rho;
@@ -621,10 +590,10 @@ TEST(SwitchingTrajectory, BeginAndEvaluateDoNotAllocate) {
   status = tr.BeginReset(3.0, anchor, 2.0, s);
   for (int i = 0; i < 300; ++i) sum += tr.Evaluate(3.0 + 0.01 * i, s, x, x_dot).rho;
   tr.EvaluateReferencePoints(1.0, p);
-  g_counting = false;
+  const long count = StopCounting();
   EXPECT_EQ(status, ScheduleStatus::kOk);
   EXPECT_GT(sum, 0.0);
-  EXPECT_EQ(g_allocations, 0);
+  EXPECT_EQ(count, 0);
 }
 
 }  // namespace

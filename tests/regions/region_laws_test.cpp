@@ -21,13 +21,14 @@
 #include <random>
 #include <string>
 
-#include "allocation_counter.hpp"
+#include "../support/allocation_counter.hpp"
 #include "region_cases.hpp"
 
 namespace dwell::regions::testing {
 namespace {
 
-using dwell::testing::AllocationCounter;
+using dwell::testing::StartCounting;
+using dwell::testing::StopCounting;
 
 class RegionLaws : public ::testing::TestWithParam<RegionCase> {
  protected:
@@ -232,7 +233,7 @@ TEST_P(RegionLaws, DescribeIsOneNonEmptyLine) {
 }
 
 TEST_P(RegionLaws, RealTimeMapsDoNotAllocate) {
-  if (!AllocationCounter::Supported()) GTEST_SKIP() << "allocation counting needs glibc without ASan";
+  if (!kAllocationCountingAvailable) GTEST_SKIP() << "allocation counting needs glibc without ASan";
   std::mt19937_64 rng(Seed(Case().name) + 6);
   std::vector<Vec> xs, vs;
   for (int k = 0; k < 200; ++k) {
@@ -242,7 +243,7 @@ TEST_P(RegionLaws, RealTimeMapsDoNotAllocate) {
   Vec x_b, x_b_dot, x_eps, x_eps_dot;
   double sink = 0.0;
   const double depth = 0.5 * R().MaxCushionDepth();
-  AllocationCounter::Start();
+  StartCounting();
   for (std::size_t k = 0; k < xs.size(); ++k) {
     sink += R().Witness(xs[k]) + (R().Contains(xs[k]) ? 1.0 : 0.0);
     R().ProjectToBoundary(xs[k], vs[k], x_b, x_b_dot);
@@ -250,7 +251,7 @@ TEST_P(RegionLaws, RealTimeMapsDoNotAllocate) {
     sink += x_eps.sum() + x_eps_dot.sum();
     sink += R().MaxCushionDepth();
   }
-  EXPECT_EQ(AllocationCounter::Stop(), 0u);
+  EXPECT_EQ(StopCounting(), 0);
   EXPECT_TRUE(std::isfinite(sink));
 }
 

@@ -33,90 +33,9 @@
 #include "dwell/scenario/scenario.hpp"
 
 // ---------------------------------------------------------------------------
-// Allocation counting (this translation unit only)
-
-namespace dwell::testing {
-inline std::atomic<bool> g_counting{false};
-inline std::atomic<long> g_allocations{0};
-inline void NoteAllocation() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace dwell::testing
-
-#if defined(__SANITIZE_ADDRESS__) || !defined(__GLIBC__)
-constexpr bool kCountingAllocations = false;
-#else
-constexpr bool kCountingAllocations = true;
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-void __libc_free(void* pointer);
-// glibc lets the executable replace malloc, calloc, realloc and free together;
-// Eigen's dynamic storage goes through malloc, not operator new.
-void* malloc(std::size_t size) noexcept {
-  dwell::testing::NoteAllocation();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  dwell::testing::NoteAllocation();
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) noexcept {
-  dwell::testing::NoteAllocation();
-  return __libc_realloc(pointer, size);
-}
-void free(void* pointer) noexcept { __libc_free(pointer); }
-void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
-  dwell::testing::NoteAllocation();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
-  dwell::testing::NoteAllocation();
-  void* p = __libc_memalign(alignment, size);
-  if (p == nullptr) return 12;  // ENOMEM
-  *out = p;
-  return 0;
-}
-}  // extern "C"
-
-namespace {
-void* CountedNew(std::size_t size) {
-  dwell::testing::NoteAllocation();
-  void* p = __libc_malloc(size == 0 ? 1 : size);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-void* CountedNewAligned(std::size_t size, std::align_val_t alignment) {
-  dwell::testing::NoteAllocation();
-  void* p = __libc_memalign(static_cast<std::size_t>(alignment), size == 0 ? 1 : size);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-}  // namespace
-
-void* operator new(std::size_t size) { return CountedNew(size); }
-void* operator new[](std::size_t size) { return CountedNew(size); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  dwell::testing::NoteAllocation();
-  return __libc_malloc(size == 0 ? 1 : size);
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  dwell::testing::NoteAllocation();
-  return __libc_malloc(size == 0 ? 1 : size);
-}
-void* operator new(std::size_t size, std::align_val_t alignment) { return CountedNewAligned(size, alignment); }
-void* operator new[](std::size_t size, std::align_val_t alignment) { return CountedNewAligned(size, alignment); }
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete[](void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
-#endif
+// Allocation counting (tests/support: malloc & co. and operator new/delete)
+#include "../support/allocation_counter.hpp"
+constexpr bool kCountingAllocations = kAllocationCountingAvailable;
 
 namespace dwell::supervisor {
 namespace {

@@ -1,5 +1,6 @@
 #pragma once
-// Counts every heap allocation the process makes while a counter is armed.
+// Counts every heap allocation the process makes while a counter is armed
+// (shared by every test that checks a real-time call never touches the heap).
 // Include in exactly ONE translation unit of a test executable: it defines the
 // replaceable global operator new/delete and, on glibc, interposes malloc,
 // calloc, realloc and the aligned allocators too, because Eigen allocates
@@ -31,6 +32,16 @@ class AllocationCounter {
   AllocationCounter& operator=(const AllocationCounter&) = delete;
   long count() const { return g_allocations.load(); }
 };
+
+/// The same counter without a scope: StartCounting(), the calls, StopCounting().
+inline void StartCounting() {
+  g_allocations.store(0);
+  g_counting.store(true);
+}
+inline long StopCounting() {
+  g_counting.store(false);
+  return g_allocations.load();
+}
 
 inline void NoteAllocation() {
   if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
