@@ -2,17 +2,21 @@
 """dwell vs a plain-numpy re-implementation of the ch3-sim closed loop, in one invocation.
 
 Runs, in this order so that both see the same machine load:
-  1. sim_bench --benchmark_filter=BM_RunScenario/ch3_sim (R repetitions)
+  1. sim_bench ch3_sim_rk4 and ch3_sim (R repetitions each)
   2. bench/ch3_sim_numpy.py (R runs)
-  3. sim_bench again (R repetitions)
-and prints simulated seconds per second for both and their ratio, on the
+  3. sim_bench again (R repetitions each)
+and prints simulated seconds per second for each and the ratios, on the
 wall clock (what the issue asks for) and on CPU time (steadier when the
 machine is shared). Best-of and median are both shown.
 
-Not like for like in dwell's disfavour: dwell integrates the plant with
-adaptive Dormand-Prince 5(4) with dense output, samples the region's witness
-8 times per step and localises crossings with TOMS 748; the numpy baseline
-takes one fixed RK4 step per tick and interpolates crossings linearly.
+Two dwell configurations:
+  rk4     timing.plant_integrator=rk4: the plant takes one RK4 step per 1 ms
+          tick, as the numpy baseline does: the like-for-like comparison, on
+          which the 300x target is judged;
+  dopri5  the scenario's default plant, adaptive Dormand-Prince 5(4) with dense
+          output (more work per tick than the baseline).
+Both search for crossings only in ticks that can reach the region boundary and
+localise them with TOMS 748; the numpy baseline interpolates linearly.
 
 Usage: /usr/bin/python3 bench/compare_numpy.py [--build DIR] [--repetitions R] [--duration S]
   --build DIR   the build tree holding bench/sim_bench (default build/helper-bench,
@@ -42,9 +46,9 @@ def find_sim_bench(build):
              "cmake --build <build> --target sim_bench")
 
 
-def run_dwell(sim_bench, repetitions):
+def run_dwell(sim_bench, repetitions, benchmark):
     out = subprocess.run(
-        [sim_bench, "--benchmark_filter=BM_RunScenario/ch3_sim", "--benchmark_format=json",
+        [sim_bench, f"--benchmark_filter=BM_RunScenario/{benchmark}/", "--benchmark_format=json",
          f"--benchmark_repetitions={repetitions}", "--benchmark_report_aggregates_only=false"],
         check=True, capture_output=True, text=True).stdout
     runs = [b for b in json.loads(out)["benchmarks"] if b.get("run_type") == "iteration"]
@@ -79,27 +83,37 @@ def main(argv):
     with open("/proc/loadavg") as f:
         load_before = f.read().split()[:3]
 
-    dwell_wall, dwell_cpu = run_dwell(sim_bench, a.repetitions)
+    variants = {"rk4": "ch3_sim_rk4", "dopri5": "ch3_sim"}
+    dwell = {name: ([], []) for name in variants}
+
+    def run_all_dwell():
+        for name, benchmark in variants.items():
+            w, c = run_dwell(sim_bench, a.repetitions, benchmark)
+            dwell[name][0].extend(w)
+            dwell[name][1].extend(c)
+
+    run_all_dwell()
     numpy_wall, numpy_cpu, metrics = run_numpy(a.repetitions, a.duration)
-    w, c = run_dwell(sim_bench, a.repetitions)
-    dwell_wall += w
-    dwell_cpu += c
+    run_all_dwell()
     with open("/proc/loadavg") as f:
         load_after = f.read().split()[:3]
 
-    print(f"ch3-sim, {len(dwell_wall)} dwell runs (sim_bench), {len(numpy_wall)} numpy runs; "
-          f"load average {' '.join(load_before)} -> {' '.join(load_after)} on {os.cpu_count()} cores")
+    print(f"ch3-sim, {len(dwell['rk4'][0])} dwell runs per plant integrator (sim_bench), {len(numpy_wall)} numpy "
+          f"runs; load average {' '.join(load_before)} -> {' '.join(load_after)} on {os.cpu_count()} cores")
     print(f"numpy baseline: mean max dwell {metrics['mean_max_dwell_s']:.3f} s (dwell run ch3-sim: 2.163 s), "
           f"mean min dwell {metrics['mean_min_dwell_s']:.3f} s (1.022 s), "
           f"mean time outside {metrics['mean_outside_s']:.3f} s (1.840 s)")
-    print(f"{'simulated s per s':<22}{'dwell':>12}{'numpy':>12}{'ratio':>10}")
-    for clock, dw, nw in (("wall", dwell_wall, numpy_wall), ("cpu", dwell_cpu, numpy_cpu)):
+    print(f"{'simulated s per s':<16}{'dwell rk4':>11}{'dwell dopri5':>14}{'numpy':>9}{'rk4 ratio':>11}{'dopri5 ratio':>14}")
+    for clock, index, nw in (("wall", 0, numpy_wall), ("cpu", 1, numpy_cpu)):
         for stat, f in (("best", max), ("median", statistics.median)):
-            d, n = f(dw), f(nw)
-            print(f"{clock + ' ' + stat:<22}{d:>12.1f}{n:>12.2f}{d / n:>9.0f}x")
-    ratio = statistics.median(dwell_wall) / statistics.median(numpy_wall)
-    verdict = "meets" if ratio >= TARGET_RATIO else "misses"
-    print(f"wall-clock median ratio {ratio:.0f}x {verdict} the target of {TARGET_RATIO:.0f}x")
+            r, d, n = f(dwell["rk4"][index]), f(dwell["dopri5"][index]), f(nw)
+            print(f"{clock + ' ' + stat:<16}{r:>11.1f}{d:>14.1f}{n:>9.2f}{r / n:>10.0f}x{d / n:>13.0f}x")
+    numpy_median = statistics.median(numpy_wall)
+    like = statistics.median(dwell["rk4"][0]) / numpy_median
+    default = statistics.median(dwell["dopri5"][0]) / numpy_median
+    verdict = "meets" if like >= TARGET_RATIO else "misses"
+    print(f"wall-clock median ratio, same integrator as the baseline (rk4): {like:.0f}x {verdict} the target of "
+          f"{TARGET_RATIO:.0f}x; with dwell's default dopri5 plant: {default:.0f}x")
     return 0
 
 

@@ -4,7 +4,8 @@
 //
 // One iteration is one complete run, as `dwell run <name>` does it minus the
 // run directory: supervisor construction, the per-tick loop (plant by
-// Dormand-Prince 5(4) with dense output and crossing localisation, sensor,
+// Dormand-Prince 5(4) with dense output, or by RK4 at the control period in
+// `ch3_sim_rk4` (the numpy baseline's integrator), crossing localisation, sensor,
 // disturbance, Supervisor::Step, metrics, the recorded time series) and the
 // cycle analysis at the end. The scenario is parsed once, outside the timed
 // loop. Wall time (UseRealTime): on a shared machine the CPU column is the
@@ -13,14 +14,15 @@
 #include <benchmark/benchmark.h>
 
 #include <string>
+#include <vector>
 
 #include "dwell/scenario/scenario.hpp"
 
 namespace dwell::scenario {
 namespace {
 
-void BM_RunScenario(benchmark::State& state, const std::string& name) {
-  const Scenario scenario = LoadScenario(name);
+void BM_RunScenario(benchmark::State& state, const std::string& name, const std::vector<std::string>& overrides) {
+  const Scenario scenario = LoadScenario(name, overrides);
   double simulated_s = 0.0;
   double ticks = 0.0;
   int cycles = 0;
@@ -39,17 +41,25 @@ void BM_RunScenario(benchmark::State& state, const std::string& name) {
       benchmark::Counter(ticks, static_cast<benchmark::Counter::Flags>(benchmark::Counter::kIsRate |
                                                                        benchmark::Counter::kInvert));
   state.counters["cycles"] = cycles;
-  state.SetLabel(name);
+  state.SetLabel(overrides.empty() ? name : name + " " + overrides.front());
 }
 
-BENCHMARK_CAPTURE(BM_RunScenario, ch3_sim, std::string("ch3-sim"))->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_RunScenario, ch3_quadcopter, std::string("ch3-quadcopter"))
+using Overrides = std::vector<std::string>;
+BENCHMARK_CAPTURE(BM_RunScenario, ch3_sim, std::string("ch3-sim"), Overrides{})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(BM_RunScenario, ch4_observer, std::string("ch4-observer"))
+BENCHMARK_CAPTURE(BM_RunScenario, ch3_sim_rk4, std::string("ch3-sim"), Overrides{"timing.plant_integrator=rk4"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(BM_RunScenario, ch4_reset, std::string("ch4-reset"))->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_RunScenario, ch3_quadcopter, std::string("ch3-quadcopter"), Overrides{})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_RunScenario, ch4_observer, std::string("ch4-observer"), Overrides{})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_RunScenario, ch4_reset, std::string("ch4-reset"), Overrides{})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace dwell::scenario

@@ -68,12 +68,18 @@ void InitSim(py::module_& m) {
   DefKeywordInit(odometry, {"enabled", "noise_std"});
   DefFieldRepr(odometry, {"enabled", "noise_std"});
 
-  py::class_<PlantTolerances> tolerances(m, "PlantTolerances", "Dormand-Prince tolerances and crossing samples.");
-  tolerances.def_readwrite("absolute", &PlantTolerances::absolute)
-      .def_readwrite("relative", &PlantTolerances::relative)
-      .def_readwrite("samples_per_step", &PlantTolerances::samples_per_step);
-  DefKeywordInit(tolerances, {"absolute", "relative", "samples_per_step"});
-  DefFieldRepr(tolerances, {"absolute", "relative", "samples_per_step"});
+  py::enum_<PlantMethod> method(m, "PlantMethod", "Plant integrator: adaptive Dormand-Prince 5(4) or fixed-step RK4.");
+  method.value("dormand_prince", PlantMethod::kDormandPrince).value("runge_kutta4", PlantMethod::kRungeKutta4);
+
+  py::class_<PlantSettings> plant_settings(m, "PlantSettings",
+                                           "Plant integrator, its tolerances or substeps, and crossing samples.");
+  plant_settings.def_readwrite("method", &PlantSettings::method)
+      .def_readwrite("absolute", &PlantSettings::absolute)
+      .def_readwrite("relative", &PlantSettings::relative)
+      .def_readwrite("substeps", &PlantSettings::substeps)
+      .def_readwrite("samples_per_step", &PlantSettings::samples_per_step);
+  DefKeywordInit(plant_settings, {"method", "absolute", "relative", "substeps", "samples_per_step"});
+  DefFieldRepr(plant_settings, {"method", "absolute", "relative", "substeps", "samples_per_step"});
 
   py::class_<SimulationConfig> config_cls(m, "SimulationConfig", "Duration, control period, disturbance, sensor, seed.");
   config_cls.def_readwrite("duration_s", &SimulationConfig::duration_s)

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <string_view>
 #include <utility>
@@ -47,7 +48,7 @@ void ZeroDrift::Evaluate(const Vec& /*x*/, double /*t*/, Vec& f) const { f.setZe
 
 std::string ZeroDrift::Describe() const { return fmt::format("zero drift (single integrator), n = {}", dim_); }
 
-LinearDrift::LinearDrift(Mat A) : A_(std::move(A)), lipschitz_(0.0) {
+LinearDrift::LinearDrift(Mat A) : A_(std::move(A)), lipschitz_(0.0), diagonal_(false) {
   constexpr std::string_view kWhere = "LinearDrift";
   if (A_.rows() != A_.cols() || A_.rows() < 1) {
     Fail(kWhere, "A", fmt::format("{}x{}", A_.rows(), A_.cols()),
@@ -58,16 +59,33 @@ LinearDrift::LinearDrift(Mat A) : A_(std::move(A)), lipschitz_(0.0) {
   // the smallest c of (3-19) / (4-9) for this drift.
   const Eigen::JacobiSVD<Mat> svd(A_);
   lipschitz_ = svd.singularValues()(0);
+  diagonal_entries_ = A_.diagonal();
+  diagonal_ = true;
+  for (Eigen::Index r = 0; r < A_.rows(); ++r) {
+    for (Eigen::Index c = 0; c < A_.cols(); ++c) diagonal_ = diagonal_ && (r == c || A_(r, c) == 0.0);
+  }
 }
 
-// f may alias x: Eigen evaluates the product into a fixed-capacity (stack) temporary first.
+// Explicit loops over n: on the simulator's hot path (13 calls per tick) they
+// cost a fraction of Eigen's runtime-sized product. f may alias x.
 void LinearDrift::Evaluate(const Vec& x, double /*t*/, Vec& f) const {
-  if (&f == &x) {
-    f = A_ * x;  // aliased: Eigen evaluates through a temporary (on the stack, Vec has a fixed capacity)
-  } else {
-    f.resize(x.size());
-    f.noalias() = A_ * x;
+  const Eigen::Index n = A_.rows();
+  if (diagonal_) {
+    f.resize(n);
+    const double* a = diagonal_entries_.data();
+    const double* in = x.data();
+    double* out = f.data();
+    for (Eigen::Index i = 0; i < n; ++i) out[i] = a[i] * in[i];
+    return;
   }
+  double out[kMaxStateDim];
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double sum = 0.0;
+    for (Eigen::Index j = 0; j < n; ++j) sum += A_(i, j) * x[j];
+    out[i] = sum;
+  }
+  f.resize(n);
+  std::copy_n(out, n, f.data());
 }
 
 std::string LinearDrift::Describe() const { return "linear A = " + FormatMatrix(A_); }

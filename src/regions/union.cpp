@@ -51,6 +51,12 @@ double UnionRegion::Witness(const Vec& x) const {
   return w;
 }
 
+double UnionRegion::WitnessLipschitz() const {
+  double L = 0.0;
+  for (const auto& member : members_) L = std::max(L, member->WitnessLipschitz());
+  return L;
+}
+
 void UnionRegion::ProjectToBoundary(const Vec& x, const Vec& x_dot, Vec& x_b, Vec& x_b_dot) const {
   // x_b of §3.5 / §4.4 through the member with the smallest witness (see the header for inside F).
   members_[DeepestMember(x)]->ProjectToBoundary(x, x_dot, x_b, x_b_dot);

@@ -217,6 +217,8 @@ Scenario ParseScenario(const std::string& text, const std::string& source, const
   // Timing first: other sections default to the control period.
   YamlReader timing = r.Child("timing");
   s.simulation.control_period_s = timing.Number("control_period_s", std::nullopt, "> 0");
+  s.simulation.plant.method = sim::ParsePlantMethod(timing.Choice("plant_integrator", {"dopri5", "rk4"}, "dopri5"));
+  s.simulation.plant.substeps = timing.Integer("plant_substeps", 1, ">= 1");
   s.simulation.plant.relative = timing.Number("plant_rtol", 1e-8, "> 0");
   s.simulation.plant.absolute = timing.Number("plant_atol", 1e-10, "> 0");
   s.simulation.plant.samples_per_step = timing.Integer("crossing_samples", 8, ">= 1");

@@ -4,12 +4,39 @@
 #include <boost/numeric/odeint/external/eigen/eigen.hpp>
 #include <fmt/format.h>
 
+#include <cmath>
 #include <stdexcept>
 
 #include "dwell/math/roots.hpp"
 
 namespace dwell::sim {
 namespace odeint = boost::numeric::odeint;
+namespace {
+
+using DormandPrince = odeint::runge_kutta_dopri5<Vec, double, Vec, double, odeint::vector_space_algebra>;
+using RungeKutta4 = odeint::runge_kutta4_classic<Vec, double, Vec, double, odeint::vector_space_algebra>;
+
+/// Cubic Hermite interpolant of one step from x and ẋ at both ends: 4th-order
+/// accurate, like Dormand–Prince's dense output, and exact on straight lines.
+struct HermiteStep {
+  const Vec &x0, &dxdt0, &x1, &dxdt1;
+  double t0, h;
+  void operator()(double t, Vec& x) const {
+    const double s = (t - t0) / h, s2 = s * s, s3 = s2 * s;
+    const double h00 = 2.0 * s3 - 3.0 * s2 + 1.0, h10 = s3 - 2.0 * s2 + s, h01 = 3.0 * s2 - 2.0 * s3, h11 = s3 - s2;
+    x = h00 * x0 + (h10 * h) * dxdt0 + h01 * x1 + (h11 * h) * dxdt1;
+  }
+};
+
+}  // namespace
+
+PlantMethod ParsePlantMethod(const std::string& name) {
+  if (name == "dopri5") return PlantMethod::kDormandPrince;
+  if (name == "rk4") return PlantMethod::kRungeKutta4;
+  throw std::invalid_argument(fmt::format("plant integrator '{}' is unknown; expected dopri5 or rk4", name));
+}
+
+std::string ToString(PlantMethod method) { return method == PlantMethod::kDormandPrince ? "dopri5" : "rk4"; }
 
 void CrossingList::push(Crossing c) {
   if (size < kCapacity) {
@@ -19,56 +46,113 @@ void CrossingList::push(Crossing c) {
   }
 }
 
-Plant::Plant(const models::Drift& drift, const regions::Region& region, PlantTolerances tolerances)
-    : drift_(drift), region_(region), tolerances_(tolerances) {
+Plant::Plant(const models::Drift& drift, const regions::Region& region, PlantSettings settings)
+    : drift_(drift), region_(region), settings_(settings) {
   if (drift.dim() != region.dim()) {
     throw std::invalid_argument(
         fmt::format("plant: drift has dimension {} but the region lives in dimension {}", drift.dim(), region.dim()));
   }
-  if (!(tolerances.absolute > 0.0) || !(tolerances.relative > 0.0)) {
-    throw std::invalid_argument(fmt::format("plant: tolerances abs = {}, rel = {}; expected > 0", tolerances.absolute,
-                                            tolerances.relative));
-  }
-  if (tolerances.samples_per_step < 1) {
+  if (!(settings.absolute > 0.0) || !(settings.relative > 0.0)) {
     throw std::invalid_argument(
-        fmt::format("plant: samples_per_step = {}; expected >= 1", tolerances.samples_per_step));
+        fmt::format("plant: tolerances abs = {}, rel = {}; expected > 0", settings.absolute, settings.relative));
+  }
+  if (settings.samples_per_step < 1) {
+    throw std::invalid_argument(fmt::format("plant: samples_per_step = {}; expected >= 1", settings.samples_per_step));
+  }
+  if (settings.substeps < 1) {
+    throw std::invalid_argument(fmt::format("plant: substeps = {}; expected >= 1", settings.substeps));
   }
 }
 
+bool Plant::MayCross(double witness0, const Vec& x0, const Vec& dxdt0, double duration) const {
+  const double L = region_.WitnessLipschitz();
+  if (!drift_.TimeInvariant() || !std::isfinite(L)) return true;
+  // ‖ẋ(s)‖ ≤ ‖ẋ(t0)‖ + c ‖x(s) − x0‖ (f autonomous, v + d held), so by Grönwall
+  // ‖x(s) − x0‖ ≤ ‖ẋ(t0)‖ (e^{cs} − 1)/c, and (e^{y} − 1)/y ≤ 1 + y for y ≤ 1.
+  const double y = drift_.LipschitzConstant() * duration;
+  const double growth = y <= 1.0 ? duration * (1.0 + y) : duration * std::expm1(y) / y;
+  const double reach = L * dxdt0.norm() * growth;
+  // The numerical solution differs from the exact one by its local error:
+  // stay a margin far above it (and above rounding) before trusting the bound.
+  const double scale = x0.norm();
+  const double margin = std::max(1e-6 * (1.0 + scale), 100.0 * (settings_.absolute + settings_.relative * scale));
+  return std::abs(witness0) <= reach + margin;
+}
+
+namespace {
+
+/// Samples w on (a, b] of an interpolant and localises each change of
+/// membership with TOMS 748; `inside` is membership at a, updated to b.
+template <class Interpolant>
+void SearchCrossings(const regions::Region& region, const Interpolant& state_at, double a, double b, int samples,
+                     Vec& scratch, bool& inside, CrossingList& crossings) {
+  const auto witness_at = [&](double t) {
+    state_at(t, scratch);
+    return region.Witness(scratch);
+  };
+  double previous_t = a;
+  for (int k = 1; k <= samples; ++k) {
+    const double t = a + (b - a) * k / samples;
+    const bool now_inside = witness_at(t) <= 0.0;
+    if (now_inside != inside) {
+      // Membership changed on (previous_t, t]: localise w = 0 on the interpolant.
+      crossings.push({math::FindRootBracketed(witness_at, previous_t, t).upper, now_inside});
+      inside = now_inside;
+    }
+    previous_t = t;
+  }
+}
+
+}  // namespace
+
 int Plant::Advance(Vec& x, double t0, double t1, const Vec& v, const Vec& d, CrossingList& crossings) const {
-  using Stepper = odeint::runge_kutta_dopri5<Vec, double, Vec, double, odeint::vector_space_algebra>;
-  auto dense = odeint::make_dense_output(tolerances_.absolute, tolerances_.relative, Stepper());
+  const Vec u = v + d;  // held over the tick (zero-order hold)
   const auto rhs = [&](const Vec& state, Vec& dxdt, double t) {
     drift_.Evaluate(state, t, dxdt);  // (3-1): ẋ = f(x, t) + v + d
-    dxdt += v + d;
+    dxdt += u;
   };
-  Vec sample(x.size());
-  const auto witness_at = [&](double t) {
-    dense.calc_state(t, sample);
-    return region_.Witness(sample);
-  };
-  dense.initialize(x, t0, std::min(t1 - t0, 1e-3));
-  bool inside = region_.Witness(x) <= 0.0;
+  Vec dxdt(x.size());
+  rhs(x, dxdt, t0);
+  const double witness0 = region_.Witness(x);
+  const bool search = MayCross(witness0, x, dxdt, t1 - t0);
+  bool inside = witness0 <= 0.0;
+  Vec scratch(x.size());
   int steps = 0;
+
+  if (settings_.method == PlantMethod::kRungeKutta4) {
+    RungeKutta4 rk4;
+    const double h = (t1 - t0) / settings_.substeps;
+    Vec x_begin(x.size()), dxdt_begin(x.size());
+    for (int k = 0; k < settings_.substeps; ++k, ++steps) {
+      const double t = t0 + k * h;
+      if (!search) {
+        rk4.do_step(rhs, x, dxdt, t, h);
+        if (k + 1 < settings_.substeps) rhs(x, dxdt, t + h);
+        continue;
+      }
+      x_begin = x;
+      dxdt_begin = dxdt;
+      rk4.do_step(rhs, x, dxdt_begin, t, h);
+      rhs(x, dxdt, t + h);
+      SearchCrossings(region_, HermiteStep{x_begin, dxdt_begin, x, dxdt, t, h}, t, t + h, settings_.samples_per_step,
+                      scratch, inside, crossings);
+    }
+    return steps;
+  }
+
+  const double first_step = std::min(t1 - t0, 1e-3);
+  if (!search) {
+    return static_cast<int>(odeint::integrate_adaptive(
+        odeint::make_controlled(settings_.absolute, settings_.relative, DormandPrince()), rhs, x, t0, t1, first_step));
+  }
+  auto dense = odeint::make_dense_output(settings_.absolute, settings_.relative, DormandPrince());
+  const auto state_at = [&](double t, Vec& out) { dense.calc_state(t, out); };
+  dense.initialize(x, t0, first_step);
   while (dense.current_time() < t1) {
     dense.do_step(rhs);
     ++steps;
-    const double step_begin = dense.previous_time();
-    const double step_end = std::min(dense.current_time(), t1);
-    const int n = tolerances_.samples_per_step;
-    double previous_t = step_begin;
-    for (int k = 1; k <= n; ++k) {
-      const double t = step_begin + (step_end - step_begin) * k / n;
-      const double w = witness_at(t);
-      const bool now_inside = w <= 0.0;
-      if (now_inside != inside) {
-        // Membership changed on (previous_t, t]: localise w = 0 on the interpolant.
-        const double root = math::FindRootBracketed(witness_at, previous_t, t).upper;
-        crossings.push({root, now_inside});
-        inside = now_inside;
-      }
-      previous_t = t;
-    }
+    SearchCrossings(region_, state_at, dense.previous_time(), std::min(dense.current_time(), t1),
+                    settings_.samples_per_step, scratch, inside, crossings);
   }
   dense.calc_state(t1, x);
   return steps;

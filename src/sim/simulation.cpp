@@ -3,6 +3,7 @@
 #include <boost/random/normal_distribution.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -18,6 +19,13 @@ long WholeTicks(double period_s, double control_period_s) {
 
 void AddColumns(std::vector<std::string>& columns, const std::string& name, int n) {
   for (int i = 0; i < n; ++i) columns.push_back(fmt::format("{}_{}", name, i));
+}
+
+/// ‖a − b‖ without a temporary vector (four of these per tick).
+double Distance(const Vec& a, const Vec& b) {
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < a.size(); ++i) sum += (a[i] - b[i]) * (a[i] - b[i]);
+  return std::sqrt(sum);
 }
 
 /// Accumulates peak and sum of squares of one signal.
@@ -93,7 +101,7 @@ SimulationResult Simulate(const SimulationConfig& config, const models::Drift& p
   m.threshold = supervisor.policy().Threshold();
   PeakRms e_acc, e_hat_acc, e_tilde_acc, z_acc;
 
-  Vec x = x0, v = Vec::Zero(n), d = Vec::Zero(n), velocity = Vec::Zero(n), f(n);
+  Vec x = x0, v = Vec::Zero(n), velocity = Vec::Zero(n), f(n);
   supervisor.Reset(0.0, x_hat0);
   CrossingList crossings;
   bool inside = true;
@@ -129,10 +137,10 @@ SimulationResult Simulate(const SimulationConfig& config, const models::Drift& p
     if (s.excursion_began) plans.push_back({s.excursion_start_s, s.max_dwell_s, s.min_dwell_s});
 
     // True errors: e = x − x_σ (4-1), ê = x̂ − x_σ (3-3)/(4-2), ẽ = x − x̂ (3-4)/(4-3), z = [ê; ẽ].
-    const double e = (x - s.x_sigma).norm();
-    const double e_hat = (s.x_hat - s.x_sigma).norm();
-    const double e_tilde = (x - s.x_hat).norm();
-    const double z = std::hypot(e_hat, e_tilde);
+    const double e = Distance(x, s.x_sigma);
+    const double e_hat = Distance(s.x_hat, s.x_sigma);
+    const double e_tilde = Distance(x, s.x_hat);
+    const double z = std::sqrt(e_hat * e_hat + e_tilde * e_tilde);
     const double V = 0.5 * z * z;  // (3-13)-(3-15)
     const double bounded = chapter3 ? V : e;
     e_acc.Add(e);
@@ -146,21 +154,23 @@ SimulationResult Simulate(const SimulationConfig& config, const models::Drift& p
     tick_on_path.push_back(static_cast<unsigned char>(s.phase == planning::SwitchingPhase::kU2));
 
     if (k % config.record_every == 0) {
-      auto& out = result.series.values;
-      out.push_back(t);
+      double row[1 + 4 * kMaxStateDim + 12];
+      double* cell = row;
+      *cell++ = t;
       for (const Vec* vec : std::initializer_list<const Vec*>{&x, &s.x_hat, &s.x_sigma, &v}) {
-        for (int i = 0; i < n; ++i) out.push_back((*vec)[i]);
+        cell = std::copy_n(vec->data(), n, cell);
       }
       for (double value : {static_cast<double>(s.mode == supervisor::Mode::kDenied), static_cast<double>(inside),
                            static_cast<double>(s.phase), static_cast<double>(s.cycle), e, e_hat, e_tilde, z, V,
                            bounded, s.worst_case_bound, s.budget_left_s}) {
-        out.push_back(value);
+        *cell++ = value;
       }
+      result.series.values.insert(result.series.values.end(), row, cell);
     }
     if (k == ticks) break;
 
     // Plant over [t, t + T] with the command and disturbance held (zero-order hold).
-    d = disturbance.At(t);
+    const Vec& d = disturbance.At(t);
     crossings.clear();
     plant.Advance(x, t, t + T, v, d, crossings);
     m.crossing_overflow = m.crossing_overflow || crossings.overflowed;
@@ -169,9 +179,11 @@ SimulationResult Simulate(const SimulationConfig& config, const models::Drift& p
       inside = crossings.items[i].entering;
     }
     // Odometry for the next tick: the velocity the plant had over the last period.
-    plant_drift.Evaluate(x, t + T, f);
-    velocity = f + v + d;
-    have_velocity = true;
+    if (config.odometry.enabled) {
+      plant_drift.Evaluate(x, t + T, f);
+      velocity = f + v + d;
+      have_velocity = true;
+    }
   }
 
   m.ticks = ticks + 1;

@@ -102,6 +102,36 @@ TEST(LinearDrift, EvaluatesAx) {
   EXPECT_EQ(drift.A(), A);
 }
 
+TEST(LinearDrift, DiagonalAndFullMatricesBothEvaluateAxIncludingInPlace) {
+  // Evaluate has a diagonal fast path; both paths must equal Eigen's product,
+  // also when f aliases x (the estimator evaluates in place).
+  std::mt19937_64 rng(0x5eed);
+  for (int trial = 0; trial < 40; ++trial) {
+    const int n = 1 + trial % kMaxStateDim;
+    const Mat full = RandomMat(rng, n);
+    const Mat diagonal = full.diagonal().asDiagonal();
+    for (const Mat& A : {full, diagonal}) {
+      const LinearDrift drift(A);
+      const Vec x = RandomVec(rng, n);
+      const Vec expected = A * x;
+      Vec f;
+      drift.Evaluate(x, 0.0, f);
+      ASSERT_EQ(f.size(), n);
+      EXPECT_LE((f - expected).norm(), 1e-14 * (1.0 + expected.norm()));
+      Vec in_place = x;
+      drift.Evaluate(in_place, 0.0, in_place);
+      EXPECT_LE((in_place - expected).norm(), 1e-14 * (1.0 + expected.norm()));
+    }
+  }
+}
+
+TEST(Drift, LinearAndZeroDriftsAreTimeInvariantAndUserDriftsAreNotAssumedSo) {
+  EXPECT_TRUE(LinearDrift(Mat::Identity(2, 2)).TimeInvariant());
+  EXPECT_TRUE(ZeroDrift(3).TimeInvariant());
+  const FunctionDrift user(1, [](const Vec& x, double t, Vec& f) { f = x * t; }, 1.0, "");
+  EXPECT_FALSE(user.TimeInvariant());
+}
+
 TEST(LinearDrift, SectionThreeSixDriftHasLipschitzConstantOneHalf) {
   // §3.6: f(x) = A x, A = 0.5 I₃. ‖A‖₂ = 0.5, and the bound is attained for every pair.
   const LinearDrift drift(0.5 * Mat::Identity(3, 3));

@@ -98,6 +98,33 @@ TEST(Scenario, OutOfRangeWrongTypeAndMissingValuesAreOneLineErrors) {
   }
 }
 
+TEST(Scenario, PlantIntegratorIsAnOptionWithDormandPrinceByDefault) {
+  const Scenario dopri = LoadScenario("ch3-sim");
+  EXPECT_EQ(dopri.simulation.plant.method, sim::PlantMethod::kDormandPrince);
+  const Scenario rk4 = LoadScenario("ch3-sim", {"timing.plant_integrator=rk4", "timing.plant_substeps=2"});
+  EXPECT_EQ(rk4.simulation.plant.method, sim::PlantMethod::kRungeKutta4);
+  EXPECT_EQ(rk4.simulation.plant.substeps, 2);
+  const std::string method = ErrorWith({"timing.plant_integrator=euler"});
+  EXPECT_NE(method.find("timing.plant_integrator = euler; expected one of: dopri5, rk4"), std::string::npos) << method;
+  const std::string substeps = ErrorWith({"timing.plant_substeps=0"});
+  EXPECT_NE(substeps.find("timing.plant_substeps = 0; expected >= 1"), std::string::npos) << substeps;
+}
+
+TEST(Scenario, BothPlantIntegratorsGiveTheSameCh3SimCycles) {
+  // RK4 at 1 ms and adaptive Dormand-Prince agree to far below anything the
+  // metrics resolve (the plant is ẋ = 0.5 x + v + d with v, d held per tick).
+  const sim::SimulationResult dopri = RunScenario(LoadScenario("ch3-sim", {"duration_s=6"}));
+  const sim::SimulationResult rk4 = RunScenario(LoadScenario("ch3-sim", {"duration_s=6", "timing.plant_integrator=rk4"}));
+  ASSERT_EQ(dopri.cycles.size(), rk4.cycles.size());
+  ASSERT_GE(dopri.cycles.size(), 2u);
+  for (std::size_t i = 0; i < dopri.cycles.size(); ++i) {
+    EXPECT_NEAR(dopri.cycles[i].exit_s, rk4.cycles[i].exit_s, 1e-6);
+    EXPECT_NEAR(dopri.cycles[i].entry_s, rk4.cycles[i].entry_s, 1e-6);
+    EXPECT_NEAR(dopri.cycles[i].planned_max_dwell_s, rk4.cycles[i].planned_max_dwell_s, 1e-6);
+  }
+  EXPECT_NEAR(dopri.metrics.peak_V, rk4.metrics.peak_V, 1e-6);
+}
+
 TEST(Scenario, GeometryThatBreaksTheDesignIsRejected) {
   const std::string outside = ErrorWith({"initial.x=[1.5, 0, 0]"});
   EXPECT_NE(outside.find("initial.x lies outside the feedback region"), std::string::npos) << outside;

@@ -24,7 +24,9 @@
 #include <cmath>
 #include <initializer_list>
 #include <numbers>
+#include <random>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "dwell/models/drift.hpp"
@@ -328,6 +330,188 @@ TEST(PlantLinearDrift, CrossingOutOfTheDiscUnderExponentialGrowth) {
 }
 
 // ---------------------------------------------------------------------------
+// RK4 (PlantMethod::kRungeKutta4): fixed steps, crossings on the cubic Hermite
+// interpolant. On a straight line the Hermite interpolant and RK4 are exact
+// up to rounding, so the line cases keep the 1e-9 s tolerance.
+
+PlantSettings Rk4(int substeps = 1) { return PlantSettings{.method = PlantMethod::kRungeKutta4, .substeps = substeps}; }
+
+TEST(PlantRungeKutta4, CrossingTimesEqualTheLineCircleIntersections) {
+  for (const LineCase& c : LineCases()) {
+    SCOPED_TRACE(c.name);
+    const models::ZeroDrift drift(2);
+    const regions::BallRegion disc(2, {0, 1}, c.center, c.radius);
+    const Plant plant(drift, disc, Rk4());
+    const std::vector<double> expected = LineCircleTimes(c.x0, c.velocity, c.center, c.radius);
+    const double duration = std::ceil(expected[1] + 1.0);
+    Vec x = c.x0;
+    const std::vector<Crossing> ticked = RunTicks(plant, x, duration, 0.01, c.velocity, Vec::Zero(2));
+    ASSERT_EQ(ticked.size(), 2u);
+    EXPECT_TRUE(ticked[0].entering);
+    EXPECT_FALSE(ticked[1].entering);
+    EXPECT_NEAR(ticked[0].time_s, expected[0], kCrossingTimeTol);
+    EXPECT_NEAR(ticked[1].time_s, expected[1], kCrossingTimeTol);
+    EXPECT_NEAR((x - (c.x0 + duration * c.velocity)).norm(), 0.0, 1e-12 * (1.0 + c.x0.norm() + duration));
+  }
+}
+
+TEST(PlantRungeKutta4, TwoCrossingsInsideOneStepAreBothFound) {
+  const models::ZeroDrift drift(2);
+  const Vec center = MakeVec({0.0, 0.0});
+  const regions::BallRegion small_disc(2, {0, 1}, center, 0.05);
+  const Vec x0 = MakeVec({-0.1, 0.01}), v = MakeVec({1.0, 0.0});
+  const std::vector<double> expected = LineCircleTimes(x0, v, center, 0.05);
+  for (int substeps : {1, 3}) {
+    SCOPED_TRACE(substeps);
+    const Plant plant(drift, small_disc, Rk4(substeps));
+    Vec x = x0;
+    CrossingList list;
+    EXPECT_EQ(plant.Advance(x, 5.0, 5.2, v, Vec::Zero(2), list), substeps);
+    ASSERT_EQ(list.size, 2u);
+    EXPECT_TRUE(list.items[0].entering);
+    EXPECT_FALSE(list.items[1].entering);
+    EXPECT_NEAR(list.items[0].time_s, 5.0 + expected[0], kCrossingTimeTol);
+    EXPECT_NEAR(list.items[1].time_s, 5.0 + expected[1], kCrossingTimeTol);
+  }
+}
+
+TEST(PlantRungeKutta4, TangentLineIsNotACrossing) {
+  const models::ZeroDrift drift(2);
+  const regions::BallRegion disc(2, {0, 1}, MakeVec({0.0, 0.0}), 1.0);
+  const Plant plant(drift, disc, Rk4());
+  Vec x = MakeVec({-1.2345678901, 1.0});
+  EXPECT_TRUE(RunTicks(plant, x, 3.0, 0.01, MakeVec({1.0, 0.0}), Vec::Zero(2)).empty());
+}
+
+TEST(PlantRungeKutta4, LinearDriftInMillisecondTicksMatchesTheMatrixExponential) {
+  // RK4's local error at a h = 5e-4 is ~(ah)^5/120 relative: 2000 ticks stay
+  // at rounding level; 1e-12 relative leaves margin.
+  const regions::BallRegion huge(3, {0, 1}, MakeVec({0.0, 0.0}), 1e6);
+  const models::LinearDrift drift(Mat::Identity(3, 3) * 0.5);
+  const Plant plant(drift, huge, Rk4());
+  const Vec x0 = MakeVec({0.1, 0.2, 0.0}), u = MakeVec({0.03, -0.01, 0.02});
+  Vec x = x0;
+  EXPECT_TRUE(RunTicks(plant, x, 2.0, 0.001, u, Vec::Zero(3)).empty());
+  const Vec expected = x0 * std::exp(1.0) + u * (std::expm1(1.0) / 0.5);
+  EXPECT_LE((x - expected).norm(), 1e-12 * expected.norm());
+}
+
+TEST(PlantRungeKutta4, CrossingOutOfTheDiscUnderExponentialGrowth) {
+  // The Hermite interpolant is 4th-order: at h = 1 ms its error is ~1e-14 m,
+  // so the crossing time t = ln 2 / a is good to far better than 1e-9 s.
+  const double a = 0.5;
+  const models::LinearDrift drift(Mat::Identity(2, 2) * a);
+  const regions::BallRegion disc(2, {0, 1}, MakeVec({0.0, 0.0}), 1.0);
+  const Plant plant(drift, disc, Rk4());
+  Vec x = MakeVec({0.5, 0.0});
+  const std::vector<Crossing> all = RunTicks(plant, x, 2.0, 0.001, Vec::Zero(2), Vec::Zero(2));
+  ASSERT_EQ(all.size(), 1u);
+  EXPECT_FALSE(all[0].entering);
+  EXPECT_NEAR(all[0].time_s, std::log(2.0) / a, kCrossingTimeTol);
+}
+
+TEST(PlantMethod, ParsesItsNamesAndRejectsOthersNamingTheChoices) {
+  EXPECT_EQ(ParsePlantMethod("dopri5"), PlantMethod::kDormandPrince);
+  EXPECT_EQ(ParsePlantMethod("rk4"), PlantMethod::kRungeKutta4);
+  EXPECT_EQ(ToString(PlantMethod::kRungeKutta4), "rk4");
+  try {
+    ParsePlantMethod("euler");
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "plant integrator 'euler' is unknown; expected dopri5 or rk4");
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Skipping the crossing search (Plant::MayCross)
+
+/// The same f as `inner`, but not declared time-invariant: the plant built on
+/// it never skips the search.
+class OpaqueDrift final : public models::Drift {
+ public:
+  explicit OpaqueDrift(const models::Drift& inner) : inner_(inner) {}
+  int dim() const override { return inner_.dim(); }
+  void Evaluate(const Vec& x, double t, Vec& f) const override { inner_.Evaluate(x, t, f); }
+  double LipschitzConstant() const override { return inner_.LipschitzConstant(); }
+  std::string Describe() const override { return "opaque"; }
+
+ private:
+  const models::Drift& inner_;
+};
+
+TEST(PlantMayCross, IsNeverFalseWhenTheExactSolutionReachesTheBoundary) {
+  // ẋ = a x + u from random x0 near the unit circle: whenever MayCross says
+  // "cannot cross within T", the exact solution, sampled densely, keeps the
+  // sign of w(x0). The bound must also be useful: far from ∂F it says false.
+  std::mt19937_64 rng(0xc055);
+  std::uniform_real_distribution<double> coordinate(-1.6, 1.6), speed(-3.0, 3.0);
+  const regions::BallRegion disc(2, {0, 1}, MakeVec({0.0, 0.0}), 1.0);
+  int skipped = 0;
+  for (double a : {0.0, 0.5, -2.0}) {
+    const models::LinearDrift drift(Mat::Identity(2, 2) * a);
+    const Plant plant(drift, disc);
+    for (int trial = 0; trial < 2000; ++trial) {
+      const Vec x0 = MakeVec({coordinate(rng), coordinate(rng)}), u = MakeVec({speed(rng), speed(rng)});
+      const double T = 0.05;
+      const Vec dxdt0 = a * x0 + u;
+      const double w0 = disc.Witness(x0);
+      if (plant.MayCross(w0, x0, dxdt0, T)) continue;
+      ++skipped;
+      for (int k = 1; k <= 200; ++k) {
+        const double t = T * k / 200.0;
+        const Vec x = a == 0.0 ? Vec(x0 + u * t) : Vec(x0 * std::exp(a * t) + u * (std::expm1(a * t) / a));
+        ASSERT_EQ(disc.Witness(x) <= 0.0, w0 <= 0.0) << "a = " << a << ", x0 = " << x0.transpose();
+      }
+    }
+  }
+  EXPECT_GT(skipped, 3000);  // most random starts are farther than ~0.15 m from ∂F
+}
+
+TEST(PlantMayCross, SaysTrueWithoutABoundOnFOrW) {
+  const regions::BallRegion disc(2, {0, 1}, MakeVec({0.0, 0.0}), 1.0);
+  const models::ZeroDrift zero(2);
+  const OpaqueDrift opaque(zero);
+  const Vec far = MakeVec({10.0, 0.0}), still = MakeVec({0.0, 0.0});
+  EXPECT_FALSE(Plant(zero, disc).MayCross(disc.Witness(far), far, still, 1.0));
+  EXPECT_TRUE(Plant(opaque, disc).MayCross(disc.Witness(far), far, still, 1.0));
+}
+
+TEST(PlantMayCross, SkippingTheSearchLosesNoCrossing) {
+  // A circular walk in and out of a disc, ticked at 1 ms: the plant that may
+  // skip the search (time-invariant drift) and the one that never does
+  // (OpaqueDrift) report the same crossings.
+  const models::LinearDrift drift(Mat::Identity(2, 2) * 0.5);
+  const OpaqueDrift opaque(drift);
+  const regions::BallRegion disc(2, {0, 1}, MakeVec({0.6, 0.0}), 1.0);  // the circle leaves and re-enters it
+  for (const PlantSettings& settings : {PlantSettings{}, Rk4()}) {
+    SCOPED_TRACE(ToString(settings.method));
+    const Plant skipping(drift, disc, settings), searching(opaque, disc, settings);
+    Vec x = MakeVec({0.0, 0.0}), y = x;
+    std::vector<Crossing> a, b;
+    CrossingList list;
+    for (int k = 0; k < 8000; ++k) {
+      const double t = 0.001 * k;
+      // v = ẋ_ref − 0.5 x + 3 (x_ref − x) tracks a circle of radius 1.4 at 1 rad/s.
+      const Vec ref = MakeVec({1.4 * std::cos(t), 1.4 * std::sin(t)});
+      const Vec ref_dot = MakeVec({-1.4 * std::sin(t), 1.4 * std::cos(t)});
+      const Vec v = ref_dot - 0.5 * x + 3.0 * (ref - x);
+      list.clear();
+      skipping.Advance(x, t, t + 0.001, v, Vec::Zero(2), list);
+      a.insert(a.end(), list.items.begin(), list.items.begin() + static_cast<long>(list.size));
+      list.clear();
+      searching.Advance(y, t, t + 0.001, v, Vec::Zero(2), list);
+      b.insert(b.end(), list.items.begin(), list.items.begin() + static_cast<long>(list.size));
+    }
+    ASSERT_GE(a.size(), 3u);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].entering, b[i].entering);
+      EXPECT_NEAR(a[i].time_s, b[i].time_s, 1e-9);
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------
 // CrossingList capacity
 
 TEST(CrossingList, KeepsTheFirstCapacityCrossingsAndFlagsTheRest) {
@@ -385,10 +569,12 @@ TEST(PlantConstruction, RejectsMismatchedDimensionsAndBadTolerances) {
   const regions::BallRegion disc2(2, {0, 1}, MakeVec({0.0, 0.0}), 1.0);
   EXPECT_THROW(Plant(drift3, disc2), std::invalid_argument);
   const models::ZeroDrift drift2(2);
-  EXPECT_THROW(Plant(drift2, disc2, PlantTolerances{0.0, 1e-8, 8}), std::invalid_argument);
-  EXPECT_THROW(Plant(drift2, disc2, PlantTolerances{1e-10, -1.0, 8}), std::invalid_argument);
-  EXPECT_THROW(Plant(drift2, disc2, PlantTolerances{1e-10, 1e-8, 0}), std::invalid_argument);
-  EXPECT_NO_THROW(Plant(drift2, disc2, PlantTolerances{1e-10, 1e-8, 1}));
+  EXPECT_THROW(Plant(drift2, disc2, PlantSettings{.absolute = 0.0}), std::invalid_argument);
+  EXPECT_THROW(Plant(drift2, disc2, PlantSettings{.relative = -1.0}), std::invalid_argument);
+  EXPECT_THROW(Plant(drift2, disc2, PlantSettings{.samples_per_step = 0}), std::invalid_argument);
+  EXPECT_THROW(Plant(drift2, disc2, PlantSettings{.method = PlantMethod::kRungeKutta4, .substeps = 0}),
+               std::invalid_argument);
+  EXPECT_NO_THROW(Plant(drift2, disc2, PlantSettings{.samples_per_step = 1}));
   try {
     Plant(drift3, disc2);
   } catch (const std::invalid_argument& e) {

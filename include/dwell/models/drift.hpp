@@ -23,6 +23,9 @@ class Drift {
   virtual void Evaluate(const Vec& x, double t, Vec& f) const = 0;
   /// A Lipschitz constant c of f in x (the c of (3-19) and (4-9)).
   virtual double LipschitzConstant() const = 0;
+  /// True when f does not depend on t. Lets the simulator bound how far a
+  /// step can move x from f(x0) and c alone (sim::Plant); false is always safe.
+  virtual bool TimeInvariant() const { return false; }
   /// Short description for logs and run metadata, e.g. "linear A = 0.5 I".
   virtual std::string Describe() const = 0;
 };
@@ -34,6 +37,7 @@ class ZeroDrift final : public Drift {
   int dim() const override { return dim_; }
   void Evaluate(const Vec& x, double t, Vec& f) const override;
   double LipschitzConstant() const override { return 0.0; }
+  bool TimeInvariant() const override { return true; }
   std::string Describe() const override;
 
  private:
@@ -47,12 +51,15 @@ class LinearDrift final : public Drift {
   int dim() const override { return static_cast<int>(A_.rows()); }
   void Evaluate(const Vec& x, double t, Vec& f) const override;
   double LipschitzConstant() const override { return lipschitz_; }
+  bool TimeInvariant() const override { return true; }
   std::string Describe() const override;
   const Mat& A() const { return A_; }
 
  private:
   Mat A_;
   double lipschitz_;
+  bool diagonal_;  ///< A is diagonal: f_i = a_ii x_i (the common case, §3.6), n products instead of n²
+  Vec diagonal_entries_;
 };
 
 /// A drift supplied by C++ code, with the Lipschitz constant its author vouches for.

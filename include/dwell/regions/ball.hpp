@@ -49,6 +49,7 @@ class BallRegion final : public Region {
 
   int dim() const override { return dim_; }
   double Witness(const Vec& x) const override;
+  double WitnessLipschitz() const override { return 1.0; }  // a signed distance
   void ProjectToBoundary(const Vec& x, const Vec& x_dot, Vec& x_b, Vec& x_b_dot) const override;
   /// depth is clamped to [0, MaxCushionDepth()].
   void Cushion(const Vec& x_b, const Vec& x_b_dot, double depth, Vec& x_eps, Vec& x_eps_dot) const override;

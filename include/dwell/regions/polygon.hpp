@@ -79,6 +79,7 @@ class PolygonRegion final : public Region {
 
   int dim() const override { return dim_; }
   double Witness(const Vec& x) const override;
+  double WitnessLipschitz() const override { return 1.0; }  // a signed distance (unit edge normals)
   void ProjectToBoundary(const Vec& x, const Vec& x_dot, Vec& x_b, Vec& x_b_dot) const override;
   /// depth is clamped to [0, MaxCushionDepth()]; x_b is expected on ∂F (a
   /// point already in F_h is returned unchanged, with ẋ_ε = ẋ_b).

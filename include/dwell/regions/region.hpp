@@ -13,6 +13,7 @@
 /// every map (x_b keeps x's heading). Implementations are immutable and
 /// allocation-free.
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -34,6 +35,10 @@ class Region {
   /// Continuous witness w(x): < 0 inside, 0 on the boundary, > 0 outside.
   /// A signed distance where that is cheap.
   virtual double Witness(const Vec& x) const = 0;
+  /// L with |w(x) − w(y)| <= L ‖x − y‖ for all x, y (1 for a signed distance),
+  /// or +infinity when unknown. Lets the simulator skip the crossing search in
+  /// a step that provably stays away from ∂F (sim::Plant).
+  virtual double WitnessLipschitz() const { return std::numeric_limits<double>::infinity(); }
   /// F is closed: x ∈ F iff Witness(x) <= 0.
   bool Contains(const Vec& x) const { return Witness(x) <= 0.0; }
   /// Closest point x_b on ∂F to x, and its derivative along ẋ: ẋ_b = (∂x_b/∂x) ẋ.

@@ -44,6 +44,7 @@ class UnionRegion final : public Region {
 
   int dim() const override { return dim_; }
   double Witness(const Vec& x) const override;
+  double WitnessLipschitz() const override;  // max over members: a min of L_k-Lipschitz functions
   void ProjectToBoundary(const Vec& x, const Vec& x_dot, Vec& x_b, Vec& x_b_dot) const override;
   void Cushion(const Vec& x_b, const Vec& x_b_dot, double depth, Vec& x_eps, Vec& x_eps_dot) const override;
   Ball InscribedBall() const override;

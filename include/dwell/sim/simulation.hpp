@@ -31,7 +31,7 @@ struct SimulationConfig {
   DisturbanceConfig disturbance;  ///< period_s must be a whole number of control periods
   SensorConfig sensor;            ///< period_s must be a whole number of control periods
   OdometryConfig odometry;
-  PlantTolerances plant;
+  PlantSettings plant;
   int record_every = 1;           ///< keep one row in `record_every` ticks (metrics use all)
   std::uint64_t seed = 1;
   /// Empty when valid, else a one-line reason naming the field.
