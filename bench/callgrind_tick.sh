@@ -28,11 +28,12 @@ top=18
 # Hand counts of the floating-point operations of one ch3-sim tick, n = 3
 # (bench/README.md, "The floor"): Supervisor::Step on a measured tick with a
 # blending partition; the whole loop with the plant as one RK4 step (the numpy
-# baseline's algorithm) and as dwell integrates it (one Dormand-Prince 5(4)
-# step, 8 dense-output witness samples, the simulator's error norms).
+# baseline's algorithm) and as one Dormand-Prince 5(4) step (dwell's default),
+# with the simulator's error norms and the bound that skips the crossing
+# search (most ticks; a tick near the boundary adds the search).
 floor_flops=310
-floor_loop_rk4=450
-floor_loop_dwell=1200
+floor_loop_rk4=465
+floor_loop_dwell=640
 
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -156,9 +157,13 @@ profile "$work/tick2" "$n2" "$mode"
 report "Supervisor::Step, ch3-sim supervisor, mode $mode" "$work/tick1" "$work/tick2" "$n1" "$n2" "$floor_flops"
 
 if (( sim )); then
+  # 30001 ticks per ch3-sim run; the plant by RK4 (the numpy baseline's integrator), then by the default DP5(4).
+  profile "$work/rk4_1" 1 run ch3-sim timing.plant_integrator=rk4
+  profile "$work/rk4_3" 3 run ch3-sim timing.plant_integrator=rk4
+  report "whole closed loop (RunScenario ch3-sim, timing.plant_integrator=rk4), per simulated tick" \
+    "$work/rk4_1" "$work/rk4_3" 30001 90003 "$floor_loop_rk4:plant as one RK4 step"
   profile "$work/run1" 1 run
   profile "$work/run3" 3 run
-  # 30001 ticks per ch3-sim run.
-  report "whole closed loop (RunScenario ch3-sim), per simulated tick" "$work/run1" "$work/run3" 30001 90003 \
-    "$floor_loop_rk4:plant as one RK4 step/$floor_loop_dwell:plant as dwell integrates it"
+  report "whole closed loop (RunScenario ch3-sim, default dopri5 plant), per simulated tick" \
+    "$work/run1" "$work/run3" 30001 90003 "$floor_loop_dwell:plant as one Dormand-Prince 5(4) step"
 fi

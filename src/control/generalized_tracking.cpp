@@ -26,6 +26,7 @@ GeneralizedTrackingController::GeneralizedTrackingController(std::shared_ptr<con
   detail::RequireNonNegative(kWhere, "d_bar", d_bar_);
   detail::RequirePositive(kWhere, "epsilon", epsilon_);
   effective_gain_.diagonal().array() += d_bar_ * d_bar_ / epsilon_;  // (4-17): k + (d̄²/ε) I_n
+  scalar_gain_ = detail::ScalarOf(effective_gain_);
 }
 
 GeneralizedTrackingController::GeneralizedTrackingController(std::shared_ptr<const models::Drift> model, double k,
@@ -41,8 +42,23 @@ void GeneralizedTrackingController::Compute(double t_s, const Vec& x_p, const Ve
                                             Vec& v) const {
   Vec f;
   model_->Evaluate(x_p, t_s, f);
-  const Vec error = x_p - x_sigma;
-  v = x_sigma_dot - effective_gain_ * error - f;  // (4-17): ẋ_σ − (k + d̄²/ε I)(x_p − x_σ) − f(x_p, t)
+  ComputeWithDrift(f, x_p, x_sigma, x_sigma_dot, v);
+}
+
+void GeneralizedTrackingController::ComputeWithDrift(const Vec& f, const Vec& x_p, const Vec& x_sigma,
+                                                     const Vec& x_sigma_dot, Vec& v) const {
+  if (!scalar_gain_) {
+    const Vec error = x_p - x_sigma;
+    v = x_sigma_dot - effective_gain_ * error - f;  // (4-17): ẋ_σ − (k + d̄²/ε I)(x_p − x_σ) − f(x_p, t)
+    return;
+  }
+  // k + d̄²/ε I = g I: the same, componentwise (component i reads only inputs' component i, so v may alias them).
+  const double g = *scalar_gain_;
+  const Eigen::Index n = x_p.size();
+  v.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    v[i] = x_sigma_dot[i] - g * (x_p[i] - x_sigma[i]) - f[i];  // (4-17): ẋ_σ − (k + d̄²/ε I)(x_p − x_σ) − f(x_p, t)
+  }
 }
 
 }  // namespace dwell::control

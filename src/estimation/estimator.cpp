@@ -103,6 +103,10 @@ EstimatorState Estimator::MakeState(double t0_s, const Vec& x_hat0) const {
 }
 
 EstimatorStatus Estimator::Correct(EstimatorState& state, double t_s, const std::optional<Vec>& measured_state) const {
+  return CorrectWith(state, t_s, measured_state ? &*measured_state : nullptr);
+}
+
+EstimatorStatus Estimator::CorrectWith(EstimatorState& state, double t_s, const Vec* measured_state) const {
   EstimatorStatus status;
   if (!std::isfinite(t_s) || state.x_hat.rows() != dim_) {
     status.invalid_input = true;
@@ -112,17 +116,23 @@ EstimatorStatus Estimator::Correct(EstimatorState& state, double t_s, const std:
   state.time_s = t_s;
 
   const FeedbackMode previous = state.mode;
-  const bool measured = measured_state.has_value() && Usable(*measured_state);
-  if (measured_state.has_value() && !measured) status.measurement_rejected = true;
+  const bool measured = measured_state != nullptr && Usable(*measured_state);
+  if (measured_state != nullptr && !measured) status.measurement_rejected = true;
   state.reset_applied = false;
 
   if (measured) {
     state.mode = FeedbackMode::kAvailable;
-    state.e_tilde = *measured_state - state.x_hat;  // (3-4)/(4-3): ẽ = x − x̂
-    state.e_tilde_norm = state.e_tilde.norm();
+    const Vec& x = *measured_state;
+    state.e_tilde.resize(dim_);
+    double squared = 0.0;
+    for (int i = 0; i < dim_; ++i) {
+      state.e_tilde[i] = x[i] - state.x_hat[i];  // (3-4)/(4-3): ẽ = x − x̂
+      squared += state.e_tilde[i] * state.e_tilde[i];
+    }
+    state.e_tilde_norm = std::sqrt(squared);
     state.last_measurement_time_s = t_s;
     if (config_.correction == CorrectionMode::kResetMap) {
-      ApplyResetMap(*measured_state, state.x_hat);  // §4.3: x̂ ← x
+      ApplyResetMap(x, state.x_hat);  // §4.3: x̂ ← x
       state.v_r.setZero(dim_);
       state.reset_applied = true;
     } else {
@@ -139,6 +149,11 @@ EstimatorStatus Estimator::Correct(EstimatorState& state, double t_s, const std:
 
 EstimatorStatus Estimator::Propagate(EstimatorState& state, double dt_s, const Vec& command,
                                      const std::optional<Vec>& odometry_velocity) const {
+  return PropagateWith(state, dt_s, command, odometry_velocity ? &*odometry_velocity : nullptr, nullptr);
+}
+
+EstimatorStatus Estimator::PropagateWith(EstimatorState& state, double dt_s, const Vec& command,
+                                         const Vec* odometry_velocity, const Vec* drift_at_start) const {
   EstimatorStatus status;
   if (!(std::isfinite(dt_s) && dt_s > 0.0) || !Usable(command) || state.x_hat.rows() != dim_) {
     status.invalid_input = true;
@@ -146,15 +161,17 @@ EstimatorStatus Estimator::Propagate(EstimatorState& state, double dt_s, const V
   }
   const bool observing = state.mode == FeedbackMode::kAvailable && config_.correction == CorrectionMode::kObserver;
   if (observing) {
-    const Vec input = command + state.v_r;  // (3-5)/(4-18) p = a: x̂' = f(x̂, t) + v + v_r
-    PropagateThroughModel(*model_, state.time_s, dt_s, input, config_.substeps, state.x_hat);
+    Vec input(dim_);  // (3-5)/(4-18) p = a: x̂' = f(x̂, t) + v + v_r
+    for (int i = 0; i < dim_; ++i) input[i] = command[i] + state.v_r[i];
+    PropagateThroughModel(*model_, state.time_s, dt_s, input, config_.substeps, state.x_hat, drift_at_start);
   } else {
-    const bool odometry = odometry_velocity.has_value() && Usable(*odometry_velocity);
-    if (odometry_velocity.has_value() && !odometry) status.odometry_rejected = true;
+    const bool odometry = odometry_velocity != nullptr && Usable(*odometry_velocity);
+    if (odometry_velocity != nullptr && !odometry) status.odometry_rejected = true;
     if (odometry) {
       PredictorUpdateWithOdometry(dt_s, *odometry_velocity, state.x_hat);  // §3.7: x̂' = v_measured
     } else {
-      PredictorUpdate(*model_, state.time_s, dt_s, command, config_.substeps, state.x_hat);  // (3-7)/(4-18) p = u
+      // (3-7)/(4-18) p = u: x̂' = f(x̂, t) + v (PredictorUpdate, with the caller's f(x̂, t) if given)
+      PropagateThroughModel(*model_, state.time_s, dt_s, command, config_.substeps, state.x_hat, drift_at_start);
     }
   }
   state.time_s += dt_s;

@@ -8,13 +8,14 @@ namespace {
 constexpr std::string_view kSlidingWhere = "observer robustifying term, sliding mode (3-6)/(4-19)";
 constexpr std::string_view kHighGainWhere = "observer robustifying term, high gain (footnote 1, ch. 3)";
 
+double SgnOf(double x) { return static_cast<double>((x > 0.0) - (x < 0.0)); }  // sgn(0) = 0
+
 }  // namespace
 
 void Sgn(const Vec& x, Vec& out) {
   out.resize(x.rows());
   for (Eigen::Index i = 0; i < x.rows(); ++i) {
-    const double xi = x[i];
-    out[i] = static_cast<double>((xi > 0.0) - (xi < 0.0));  // sgn(0) = 0
+    out[i] = SgnOf(x[i]);
   }
 }
 
@@ -51,6 +52,7 @@ RobustifyingTerm::RobustifyingTerm(RobustifyingForm form, const Mat& gain, doubl
     // footnote 1, ch. 3: K + d̄²/ε I
     effective_gain_.diagonal().array() += d_bar_ * d_bar_ / epsilon_;
   }
+  scalar_effective_gain_ = detail::ScalarOf(effective_gain_);
   const Eigen::SelfAdjointEigenSolver<Mat> eig(effective_gain_, Eigen::EigenvaluesOnly);
   max_effective_eigenvalue_ = eig.eigenvalues().maxCoeff();
 }
@@ -77,7 +79,17 @@ RobustifyingTerm RobustifyingTerm::HighGain(int dim, double gain, double d_bar, 
 }
 
 void RobustifyingTerm::Compute(const Vec& e_tilde, Vec& v_r) const {
-  if (form_ == RobustifyingForm::kSlidingMode) {
+  const bool sliding = form_ == RobustifyingForm::kSlidingMode;
+  if (scalar_effective_gain_) {
+    // K = k I: componentwise, the same sums as the matrix product (its off-diagonal terms are zeros).
+    const double k = *scalar_effective_gain_;
+    v_r.resize(e_tilde.rows());
+    for (Eigen::Index i = 0; i < e_tilde.rows(); ++i) {
+      const double e = e_tilde[i];
+      v_r[i] = sliding ? k * e + d_bar_ * SgnOf(e)  // (3-6)/(4-19): v_r = K ẽ + d̄ sgn(ẽ)
+                       : k * e;                     // footnote 1, ch. 3: v_r = (K + d̄²/ε I) ẽ
+    }
+  } else if (sliding) {
     // (3-6)/(4-19): v_r = K ẽ + d̄ sgn(ẽ)
     Vec sgn;
     Sgn(e_tilde, sgn);

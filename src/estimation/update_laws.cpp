@@ -12,9 +12,24 @@ namespace {
 
 namespace odeint = boost::numeric::odeint;
 
+/// odeint algebra for the fixed-capacity Vec: applies odeint's element-wise
+/// operations (the scale_sum of each RK4 stage) entry by entry, in a plain loop
+/// over the n entries. The same arithmetic as vector_space_algebra's Eigen
+/// expressions, without their runtime-size set-up, which dominates at n <= 6.
+struct VecLoopAlgebra {
+  template <class S1, class S2, class S3, class Op>
+  static void for_each3(S1& s1, S2& s2, S3& s3, Op op) {
+    for (Eigen::Index i = 0; i < s1.size(); ++i) op(s1[i], s2[i], s3[i]);
+  }
+  template <class S1, class S2, class S3, class S4, class S5, class S6, class Op>
+  static void for_each6(S1& s1, S2& s2, S3& s3, S4& s4, S5& s5, S6& s6, Op op) {
+    for (Eigen::Index i = 0; i < s1.size(); ++i) op(s1[i], s2[i], s3[i], s4[i], s5[i], s6[i]);
+  }
+};
+
 /// Classic RK4 on the fixed-capacity Vec: its internal stages are Vecs too, so a
 /// step touches no heap (tests/estimation/no_allocation_test.cpp checks it).
-using Stepper = odeint::runge_kutta4<Vec, double, Vec, double, odeint::vector_space_algebra>;
+using Stepper = odeint::runge_kutta4_classic<Vec, double, Vec, double, VecLoopAlgebra>;
 
 /// x̂' = f(x̂, t) + u with u held over the tick.
 struct HeldInputSystem {
@@ -22,7 +37,7 @@ struct HeldInputSystem {
   const Vec& input;
   void operator()(const Vec& x, Vec& dxdt, double t) const {
     model.Evaluate(x, t, dxdt);
-    dxdt += input;
+    for (Eigen::Index i = 0; i < dxdt.size(); ++i) dxdt[i] += input[i];
   }
 };
 
@@ -30,10 +45,25 @@ struct HeldInputSystem {
 
 void PropagateThroughModel(const models::Drift& model, double t_s, double dt_s, const Vec& input, int substeps,
                            Vec& x_hat) {
+  PropagateThroughModel(model, t_s, dt_s, input, substeps, x_hat, nullptr);
+}
+
+void PropagateThroughModel(const models::Drift& model, double t_s, double dt_s, const Vec& input, int substeps,
+                           Vec& x_hat, const Vec* drift_at_start) {
   if (dt_s == 0.0) return;
   const int n = std::max(1, substeps);
-  odeint::integrate_n_steps(Stepper(), HeldInputSystem{model, input}, x_hat, t_s, dt_s / n,
-                            static_cast<std::size_t>(n));
+  const double h = dt_s / n;
+  const HeldInputSystem system{model, input};
+  Stepper stepper;
+  int step = 0;
+  if (drift_at_start != nullptr) {
+    Vec dxdt(input.size());  // x̂'(t_s) = f(x̂, t_s) + u, the first stage of the first step
+    for (Eigen::Index i = 0; i < input.size(); ++i) dxdt[i] = (*drift_at_start)[i] + input[i];
+    stepper.do_step(system, x_hat, dxdt, t_s, h);
+    step = 1;
+  }
+  // As odeint::integrate_n_steps does it: t_k = t_s + k h, not accumulated.
+  for (; step < n; ++step) stepper.do_step(system, x_hat, t_s + static_cast<double>(step) * h, h);
 }
 
 void ObserverUpdate(const models::Drift& model, const RobustifyingTerm& robustifying_term, double t_s, double dt_s,

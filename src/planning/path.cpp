@@ -45,11 +45,11 @@ bool PlanarEmbedding::IsValid(std::string* error) const {
 void PlanarEmbedding::Write(double p_x, double p_y, double v_x, double v_y, double heading_rad,
                             double heading_rate_rad_s, Vec& g, Vec& g_dot) const {
   g.resize(dim);
-  g_dot.setZero(dim);
-  if (constant_values.size() == dim) {
-    g = constant_values;
-  } else {
-    g.setZero();
+  g_dot.resize(dim);
+  const bool constants = constant_values.size() == dim;
+  for (int i = 0; i < dim; ++i) {
+    g[i] = constants ? constant_values[i] : 0.0;
+    g_dot[i] = 0.0;
   }
   g[x_component] = p_x;
   g[y_component] = p_y;

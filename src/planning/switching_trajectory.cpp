@@ -31,8 +31,59 @@ void Blend(BlendKind kind, double rho, double rho_rate, const Vec& q, const Vec&
            const Vec& r_dot, Vec& x, Vec& x_dot) {
   const double s = BlendValue(kind, rho);
   const double s_rate = BlendSlope(kind, rho) * rho_rate;
-  x = s * q + (1.0 - s) * r;
-  x_dot = s_rate * (q - r) + s * q_dot + (1.0 - s) * r_dot;
+  const double rest = 1.0 - s;
+  x.resize(q.size());
+  x_dot.resize(q.size());
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    x[i] = s * q[i] + rest * r[i];
+    x_dot[i] = s_rate * (q[i] - r[i]) + s * q_dot[i] + rest * r_dot[i];
+  }
+}
+
+/// Where t falls in a schedule: the phase (with ρ and the time left) and ρ̇.
+struct Segment {
+  SwitchingSample sample;
+  double rho_rate = 0.0;  ///< 0 in holds and before the phase began (ρ held at 0)
+};
+
+Segment Locate(double t, const SwitchingSchedule& schedule) {
+  switch (schedule.mode) {
+    case ScheduleMode::kInside: {
+      const double duration = schedule.inside_duration_s;
+      const double elapsed = std::max(t - schedule.inside_start_s, 0.0);
+      if (!(elapsed < duration)) return {{SwitchingPhase::kAwaitingExit, 0.0, 1.0}, 0.0};
+      const double rate = 1.0 / duration;  // ρ^a = (t − t_a)/Δt_a (3-24), Δt_a >= α (Remark 3.3)
+      // Before t_a, ρ is held at 0: no ρ̇ term.
+      return {{SwitchingPhase::kInside, duration - elapsed, elapsed * rate}, t < schedule.inside_start_s ? 0.0 : rate};
+    }
+    case ScheduleMode::kExcursion:
+    case ScheduleMode::kResetExcursion: {
+      const auto& b = schedule.partition_bounds_s;
+      const double tc = std::max(t, b[0]);
+      if (!(tc < b[4])) return {{SwitchingPhase::kAtCushion, 0.0, 1.0}, 0.0};
+      // The partition [b_j, b_{j+1}) holding tc; never an empty one (b_j <= tc < b_{j+1}).
+      std::size_t j = 3;
+      while (tc < b[j]) --j;
+      const double span = 1.0 / (b[j + 1] - b[j]);  // ρ^{u j} = (t − b_j)/(p_j Δt_u) (3-24)
+      const double rho = std::min((tc - b[j]) * span, 1.0);
+      const double rate = t < b[0] ? 0.0 : span;  // before t_u, ρ is held at 0: no ρ̇ term
+      constexpr std::array<SwitchingPhase, 4> kPartitions{SwitchingPhase::kU0, SwitchingPhase::kU1,
+                                                          SwitchingPhase::kU2, SwitchingPhase::kU3};
+      return {{kPartitions[j], b[j + 1] - tc, rho}, rate};
+    }
+    case ScheduleMode::kIdle: break;
+  }
+  return {{SwitchingPhase::kIdle, 0.0, 0.0}, 0.0};
+}
+
+/// Whether x_σ in `phase` is made of x_int (the observer design's start of u0, u1) or of x_ε.
+bool UsesIntermediate(SwitchingPhase phase, bool reset) {
+  return phase == SwitchingPhase::kInside || phase == SwitchingPhase::kAwaitingExit ||
+         (!reset && (phase == SwitchingPhase::kU0 || phase == SwitchingPhase::kU1));
+}
+bool UsesCushion(SwitchingPhase phase) {
+  return phase == SwitchingPhase::kIdle || phase == SwitchingPhase::kInside || phase == SwitchingPhase::kU3 ||
+         phase == SwitchingPhase::kAtCushion;
 }
 
 }  // namespace
@@ -222,14 +273,22 @@ ScheduleStatus SwitchingTrajectory::BeginReset(double t_a, const Vec& x_at_reset
 }
 
 void SwitchingTrajectory::EvaluateReferencePoints(double t, ReferencePoints& points) const {
+  EvaluatePoints(t, true, true, points);
+}
+
+void SwitchingTrajectory::EvaluatePoints(double t, bool with_x_int, bool with_x_eps, ReferencePoints& points) const {
   path_->Evaluate(t, points.g, points.g_dot);
+  if (!with_x_int && !with_x_eps) return;
   // x_b = proj_∂F(g(x_d, t)), ẋ_b = (∂x_b/∂x) ġ (§3.5, §4.4; projection of the path point).
   region_->ProjectToBoundary(points.g, points.g_dot, points.x_b, points.x_b_dot);
   // x_ε = x_b + Φ, ‖Φ‖ = depth (4-16).
-  region_->Cushion(points.x_b, points.x_b_dot, options_.cushion_depth_m, points.x_eps, points.x_eps_dot);
+  if (with_x_eps) {
+    region_->Cushion(points.x_b, points.x_b_dot, options_.cushion_depth_m, points.x_eps, points.x_eps_dot);
+  }
+  if (!with_x_int) return;
   // x_int = c + s (x_b − c) on the scaled components (§3.7, x_int = 0.7 x_b).
-  points.x_int = points.x_b;
-  points.x_int_dot = points.x_b_dot;
+  CopyVec(points.x_b, points.x_int);
+  CopyVec(points.x_b_dot, points.x_int_dot);
   const double s = options_.intermediate_scale;
   for (const int c : options_.intermediate_components) {
     points.x_int[c] = inscribed_center_[c] + s * (points.x_b[c] - inscribed_center_[c]);
@@ -239,74 +298,49 @@ void SwitchingTrajectory::EvaluateReferencePoints(double t, ReferencePoints& poi
 
 SwitchingSample SwitchingTrajectory::Evaluate(double t, const SwitchingSchedule& schedule, Vec& x_sigma,
                                               Vec& x_sigma_dot) const {
-  ReferencePoints p;
-  EvaluateReferencePoints(t, p);
+  const Segment segment = Locate(t, schedule);
+  const SwitchingPhase phase = segment.sample.phase;
+  const double rho = segment.sample.rho;
+  const double rate = segment.rho_rate;
   const BlendKind kind = options_.blend;
+  // Start point of u0, u1: x_int (observer design) or the frozen x(t_a) (reset design, (4-21)).
+  const bool reset = schedule.mode == ScheduleMode::kResetExcursion;
+  ReferencePoints p;  // only the points this phase is made of
+  EvaluatePoints(t, UsesIntermediate(phase, reset), UsesCushion(phase), p);
+  Vec zero;
+  if (reset) zero.setZero(dim());
+  const Vec& start = reset ? schedule.reset_anchor : p.x_int;
+  const Vec& start_dot = reset ? zero : p.x_int_dot;
 
-  switch (schedule.mode) {
-    case ScheduleMode::kIdle:
-      x_sigma = p.x_eps;
-      x_sigma_dot = p.x_eps_dot;
-      return {SwitchingPhase::kIdle, 0.0, 0.0};
-
-    case ScheduleMode::kInside: {
-      const double duration = schedule.inside_duration_s;
-      const double elapsed = std::max(t - schedule.inside_start_s, 0.0);
-      if (!(elapsed < duration)) {
-        x_sigma = p.x_int;
-        x_sigma_dot = p.x_int_dot;
-        return {SwitchingPhase::kAwaitingExit, 0.0, 1.0};
-      }
-      const double rate = 1.0 / duration;  // ρ^a = (t − t_a)/Δt_a (3-24), Δt_a >= α (Remark 3.3)
-      const double rho = elapsed * rate;
-      // Before t_a, ρ is held at 0: no ρ̇ term.
-      const double rho_rate = t < schedule.inside_start_s ? 0.0 : rate;
-      Blend(kind, rho, rho_rate, p.x_int, p.x_int_dot, p.x_eps, p.x_eps_dot, x_sigma, x_sigma_dot);  // (3-24) case 1
-      return {SwitchingPhase::kInside, duration - elapsed, rho};
-    }
-
-    case ScheduleMode::kExcursion:
-    case ScheduleMode::kResetExcursion: {
-      const auto& b = schedule.partition_bounds_s;
-      const double tc = std::max(t, b[0]);
-      if (!(tc < b[4])) {
-        x_sigma = p.x_eps;
-        x_sigma_dot = p.x_eps_dot;
-        return {SwitchingPhase::kAtCushion, 0.0, 1.0};
-      }
-      // The partition [b_j, b_{j+1}) holding tc; never an empty one (b_j <= tc < b_{j+1}).
-      std::size_t j = 3;
-      while (tc < b[j]) --j;
-      const double span = 1.0 / (b[j + 1] - b[j]);  // ρ^{u j} = (t − b_j)/(p_j Δt_u) (3-24)
-      const double rho = std::min((tc - b[j]) * span, 1.0);
-      const double rate = t < b[0] ? 0.0 : span;  // before t_u, ρ is held at 0: no ρ̇ term
-      const double left = b[j + 1] - tc;
-      // Start point of u1: x_int (observer design) or the frozen x(t_a) (reset design, (4-21)).
-      const bool reset = schedule.mode == ScheduleMode::kResetExcursion;
-      Vec zero = Vec::Zero(dim());
-      const Vec& start = reset ? schedule.reset_anchor : p.x_int;
-      const Vec& start_dot = reset ? zero : p.x_int_dot;
-      switch (j) {
-        case 0:  // hold for p₀ Δt_u
-          x_sigma = start;
-          x_sigma_dot = start_dot;
-          return {SwitchingPhase::kU0, left, rho};
-        case 1:  // (3-24) case 2 / (4-20), (4-21) case 1, in (3-24)'s direction
-          Blend(kind, rho, rate, p.g, p.g_dot, start, start_dot, x_sigma, x_sigma_dot);
-          return {SwitchingPhase::kU1, left, rho};
-        case 2:  // (3-24) case 3: H(S, g, g) = g
-          x_sigma = p.g;
-          x_sigma_dot = p.g_dot;
-          return {SwitchingPhase::kU2, left, rho};
-        default:  // (3-24) case 4 / (4-20) case 4, (4-21) case 3
-          Blend(kind, rho, rate, p.x_eps, p.x_eps_dot, p.g, p.g_dot, x_sigma, x_sigma_dot);
-          return {SwitchingPhase::kU3, left, rho};
-      }
-    }
+  switch (phase) {
+    case SwitchingPhase::kIdle:
+    case SwitchingPhase::kAtCushion:
+      CopyVec(p.x_eps, x_sigma);
+      CopyVec(p.x_eps_dot, x_sigma_dot);
+      break;
+    case SwitchingPhase::kInside:
+      Blend(kind, rho, rate, p.x_int, p.x_int_dot, p.x_eps, p.x_eps_dot, x_sigma, x_sigma_dot);  // (3-24) case 1
+      break;
+    case SwitchingPhase::kAwaitingExit:
+      CopyVec(p.x_int, x_sigma);
+      CopyVec(p.x_int_dot, x_sigma_dot);
+      break;
+    case SwitchingPhase::kU0:  // hold for p₀ Δt_u
+      CopyVec(start, x_sigma);
+      CopyVec(start_dot, x_sigma_dot);
+      break;
+    case SwitchingPhase::kU1:  // (3-24) case 2 / (4-20), (4-21) case 1, in (3-24)'s direction
+      Blend(kind, rho, rate, p.g, p.g_dot, start, start_dot, x_sigma, x_sigma_dot);
+      break;
+    case SwitchingPhase::kU2:  // (3-24) case 3: H(S, g, g) = g
+      CopyVec(p.g, x_sigma);
+      CopyVec(p.g_dot, x_sigma_dot);
+      break;
+    case SwitchingPhase::kU3:  // (3-24) case 4 / (4-20) case 4, (4-21) case 3
+      Blend(kind, rho, rate, p.x_eps, p.x_eps_dot, p.g, p.g_dot, x_sigma, x_sigma_dot);
+      break;
   }
-  x_sigma = p.x_eps;
-  x_sigma_dot = p.x_eps_dot;
-  return {SwitchingPhase::kIdle, 0.0, 0.0};
+  return segment.sample;
 }
 
 }  // namespace dwell::planning

@@ -14,9 +14,23 @@ namespace {
 
 constexpr std::string_view kWhere = "BallRegion";
 
-/// r/‖u‖ (I − û ûᵀ) u̇ without forming the matrix: derivative of r u/‖u‖ along u̇.
-Vec ScaledTangentialPart(const Vec& u_hat, double scale, const Vec& u_dot) {
-  return scale * (u_dot - u_hat * u_hat.dot(u_dot));
+using Local = std::array<double, kMaxStateDim>;
+
+/// û = u/‖u‖ (for ‖u‖ > 0) and û·u̇, in one pass.
+double UnitVector(const Local& u, double norm, const Local& u_dot, std::size_t m, Local& u_hat) {
+  double along = 0.0;
+  for (std::size_t k = 0; k < m; ++k) {
+    u_hat[k] = u[k] / norm;
+    along += u_hat[k] * u_dot[k];
+  }
+  return along;
+}
+
+/// scale (I − û ûᵀ) u̇ without forming the matrix, given along = û·u̇ (r/‖u‖ for
+/// the derivative of r u/‖u‖ along u̇).
+void ScaledTangentialPart(const Local& u_hat, double along, double scale, const Local& u_dot, std::size_t m,
+                          Local& out) {
+  for (std::size_t k = 0; k < m; ++k) out[k] = scale * (u_dot[k] - u_hat[k] * along);
 }
 
 }  // namespace
@@ -36,69 +50,70 @@ BallRegion::BallRegion(int dim, std::vector<int> components, const Vec& center, 
   }
 }
 
-Vec BallRegion::Offset(const Vec& x) const {
-  const auto m = static_cast<Eigen::Index>(components_.size());
-  Vec u(m);
-  for (Eigen::Index k = 0; k < m; ++k) u(k) = x(components_[k]) - center_(k);
-  return u;
+double BallRegion::Offset(const Vec& x, const Vec* x_dot, Local& u, Local& u_dot) const {
+  double squared = 0.0;
+  for (std::size_t k = 0; k < components_.size(); ++k) {
+    const int c = components_[k];
+    u[k] = x(c) - center_(static_cast<Eigen::Index>(k));
+    if (x_dot != nullptr) u_dot[k] = (*x_dot)(c);
+    squared += u[k] * u[k];
+  }
+  return std::sqrt(squared);
 }
 
 double BallRegion::Witness(const Vec& x) const {
   // Signed distance to the sphere ‖P x − c‖ = r (the boundary of F, §3.2).
-  return Offset(x).norm() - radius_;
+  Local u, unused;
+  return Offset(x, nullptr, u, unused) - radius_;
 }
 
 void BallRegion::ProjectToBoundary(const Vec& x, const Vec& x_dot, Vec& x_b, Vec& x_b_dot) const {
-  const auto m = static_cast<Eigen::Index>(components_.size());
-  const Vec u = Offset(x);
-  Vec u_dot(m);
-  for (Eigen::Index k = 0; k < m; ++k) u_dot(k) = x_dot(components_[k]);
-  const double norm = u.norm();
+  const std::size_t m = components_.size();
+  Local u, u_dot, b, b_dot;
+  const double norm = Offset(x, &x_dot, u, u_dot);
 
   // x_b: closest orthogonal projection on ∂F (§3.5, §4.4): c + r û.
-  Vec b(m), b_dot(m);
   if (norm > 0.0) {
-    const Vec u_hat = u / norm;
-    b = center_ + radius_ * u_hat;
-    b_dot = ScaledTangentialPart(u_hat, radius_ / norm, u_dot);  // (r/‖u‖)(I − û ûᵀ) u̇
+    Local u_hat;
+    const double along = UnitVector(u, norm, u_dot, m, u_hat);
+    for (std::size_t k = 0; k < m; ++k) b[k] = center_(static_cast<Eigen::Index>(k)) + radius_ * u_hat[k];
+    ScaledTangentialPart(u_hat, along, radius_ / norm, u_dot, m, b_dot);  // (r/‖u‖)(I − û ûᵀ) u̇
   } else {
     // At the centre every boundary point is closest: take the first constrained axis.
-    b = center_;
-    b(0) += radius_;
-    b_dot.setZero();
+    for (std::size_t k = 0; k < m; ++k) b[k] = center_(static_cast<Eigen::Index>(k));
+    b[0] += radius_;
+    b_dot.fill(0.0);
   }
-  x_b = x;
-  x_b_dot = x_dot;
-  for (Eigen::Index k = 0; k < m; ++k) {
-    x_b(components_[k]) = b(k);
-    x_b_dot(components_[k]) = b_dot(k);
+  CopyVec(x, x_b);
+  CopyVec(x_dot, x_b_dot);
+  for (std::size_t k = 0; k < m; ++k) {
+    x_b(components_[k]) = b[k];
+    x_b_dot(components_[k]) = b_dot[k];
   }
 }
 
 void BallRegion::Cushion(const Vec& x_b, const Vec& x_b_dot, double depth, Vec& x_eps, Vec& x_eps_dot) const {
-  const auto m = static_cast<Eigen::Index>(components_.size());
+  const std::size_t m = components_.size();
   const double h = depth > 0.0 ? std::min(depth, radius_) : 0.0;  // NaN -> 0
-  const Vec u = Offset(x_b);
-  Vec u_dot(m);
-  for (Eigen::Index k = 0; k < m; ++k) u_dot(k) = x_b_dot(components_[k]);
-  const double norm = u.norm();
+  Local u, u_dot, phi, phi_dot;
+  const double norm = Offset(x_b, &x_b_dot, u, u_dot);
 
   // (4-16): x_ε = x_b + Φ, Φ = −h û (depth times the inward unit normal at x_b).
-  Vec phi(m), phi_dot(m);
   if (norm > 0.0) {
-    const Vec u_hat = u / norm;
-    phi = -h * u_hat;
-    phi_dot = ScaledTangentialPart(u_hat, -h / norm, u_dot);  // −(h/‖u‖)(I − û ûᵀ) u̇
+    Local u_hat;
+    const double along = UnitVector(u, norm, u_dot, m, u_hat);
+    for (std::size_t k = 0; k < m; ++k) phi[k] = -h * u_hat[k];
+    ScaledTangentialPart(u_hat, along, -h / norm, u_dot, m, phi_dot);  // −(h/‖u‖)(I − û ûᵀ) u̇
   } else {
-    phi.setZero();  // x_b at the centre (not a boundary point): same axis as ProjectToBoundary
-    phi(0) = -h;
-    phi_dot.setZero();
+    phi.fill(0.0);  // x_b at the centre (not a boundary point): same axis as ProjectToBoundary
+    phi[0] = -h;
+    phi_dot.fill(0.0);
   }
-  x_eps = x_b;
-  x_eps_dot = x_b_dot;
-  for (Eigen::Index k = 0; k < m; ++k) {
-    x_eps(components_[k]) += phi(k);
-    x_eps_dot(components_[k]) += phi_dot(k);
+  CopyVec(x_b, x_eps);
+  CopyVec(x_b_dot, x_eps_dot);
+  for (std::size_t k = 0; k < m; ++k) {
+    x_eps(components_[k]) += phi[k];
+    x_eps_dot(components_[k]) += phi_dot[k];
   }
 }
 

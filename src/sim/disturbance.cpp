@@ -88,7 +88,7 @@ void Disturbance::Draw() {
       break;
     }
   }
-  value_ *= config_.scale;
+  if (config_.scale != 1.0) value_ *= config_.scale;  // x · 1 = x: skipping it changes no bit
 }
 
 const Vec& Disturbance::At(double t) {

@@ -151,9 +151,6 @@ double DwellPolicy::WorstCaseBound(const ErrorNorms& x, double tau) const {
   return 0.0;
 }
 
-double DwellPolicy::BoundedValue(const ErrorNorms& x) const {
-  return BoundsLyapunovValue(config_.condition) ? x.LyapunovValue() : x.e;
-}
 double DwellPolicy::UpperBound() const { return BoundsLyapunovValue(config_.condition) ? config_.V_M : config_.e_M; }
 double DwellPolicy::Threshold() const {
   return BoundsLyapunovValue(config_.condition) ? config_.V_T : config_.ehat_T;

@@ -27,6 +27,16 @@ std::optional<estimation::RobustifyingTerm> MakeRobustifyingTerm(const Superviso
   return estimation::RobustifyingTerm::SlidingMode(n, c.dwell.observer_gain, c.observer_d_bar);
 }
 
+/// ‖a − b‖.
+double Distance(const Vec& a, const Vec& b) {
+  double squared = 0.0;
+  for (Eigen::Index i = 0; i < a.size(); ++i) {
+    const double d = a[i] - b[i];
+    squared += d * d;
+  }
+  return std::sqrt(squared);
+}
+
 const SupervisorConfig& Checked(const SupervisorConfig& c) {
   if (auto error = c.Validate(); !error.empty()) throw std::invalid_argument("supervisor: " + error);
   return c;
@@ -69,10 +79,8 @@ Supervisor::Supervisor(SupervisorConfig config)
   schedule_ = config_.trajectory->MakeSchedule();
   status_.upper_bound = policy_.UpperBound();
   status_.threshold = policy_.Threshold();
-  v_prev_ = Vec::Zero(dim_);
   y_ = Vec::Zero(dim_);
-  measured_ = Vec::Zero(dim_);
-  measured_.reset();
+  drift_ = Vec::Zero(dim_);
   odometry_prev_ = Vec::Zero(dim_);
   odometry_prev_.reset();
 }
@@ -92,16 +100,16 @@ void Supervisor::Reset(double t0, const Vec& x_hat0) {
   have_measurement_ = false;
   inside_pending_ = false;
   excursion_start_s_ = t0;
-  v_prev_.setZero();
+  have_drift_ = false;
   odometry_prev_.reset();
 }
 
 ErrorNorms Supervisor::EstimatedErrors(bool fresh) const {
   ErrorNorms errors;
-  errors.e_hat = (estimate_.x_hat - status_.x_sigma).norm();  // (3-3), (4-2)
+  errors.e_hat = Distance(estimate_.x_hat, status_.x_sigma);  // (3-3), (4-2)
   if (fresh) {
     errors.e_tilde = estimate_.e_tilde_norm;  // (3-4), (4-3), before this tick's correction
-    errors.e = (y_ - status_.x_sigma).norm();  // (4-1)
+    errors.e = Distance(y_, status_.x_sigma);  // (4-1)
   } else {
     errors.e_tilde = last_measured_errors_.e_tilde;
     errors.e = errors.e_hat;
@@ -167,7 +175,8 @@ bool Supervisor::UpdatePlanner(double t, SwitchingPhase phase, bool feedback, bo
   }
   if (phase == SwitchingPhase::kAwaitingExit && feedback && fresh) {
     // Leave once the threshold holds (2-34); otherwise stay at x_int longer (Remark 3.3).
-    const ErrorNorms errors = EstimatedErrors(true);
+    // EstimatedErrors(true) as Step computed it this tick (x_σ has not changed since).
+    const ErrorNorms& errors = last_measured_errors_;
     const double value = chapter3_ ? errors.LyapunovValue() : errors.e_hat;
     return value <= policy_.Threshold() && BeginExcursion(t, errors, 0.0);
   }
@@ -183,20 +192,23 @@ const Status& Supervisor::Step(double t, const Measurement* measurement, const V
   if (!started_) Reset(t, Vec::Zero(dim_));
   status_.entered = status_.exited = status_.excursion_began = false;
 
-  // 1. x̂ over the last period with the command held (3-5)/(3-7)/(4-18).
-  if (t > estimate_.time_s) estimator_.Propagate(estimate_, t - estimate_.time_s, v_prev_, odometry_prev_);
+  // 1. x̂ over the last period with the command held (3-5)/(3-7)/(4-18); the
+  //    first RK4 stage reuses f(x̂, t) if the controller evaluated it at this x̂, t.
+  if (t > estimate_.time_s) {
+    const bool drift_current = have_drift_ && drift_time_s_ == estimate_.time_s;
+    estimator_.PropagateWith(estimate_, t - estimate_.time_s, status_.command,
+                             odometry_prev_ ? &*odometry_prev_ : nullptr, drift_current ? &drift_ : nullptr);
+  }
+  have_drift_ = false;
 
   // 2. This tick's measurement: observer correction or reset map.
   const bool fresh = measurement != nullptr && measurement->state.size() == dim_ && measurement->state.allFinite();
   if (fresh) {
-    y_ = measurement->state;
-    measured_ = y_;
+    CopyVec(measurement->state, y_);
     have_measurement_ = true;
     last_measurement_s_ = measurement->time_s;
-  } else {
-    measured_.reset();
   }
-  estimator_.Correct(estimate_, t, measured_);
+  estimator_.CorrectWith(estimate_, t, fresh ? &y_ : nullptr);
   planning::SwitchingSample sample = config_.trajectory->Evaluate(t, schedule_, status_.x_sigma, status_.x_sigma_dot);
   if (fresh) last_measured_errors_ = EstimatedErrors(true);
 
@@ -215,23 +227,28 @@ const Status& Supervisor::Step(double t, const Measurement* measurement, const V
   if (replanned) sample = config_.trajectory->Evaluate(t, schedule_, status_.x_sigma, status_.x_sigma_dot);
   status_.phase = sample.phase;
 
-  // 5. Controller.
+  // 5. Controller, with f evaluated once: when it is f(x̂, t), the next tick's RK4 starts from it.
   if (chapter3_) {
     const bool observer_on = estimate_.mode == estimation::FeedbackMode::kAvailable;
-    controller3_->Compute(t, estimate_.x_hat, status_.x_sigma, status_.x_sigma_dot,
-                          observer_on ? &estimate_.v_r : nullptr, command);  // (3-10)
+    config_.model->Evaluate(estimate_.x_hat, t, drift_);
+    controller3_->ComputeWithDrift(drift_, estimate_.x_hat, status_.x_sigma, status_.x_sigma_dot,
+                                   observer_on ? &estimate_.v_r : nullptr, command);  // (3-10)
+    have_drift_ = true;
   } else {
-    controller4_->Compute(t, fresh ? y_ : estimate_.x_hat, status_.x_sigma, status_.x_sigma_dot, command);  // (4-17)
+    const Vec& x_p = fresh ? y_ : estimate_.x_hat;
+    config_.model->Evaluate(x_p, t, drift_);
+    controller4_->ComputeWithDrift(drift_, x_p, status_.x_sigma, status_.x_sigma_dot, command);  // (4-17)
+    have_drift_ = &x_p == &estimate_.x_hat || estimate_.reset_applied;  // after x̂ ← x, x̂ and y_ are equal
   }
-  v_prev_ = command;
+  drift_time_s_ = t;
   if (odometry != nullptr && odometry->size() == dim_) {
     odometry_prev_ = *odometry;
   } else {
     odometry_prev_.reset();
   }
 
-  // 6. Status.
-  status_.errors = EstimatedErrors(fresh);
+  // 6. Status (the errors of step 2 unless x_σ was evaluated again).
+  status_.errors = fresh && !replanned ? last_measured_errors_ : EstimatedErrors(fresh);
   status_.bounded_value = policy_.BoundedValue(status_.errors);
   const bool in_excursion = schedule_.mode == planning::ScheduleMode::kExcursion ||
                             schedule_.mode == planning::ScheduleMode::kResetExcursion;
@@ -243,8 +260,8 @@ const Status& Supervisor::Step(double t, const Measurement* measurement, const V
     status_.budget_left_s = std::max(0.0, status_.min_dwell_s - (t - status_.last_entry_s));
     status_.worst_case_bound = status_.bounded_value;
   }
-  status_.x_hat = estimate_.x_hat;
-  status_.command = command;
+  CopyVec(estimate_.x_hat, status_.x_hat);
+  CopyVec(command, status_.command);  // also the command held over the next period
   return status_;
 }
 

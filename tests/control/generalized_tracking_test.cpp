@@ -34,6 +34,28 @@ Mat K() {
   return k;
 }
 
+// ComputeWithDrift with the caller's f(x_p, t) is Compute; a scalar k = k I takes a
+// componentwise path with the same values; v may alias the inputs.
+TEST(GeneralizedTracking, ScalarGainAndCallersDriftGiveComputesValues) {
+  const auto model = std::make_shared<SineDrift>(3, 0.5);
+  const Vec x_p = Vec3(1.2, 0.4, 0.9);
+  const double t = 2.5;
+  Vec f;
+  model->Evaluate(x_p, t, f);
+  for (const Mat& k : {K(), Mat(Mat::Identity(3, 3) * kGain)}) {
+    const GeneralizedTrackingController controller(model, k, kDBar, kEpsilon);
+    Vec v, v_shared;
+    controller.Compute(t, x_p, XSigma(t), XSigmaDot(t), v);
+    controller.ComputeWithDrift(f, x_p, XSigma(t), XSigmaDot(t), v_shared);
+    EXPECT_EQ(v_shared, v);
+    const Vec expected = XSigmaDot(t) - controller.effective_gain() * (x_p - XSigma(t)) - f;  // (4-17)
+    EXPECT_EQ(v, expected);
+    Vec aliased = x_p;
+    controller.ComputeWithDrift(f, aliased, XSigma(t), XSigmaDot(t), aliased);
+    EXPECT_EQ(aliased, v);
+  }
+}
+
 // GIVEN the true state fed back (p = a) and no disturbance, THEN
 // e(t) = exp(−(k + d̄²/ε I) t) e(0), e = x − x_σ (4-1).
 TEST(GeneralizedTracking, TrueStateFeedbackDecaysExactly) {

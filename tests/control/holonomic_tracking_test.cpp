@@ -32,6 +32,28 @@ Mat K1() {
   return k1;
 }
 
+// ComputeWithDrift with the caller's f(x̂, t) is Compute; a scalar k1 = k I takes a
+// componentwise path with the same values; v may alias the inputs.
+TEST(HolonomicTrackingController, ScalarGainAndCallersDriftGiveComputesValues) {
+  const auto model = std::make_shared<SineDrift>(3, 0.5);
+  const Vec x_hat = Vec3(0.5, -0.4, 0.3), v_r = Vec3(0.01, -0.02, 0.0);
+  const double t = 1.5;
+  Vec f;
+  model->Evaluate(x_hat, t, f);
+  for (const Mat& k1 : {K1(), Mat(Mat::Identity(3, 3) * 3.0)}) {
+    const HolonomicTrackingController controller(model, k1);
+    Vec v, v_shared;
+    controller.Compute(t, x_hat, XBarD(t), XBarDDot(t), &v_r, v);
+    controller.ComputeWithDrift(f, x_hat, XBarD(t), XBarDDot(t), &v_r, v_shared);
+    EXPECT_EQ(v_shared, v);
+    const Vec expected = XBarDDot(t) - f - k1 * (x_hat - XBarD(t)) - v_r;  // (3-10), p = a
+    EXPECT_EQ(v, expected);
+    Vec aliased = x_hat;
+    controller.ComputeWithDrift(f, aliased, XBarD(t), XBarDDot(t), &v_r, aliased);
+    EXPECT_EQ(aliased, v);
+  }
+}
+
 class ClosedLoop : public ::testing::Test {
  protected:
   std::shared_ptr<const models::Drift> model_ = std::make_shared<SineDrift>(3, 0.5);  // nonlinear, time-varying f

@@ -58,6 +58,20 @@ TEST(RobustifyingTerm, SlidingModeIsGainTimesErrorPlusDBarSgn) {
   EXPECT_NEAR(term.max_effective_gain_eigenvalue(), 2.5 + std::sqrt(0.5), 1e-12);
 }
 
+// A scalar gain K = k I takes a componentwise path: the same values as K ẽ.
+TEST(RobustifyingTerm, ScalarGainGivesTheMatrixProductsValues) {
+  const Vec e = V({0.2, -0.4, 0.0});
+  Vec v_r;
+  RobustifyingTerm::SlidingMode(3, 3.0, 0.05).Compute(e, v_r);
+  EXPECT_EQ(v_r, V({3.0 * 0.2 + 0.05, 3.0 * -0.4 - 0.05, 0.0}));  // (3-6)/(4-19)
+  RobustifyingTerm::HighGain(3, 3.0, 0.1, 0.5).Compute(e, v_r);
+  const double k = 3.0 + 0.1 * 0.1 / 0.5;  // footnote 1, ch. 3: K + d̄²/ε I
+  EXPECT_EQ(v_r, V({k * 0.2, k * -0.4, 0.0}));
+  Vec aliased = e;
+  RobustifyingTerm::SlidingMode(3, 3.0, 0.05).Compute(aliased, aliased);
+  EXPECT_EQ(aliased, V({3.0 * 0.2 + 0.05, 3.0 * -0.4 - 0.05, 0.0}));
+}
+
 TEST(RobustifyingTerm, SlidingModeVanishesOnlyAtZeroError) {
   const auto term = RobustifyingTerm::SlidingMode(3, 2.0, 0.1);
   Vec v_r;

@@ -40,6 +40,20 @@ TEST(PropagateThroughModel, MatchesTheExactSolutionToRungeKutta4Accuracy) {
   }
 }
 
+// GIVEN f(x̂, t) already evaluated by the caller (the controller (3-10) does), WHEN it
+// is passed as the first RK4 stage, THEN the result is the same, to the last bit.
+TEST(PropagateThroughModel, ACallersDriftAtTheStartGivesTheSameResult) {
+  const SineDrift model(3, 0.7);  // nonlinear and time-varying: every stage differs
+  const Vec x0 = Vec3(0.1, -0.2, 0.3), u = Vec3(1.0, 0.0, -2.0);
+  for (int substeps : {1, 3}) {
+    Vec plain = x0, reused = x0, f;
+    model.Evaluate(x0, 2.0, f);
+    PropagateThroughModel(model, 2.0, 0.05, u, substeps, plain);
+    PropagateThroughModel(model, 2.0, 0.05, u, substeps, reused, &f);
+    EXPECT_EQ(reused, plain) << substeps;
+  }
+}
+
 TEST(PropagateThroughModel, PassesTheTimeToTheModel) {
   // f_i = c sin(x_i + t) with x frozen would integrate to −c cos; check with a
   // reference integration instead, from t0 = 3 s, to see t is not taken from 0.

@@ -42,6 +42,8 @@ class GeneralizedTrackingController {
   /// v(x_p, t_s) by (4-17). x_p, x_sigma, x_sigma_dot (ẋ_σ): dim n; v (dim n)
   /// is written after all inputs are read, so it may alias any of them.
   void Compute(double t_s, const Vec& x_p, const Vec& x_sigma, const Vec& x_sigma_dot, Vec& v) const;
+  /// As Compute, with f_x_p = f(x_p, t_s) (dim n) evaluated by the caller, who can reuse it.
+  void ComputeWithDrift(const Vec& f_x_p, const Vec& x_p, const Vec& x_sigma, const Vec& x_sigma_dot, Vec& v) const;
 
   int dim() const { return static_cast<int>(k_.rows()); }
   const Mat& k() const { return k_; }
@@ -62,6 +64,7 @@ class GeneralizedTrackingController {
   double d_bar_;
   double epsilon_;
   double lambda_s_;
+  std::optional<double> scalar_gain_;  ///< g when effective_gain_ = g I (found at construction)
 };
 
 }  // namespace dwell::control

@@ -19,6 +19,7 @@
 /// Evaluate does).
 
 #include <memory>
+#include <optional>
 
 #include "dwell/math/vector.hpp"
 #include "dwell/models/drift.hpp"
@@ -41,6 +42,10 @@ class HolonomicTrackingController {
   /// v (dim n) is written after all inputs are read, so it may alias any of them.
   void Compute(double t_s, const Vec& x_hat, const Vec& x_bar_d, const Vec& x_bar_d_dot, const Vec* v_r,
                Vec& v) const;
+  /// As Compute, with f_x_hat = f(x̂, t_s) (dim n) evaluated by the caller, who
+  /// can reuse it (the estimator's next RK4 step starts from the same f(x̂, t)).
+  void ComputeWithDrift(const Vec& f_x_hat, const Vec& x_hat, const Vec& x_bar_d, const Vec& x_bar_d_dot,
+                        const Vec* v_r, Vec& v) const;
 
   int dim() const { return static_cast<int>(k1_.rows()); }
   const Mat& k1() const { return k1_; }
@@ -52,6 +57,7 @@ class HolonomicTrackingController {
   std::shared_ptr<const models::Drift> model_;
   Mat k1_;
   double k1_min_eigenvalue_;
+  std::optional<double> scalar_k1_;  ///< k when k1 = k I (found at construction): no matrix product per tick
 };
 
 }  // namespace dwell::control

@@ -132,6 +132,15 @@ class Estimator {
   EstimatorStatus Propagate(EstimatorState& state, double dt_s, const Vec& command,
                             const std::optional<Vec>& odometry_velocity) const;
 
+  /// Correct and Propagate for a per-tick loop that holds its vectors itself:
+  /// the measurement and odometry by pointer (null: none), nothing copied.
+  /// `drift_at_start`, when non-null, is f(state.x_hat, state.time_s) as the
+  /// caller already evaluated it (a controller (3-10)/(4-17) on x̂ does): the
+  /// first RK4 stage uses it, one model call fewer for the same result.
+  EstimatorStatus CorrectWith(EstimatorState& state, double t_s, const Vec* measured_state) const;
+  EstimatorStatus PropagateWith(EstimatorState& state, double dt_s, const Vec& command,
+                                const Vec* odometry_velocity, const Vec* drift_at_start) const;
+
   /// Correct then Propagate.
   EstimatorStatus Step(EstimatorState& state, double t_s, double dt_s, const std::optional<Vec>& measured_state,
                        const std::optional<Vec>& odometry_velocity, const Vec& command) const;

@@ -15,6 +15,7 @@
 ///
 /// The object is immutable; Compute is allocation-free and never throws.
 
+#include <optional>
 #include <string_view>
 
 #include "dwell/math/vector.hpp"
@@ -71,6 +72,8 @@ class RobustifyingTerm {
   RobustifyingForm form_;
   Mat gain_;
   Mat effective_gain_;
+  /// k when effective_gain_ = k I (found once, at construction): Compute skips the matrix product.
+  std::optional<double> scalar_effective_gain_;
   double d_bar_;
   double epsilon_;
   double min_gain_eigenvalue_;

@@ -12,8 +12,9 @@
 ///   is measured (§3.7, §4.6), x̂' = v_measured in place of the model;
 /// - reset map x̂ ← x (§4.3).
 ///
-/// x̂' is integrated with Boost.Odeint's classic Runge–Kutta 4 (fixed step,
-/// vector_space_algebra over the fixed-capacity Vec): `substeps` steps of T/substeps.
+/// x̂' is integrated with Boost.Odeint's classic Runge–Kutta 4 (runge_kutta4_classic,
+/// fixed step, over the fixed-capacity Vec with an entry-by-entry algebra):
+/// `substeps` steps of T/substeps.
 /// These are the building blocks; estimator.hpp strings them into a per-tick
 /// estimator with a state struct. All functions here are allocation-free and
 /// do not check their inputs (the Estimator does, once, at construction and per
@@ -31,6 +32,12 @@ namespace dwell::estimation {
 /// (3-7) and (4-18).
 void PropagateThroughModel(const models::Drift& model, double t_s, double dt_s, const Vec& input, int substeps,
                            Vec& x_hat);
+/// As above, with `drift_at_start` = f(x_hat, t_s) already evaluated by the
+/// caller (the controller (3-10) evaluates it at the same x̂ and t): the first
+/// RK4 stage uses it instead of calling the model, so the result is the same
+/// with one model call fewer. Null: the model is called, as above.
+void PropagateThroughModel(const models::Drift& model, double t_s, double dt_s, const Vec& input, int substeps,
+                           Vec& x_hat, const Vec* drift_at_start);
 
 /// Observer update over one tick; (3-5)/(4-18) p = a. Computes ẽ = x − x̂ (3-4)/(4-3)
 /// from the measured state at t_s, v_r(ẽ) (3-6)/(4-19) or its high-gain form,

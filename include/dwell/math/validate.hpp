@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -75,6 +76,14 @@ inline GainEigenvalues RequireSymmetricPositiveDefinite(std::string_view where, 
   if (!(ev.min > 0.0))
     Fail(where, name, FormatMatrix(K), fmt::format("symmetric positive definite (min eigenvalue {})", ev.min));
   return ev;
+}
+
+/// k when K = k I exactly (a scalar gain), else nothing: lets a per-tick
+/// computation replace K x by k x, which gives the same values (the product's
+/// off-diagonal terms are exact zeros).
+inline std::optional<double> ScalarOf(const Mat& K) {
+  if (K.rows() < 1 || K.rows() != K.cols() || K != K(0, 0) * Mat::Identity(K.rows(), K.cols())) return std::nullopt;
+  return K(0, 0);
 }
 
 /// k I_dim for a scalar gain k > 0.

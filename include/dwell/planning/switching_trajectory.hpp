@@ -188,6 +188,9 @@ class SwitchingTrajectory {
   void EvaluateReferencePoints(double t, ReferencePoints& points) const;
 
  private:
+  /// g always; x_b when x_int or x_ε is asked for; x_int, x_ε as asked. The others are left as they were.
+  void EvaluatePoints(double t, bool with_x_int, bool with_x_eps, ReferencePoints& points) const;
+
   regions::RegionPtr region_;
   PathPtr path_;
   SwitchingTrajectoryOptions options_;

@@ -29,6 +29,7 @@
 ///                        out by 2(depth − r). r is also the inscribed radius,
 ///                        the bound §4.3 puts on e_M.
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -64,8 +65,10 @@ class BallRegion final : public Region {
   double radius() const { return radius_; }
 
  private:
-  /// u = P x − c.
-  Vec Offset(const Vec& x) const;
+  /// Values in the constrained components (m of them), on the stack.
+  using Local = std::array<double, kMaxStateDim>;
+  /// u = P x − c into u[0, m) and, if x_dot is given, u̇ = P ẋ into u_dot[0, m); returns ‖u‖.
+  double Offset(const Vec& x, const Vec* x_dot, Local& u, Local& u_dot) const;
 
   int dim_;
   std::vector<int> components_;

@@ -65,7 +65,9 @@ class DwellPolicy {
   /// (4-14)-(4-15), Remark 4.2.
   double WorstCaseBound(const ErrorNorms& at_exit, double elapsed_s) const;
   /// The quantity WorstCaseBound bounds, evaluated on actual errors.
-  double BoundedValue(const ErrorNorms& errors) const;
+  double BoundedValue(const ErrorNorms& errors) const {
+    return BoundsLyapunovValue(config_.condition) ? errors.LyapunovValue() : errors.e;
+  }
   /// The bound it must respect (V_M or e_M) and the threshold at exit (V_T or ê_T).
   double UpperBound() const;
   double Threshold() const;

@@ -146,9 +146,11 @@ class Supervisor {
   ErrorNorms exit_errors_;        ///< when the current excursion began
   double excursion_start_s_ = 0.0;
   Vec y_;                         ///< newest measurement
-  std::optional<Vec> measured_;   ///< this tick's measurement, for the estimator
   std::optional<Vec> odometry_prev_;
-  Vec v_prev_;                    ///< command held over the last period
+  // The command held over the last period is status_.command.
+  Vec drift_;                     ///< f at the controller's input, last evaluated at drift_time_s_
+  double drift_time_s_ = 0.0;
+  bool have_drift_ = false;       ///< drift_ = f(x̂, drift_time_s_) for the current x̂
 };
 
 }  // namespace dwell::supervisor
