@@ -7,29 +7,16 @@
 #include <boost/numeric/odeint.hpp>
 #include <boost/numeric/odeint/external/eigen/eigen.hpp>
 
+#include "dwell/math/odeint_algebra.hpp"
+
 namespace dwell::estimation {
 namespace {
 
 namespace odeint = boost::numeric::odeint;
 
-/// odeint algebra for the fixed-capacity Vec: applies odeint's element-wise
-/// operations (the scale_sum of each RK4 stage) entry by entry, in a plain loop
-/// over the n entries. The same arithmetic as vector_space_algebra's Eigen
-/// expressions, without their runtime-size set-up, which dominates at n <= 6.
-struct VecLoopAlgebra {
-  template <class S1, class S2, class S3, class Op>
-  static void for_each3(S1& s1, S2& s2, S3& s3, Op op) {
-    for (Eigen::Index i = 0; i < s1.size(); ++i) op(s1[i], s2[i], s3[i]);
-  }
-  template <class S1, class S2, class S3, class S4, class S5, class S6, class Op>
-  static void for_each6(S1& s1, S2& s2, S3& s3, S4& s4, S5& s5, S6& s6, Op op) {
-    for (Eigen::Index i = 0; i < s1.size(); ++i) op(s1[i], s2[i], s3[i], s4[i], s5[i], s6[i]);
-  }
-};
-
 /// Classic RK4 on the fixed-capacity Vec: its internal stages are Vecs too, so a
 /// step touches no heap (tests/estimation/no_allocation_test.cpp checks it).
-using Stepper = odeint::runge_kutta4_classic<Vec, double, Vec, double, VecLoopAlgebra>;
+using Stepper = odeint::runge_kutta4_classic<Vec, double, Vec, double, math::VecLoopAlgebra>;
 
 /// x̂' = f(x̂, t) + u with u held over the tick.
 struct HeldInputSystem {

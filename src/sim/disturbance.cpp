@@ -92,11 +92,14 @@ void Disturbance::Draw() {
 }
 
 const Vec& Disturbance::At(double t) {
+  if (t < hold_until_s_) return value_;  // the common case, without the division below
   const auto interval = static_cast<std::int64_t>(std::floor(t / config_.period_s + 1e-9));
   while (interval_ < interval) {
     Draw();
     ++interval_;
   }
+  // floor(t / period + 1e-9) stays interval_ for every t below this (1e-6 of a period of slack).
+  hold_until_s_ = (static_cast<double>(interval_ + 1) - 1e-6) * config_.period_s;
   return value_;
 }
 

@@ -7,14 +7,15 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "dwell/math/odeint_algebra.hpp"
 #include "dwell/math/roots.hpp"
 
 namespace dwell::sim {
 namespace odeint = boost::numeric::odeint;
 namespace {
 
-using DormandPrince = odeint::runge_kutta_dopri5<Vec, double, Vec, double, odeint::vector_space_algebra>;
-using RungeKutta4 = odeint::runge_kutta4_classic<Vec, double, Vec, double, odeint::vector_space_algebra>;
+using DormandPrince = odeint::runge_kutta_dopri5<Vec, double, Vec, double, math::VecLoopAlgebra>;
+using RungeKutta4 = odeint::runge_kutta4_classic<Vec, double, Vec, double, math::VecLoopAlgebra>;
 
 /// Cubic Hermite interpolant of one step from x and ẋ at both ends: 4th-order
 /// accurate, like Dormand–Prince's dense output, and exact on straight lines.
@@ -62,21 +63,31 @@ Plant::Plant(const models::Drift& drift, const regions::Region& region, PlantSet
   if (settings.substeps < 1) {
     throw std::invalid_argument(fmt::format("plant: substeps = {}; expected >= 1", settings.substeps));
   }
+  witness_lipschitz_ = region.WitnessLipschitz();
+  drift_lipschitz_ = drift.LipschitzConstant();
+  bounded_reach_ = drift.TimeInvariant() && std::isfinite(witness_lipschitz_) && std::isfinite(drift_lipschitz_);
 }
 
 bool Plant::MayCross(double witness0, const Vec& x0, const Vec& dxdt0, double duration) const {
-  const double L = region_.WitnessLipschitz();
-  if (!drift_.TimeInvariant() || !std::isfinite(L)) return true;
+  if (!bounded_reach_) return true;
   // ‖ẋ(s)‖ ≤ ‖ẋ(t0)‖ + c ‖x(s) − x0‖ (f autonomous, v + d held), so by Grönwall
   // ‖x(s) − x0‖ ≤ ‖ẋ(t0)‖ (e^{cs} − 1)/c, and (e^{y} − 1)/y ≤ 1 + y for y ≤ 1.
-  const double y = drift_.LipschitzConstant() * duration;
+  const double y = drift_lipschitz_ * duration;
   const double growth = y <= 1.0 ? duration * (1.0 + y) : duration * std::expm1(y) / y;
-  const double reach = L * dxdt0.norm() * growth;
   // The numerical solution differs from the exact one by its local error:
   // stay a margin far above it (and above rounding) before trusting the bound.
-  const double scale = x0.norm();
+  // √n max|x_i| ≥ ‖x0‖ keeps the margin an upper bound without a square root.
+  double largest = 0.0, speed_sq = 0.0;
+  for (Eigen::Index i = 0; i < x0.size(); ++i) {
+    largest = std::max(largest, std::abs(x0[i]));
+    speed_sq += dxdt0[i] * dxdt0[i];
+  }
+  const double scale = std::sqrt(static_cast<double>(x0.size())) * largest;
   const double margin = std::max(1e-6 * (1.0 + scale), 100.0 * (settings_.absolute + settings_.relative * scale));
-  return std::abs(witness0) <= reach + margin;
+  // |w(x0)| ≤ L ‖ẋ(t0)‖ growth + margin, compared in squares.
+  const double clearance = std::abs(witness0) - margin;
+  const double reach_per_speed = witness_lipschitz_ * growth;
+  return clearance <= 0.0 || clearance * clearance <= reach_per_speed * reach_per_speed * speed_sq;
 }
 
 namespace {
@@ -106,10 +117,11 @@ void SearchCrossings(const regions::Region& region, const Interpolant& state_at,
 }  // namespace
 
 int Plant::Advance(Vec& x, double t0, double t1, const Vec& v, const Vec& d, CrossingList& crossings) const {
-  const Vec u = v + d;  // held over the tick (zero-order hold)
+  Vec u(x.size());  // held over the tick (zero-order hold)
+  for (Eigen::Index i = 0; i < x.size(); ++i) u[i] = v[i] + d[i];
   const auto rhs = [&](const Vec& state, Vec& dxdt, double t) {
     drift_.Evaluate(state, t, dxdt);  // (3-1): ẋ = f(x, t) + v + d
-    dxdt += u;
+    for (Eigen::Index i = 0; i < dxdt.size(); ++i) dxdt[i] += u[i];
   };
   Vec dxdt(x.size());
   rhs(x, dxdt, t0);

@@ -120,10 +120,15 @@ SimulationResult Simulate(const SimulationConfig& config, const models::Drift& p
   tick_outside.reserve(static_cast<std::size_t>(ticks + 1));
   tick_on_path.reserve(static_cast<std::size_t>(ticks + 1));
 
+  long sensor_countdown = 1, record_countdown = 1;  // tick 0 is sampled and recorded
   for (std::int64_t k = 0; k <= ticks; ++k) {
     const double t = static_cast<double>(k) * T;
     std::optional<Measurement> measurement;
-    if (k % sensor_every == 0) measurement = sensor.Sample(t, x);
+    // Countdowns instead of k % period: an integer division per tick costs more than the rest of this loop's bookkeeping.
+    if (--sensor_countdown == 0) {
+      sensor_countdown = sensor_every;
+      measurement = sensor.Sample(t, x);
+    }
     const Vec* odometry = nullptr;
     if (config.odometry.enabled && have_velocity) {
       if (config.odometry.noise_std > 0.0) {
@@ -153,7 +158,8 @@ SimulationResult Simulate(const SimulationConfig& config, const models::Drift& p
     tick_outside.push_back(static_cast<unsigned char>(!inside));
     tick_on_path.push_back(static_cast<unsigned char>(s.phase == planning::SwitchingPhase::kU2));
 
-    if (k % config.record_every == 0) {
+    if (--record_countdown == 0) {
+      record_countdown = config.record_every;
       double row[1 + 4 * kMaxStateDim + 12];
       double* cell = row;
       *cell++ = t;

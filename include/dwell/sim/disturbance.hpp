@@ -60,6 +60,7 @@ class Disturbance {
   int dim_;
   Rng rng_;
   std::int64_t interval_ = -1;
+  double hold_until_s_ = -1.0;  ///< below this t the current interval certainly continues
   Vec value_;
 };
 

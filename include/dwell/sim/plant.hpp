@@ -87,6 +87,8 @@ class Plant {
   const models::Drift& drift_;
   const regions::Region& region_;
   PlantSettings settings_;
+  double witness_lipschitz_ = 0.0, drift_lipschitz_ = 0.0;
+  bool bounded_reach_ = false;  ///< f time-invariant and w Lipschitz: MayCross can say no
 };
 
 }  // namespace dwell::sim
