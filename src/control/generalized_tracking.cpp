@@ -56,9 +56,9 @@ void GeneralizedTrackingController::ComputeWithDrift(const Vec& f, const Vec& x_
   const double g = *scalar_gain_;
   const Eigen::Index n = x_p.size();
   v.resize(n);
-  for (Eigen::Index i = 0; i < n; ++i) {
+  ForEachEntry(n, [&](Eigen::Index i) {
     v[i] = x_sigma_dot[i] - g * (x_p[i] - x_sigma[i]) - f[i];  // (4-17): ẋ_σ − (k + d̄²/ε I)(x_p − x_σ) − f(x_p, t)
-  }
+  });
 }
 
 }  // namespace dwell::control

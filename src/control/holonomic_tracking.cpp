@@ -50,12 +50,12 @@ void HolonomicTrackingController::ComputeWithDrift(const Vec& f, const Vec& x_ha
   const double k = *scalar_k1_;
   const Eigen::Index n = x_hat.size();
   v.resize(n);
-  for (Eigen::Index i = 0; i < n; ++i) {
+  ForEachEntry(n, [&](Eigen::Index i) {
     const double e1 = x_hat[i] - x_bar_d[i];          // (3-3)
     double out = x_bar_d_dot[i] - f[i] - k * e1;      // (3-10), p = u: ẋ̄_d − f(x̂, t) − k1 e1
     if (v_r != nullptr) out -= (*v_r)[i];             // (3-10), p = a: ... − v_r
     v[i] = out;
-  }
+  });
 }
 
 }  // namespace dwell::control

@@ -125,10 +125,10 @@ EstimatorStatus Estimator::CorrectWith(EstimatorState& state, double t_s, const 
     const Vec& x = *measured_state;
     state.e_tilde.resize(dim_);
     double squared = 0.0;
-    for (int i = 0; i < dim_; ++i) {
+    ForEachEntry(dim_, [&](Eigen::Index i) {
       state.e_tilde[i] = x[i] - state.x_hat[i];  // (3-4)/(4-3): ẽ = x − x̂
       squared += state.e_tilde[i] * state.e_tilde[i];
-    }
+    });
     state.e_tilde_norm = std::sqrt(squared);
     state.last_measurement_time_s = t_s;
     if (config_.correction == CorrectionMode::kResetMap) {
@@ -140,7 +140,7 @@ EstimatorStatus Estimator::CorrectWith(EstimatorState& state, double t_s, const 
     }
   } else {
     state.mode = FeedbackMode::kDenied;
-    state.v_r.setZero(dim_);
+    ZeroEntries(dim_, state.v_r);
   }
   state.entered_feedback = state.mode == FeedbackMode::kAvailable && previous == FeedbackMode::kDenied;
   state.left_feedback = state.mode == FeedbackMode::kDenied && previous == FeedbackMode::kAvailable;
@@ -162,7 +162,7 @@ EstimatorStatus Estimator::PropagateWith(EstimatorState& state, double dt_s, con
   const bool observing = state.mode == FeedbackMode::kAvailable && config_.correction == CorrectionMode::kObserver;
   if (observing) {
     Vec input(dim_);  // (3-5)/(4-18) p = a: x̂' = f(x̂, t) + v + v_r
-    for (int i = 0; i < dim_; ++i) input[i] = command[i] + state.v_r[i];
+    ForEachEntry(dim_, [&](Eigen::Index i) { input[i] = command[i] + state.v_r[i]; });
     PropagateThroughModel(*model_, state.time_s, dt_s, input, config_.substeps, state.x_hat, drift_at_start);
   } else {
     const bool odometry = odometry_velocity != nullptr && Usable(*odometry_velocity);

@@ -84,11 +84,11 @@ void RobustifyingTerm::Compute(const Vec& e_tilde, Vec& v_r) const {
     // K = k I: componentwise, the same sums as the matrix product (its off-diagonal terms are zeros).
     const double k = *scalar_effective_gain_;
     v_r.resize(e_tilde.rows());
-    for (Eigen::Index i = 0; i < e_tilde.rows(); ++i) {
+    ForEachEntry(e_tilde.rows(), [&](Eigen::Index i) {
       const double e = e_tilde[i];
       v_r[i] = sliding ? k * e + d_bar_ * SgnOf(e)  // (3-6)/(4-19): v_r = K ẽ + d̄ sgn(ẽ)
                        : k * e;                     // footnote 1, ch. 3: v_r = (K + d̄²/ε I) ẽ
-    }
+    });
   } else if (sliding) {
     // (3-6)/(4-19): v_r = K ẽ + d̄ sgn(ẽ)
     Vec sgn;

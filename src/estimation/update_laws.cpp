@@ -24,7 +24,7 @@ struct HeldInputSystem {
   const Vec& input;
   void operator()(const Vec& x, Vec& dxdt, double t) const {
     model.Evaluate(x, t, dxdt);
-    for (Eigen::Index i = 0; i < dxdt.size(); ++i) dxdt[i] += input[i];
+    ForEachEntry(dxdt.size(), [&](Eigen::Index i) { dxdt[i] += input[i]; });
   }
 };
 
@@ -45,7 +45,7 @@ void PropagateThroughModel(const models::Drift& model, double t_s, double dt_s, 
   int step = 0;
   if (drift_at_start != nullptr) {
     Vec dxdt(input.size());  // x̂'(t_s) = f(x̂, t_s) + u, the first stage of the first step
-    for (Eigen::Index i = 0; i < input.size(); ++i) dxdt[i] = (*drift_at_start)[i] + input[i];
+    ForEachEntry(input.size(), [&](Eigen::Index i) { dxdt[i] = (*drift_at_start)[i] + input[i]; });
     stepper.do_step(system, x_hat, dxdt, t_s, h);
     step = 1;
   }

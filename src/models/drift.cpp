@@ -66,8 +66,8 @@ LinearDrift::LinearDrift(Mat A) : A_(std::move(A)), lipschitz_(0.0), diagonal_(f
   }
 }
 
-// Explicit loops over n: on the simulator's hot path (13 calls per tick) they
-// cost a fraction of Eigen's runtime-sized product. f may alias x.
+// Explicit loops over n (ForEachEntry): on the simulator's hot path (9 calls
+// per tick) they cost a fraction of Eigen's runtime-sized product. f may alias x.
 void LinearDrift::Evaluate(const Vec& x, double /*t*/, Vec& f) const {
   const Eigen::Index n = A_.rows();
   if (diagonal_) {
@@ -75,17 +75,17 @@ void LinearDrift::Evaluate(const Vec& x, double /*t*/, Vec& f) const {
     const double* a = diagonal_entries_.data();
     const double* in = x.data();
     double* out = f.data();
-    for (Eigen::Index i = 0; i < n; ++i) out[i] = a[i] * in[i];
+    ForEachEntry(n, [&](Eigen::Index i) { out[i] = a[i] * in[i]; });
     return;
   }
   double out[kMaxStateDim];
-  for (Eigen::Index i = 0; i < n; ++i) {
+  ForEachEntry(n, [&](Eigen::Index i) {
     double sum = 0.0;
-    for (Eigen::Index j = 0; j < n; ++j) sum += A_(i, j) * x[j];
+    ForEachEntry(n, [&](Eigen::Index j) { sum += A_(i, j) * x[j]; });
     out[i] = sum;
-  }
+  });
   f.resize(n);
-  std::copy_n(out, n, f.data());
+  ForEachEntry(n, [&](Eigen::Index i) { f[i] = out[i]; });
 }
 
 std::string LinearDrift::Describe() const { return "linear A = " + FormatMatrix(A_); }

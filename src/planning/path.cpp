@@ -46,11 +46,12 @@ void PlanarEmbedding::Write(double p_x, double p_y, double v_x, double v_y, doub
                             double heading_rate_rad_s, Vec& g, Vec& g_dot) const {
   g.resize(dim);
   g_dot.resize(dim);
-  const bool constants = constant_values.size() == dim;
-  for (int i = 0; i < dim; ++i) {
-    g[i] = constants ? constant_values[i] : 0.0;
-    g_dot[i] = 0.0;
+  if (constant_values.size() == dim) {
+    CopyVec(constant_values, g);
+  } else {
+    ForEachEntry(dim, [&](Eigen::Index i) { g[i] = 0.0; });
   }
+  ForEachEntry(dim, [&](Eigen::Index i) { g_dot[i] = 0.0; });
   g[x_component] = p_x;
   g[y_component] = p_y;
   g_dot[x_component] = v_x;

@@ -32,12 +32,13 @@ void Blend(BlendKind kind, double rho, double rho_rate, const Vec& q, const Vec&
   const double s = BlendValue(kind, rho);
   const double s_rate = BlendSlope(kind, rho) * rho_rate;
   const double rest = 1.0 - s;
-  x.resize(q.size());
-  x_dot.resize(q.size());
-  for (Eigen::Index i = 0; i < q.size(); ++i) {
+  const Eigen::Index n = q.size();
+  x.resize(n);
+  x_dot.resize(n);
+  ForEachEntry(n, [&](Eigen::Index i) {
     x[i] = s * q[i] + rest * r[i];
     x_dot[i] = s_rate * (q[i] - r[i]) + s * q_dot[i] + rest * r_dot[i];
-  }
+  });
 }
 
 /// Where t falls in a schedule: the phase (with ρ and the time left) and ρ̇.

@@ -19,10 +19,10 @@ using Local = std::array<double, kMaxStateDim>;
 /// û = u/‖u‖ (for ‖u‖ > 0) and û·u̇, in one pass.
 double UnitVector(const Local& u, double norm, const Local& u_dot, std::size_t m, Local& u_hat) {
   double along = 0.0;
-  for (std::size_t k = 0; k < m; ++k) {
+  ForEachEntry(static_cast<Eigen::Index>(m), [&](Eigen::Index k) {
     u_hat[k] = u[k] / norm;
     along += u_hat[k] * u_dot[k];
-  }
+  });
   return along;
 }
 
@@ -30,7 +30,7 @@ double UnitVector(const Local& u, double norm, const Local& u_dot, std::size_t m
 /// the derivative of r u/‖u‖ along u̇).
 void ScaledTangentialPart(const Local& u_hat, double along, double scale, const Local& u_dot, std::size_t m,
                           Local& out) {
-  for (std::size_t k = 0; k < m; ++k) out[k] = scale * (u_dot[k] - u_hat[k] * along);
+  ForEachEntry(static_cast<Eigen::Index>(m), [&](Eigen::Index k) { out[k] = scale * (u_dot[k] - u_hat[k] * along); });
 }
 
 }  // namespace
@@ -52,12 +52,13 @@ BallRegion::BallRegion(int dim, std::vector<int> components, const Vec& center, 
 
 double BallRegion::Offset(const Vec& x, const Vec* x_dot, Local& u, Local& u_dot) const {
   double squared = 0.0;
-  for (std::size_t k = 0; k < components_.size(); ++k) {
-    const int c = components_[k];
-    u[k] = x(c) - center_(static_cast<Eigen::Index>(k));
+  const int* components = components_.data();
+  ForEachEntry(static_cast<Eigen::Index>(components_.size()), [&](Eigen::Index k) {
+    const int c = components[k];
+    u[k] = x(c) - center_(k);
     if (x_dot != nullptr) u_dot[k] = (*x_dot)(c);
     squared += u[k] * u[k];
-  }
+  });
   return std::sqrt(squared);
 }
 
@@ -76,7 +77,7 @@ void BallRegion::ProjectToBoundary(const Vec& x, const Vec& x_dot, Vec& x_b, Vec
   if (norm > 0.0) {
     Local u_hat;
     const double along = UnitVector(u, norm, u_dot, m, u_hat);
-    for (std::size_t k = 0; k < m; ++k) b[k] = center_(static_cast<Eigen::Index>(k)) + radius_ * u_hat[k];
+    ForEachEntry(static_cast<Eigen::Index>(m), [&](Eigen::Index k) { b[k] = center_(k) + radius_ * u_hat[k]; });
     ScaledTangentialPart(u_hat, along, radius_ / norm, u_dot, m, b_dot);  // (r/‖u‖)(I − û ûᵀ) u̇
   } else {
     // At the centre every boundary point is closest: take the first constrained axis.
@@ -86,10 +87,11 @@ void BallRegion::ProjectToBoundary(const Vec& x, const Vec& x_dot, Vec& x_b, Vec
   }
   CopyVec(x, x_b);
   CopyVec(x_dot, x_b_dot);
-  for (std::size_t k = 0; k < m; ++k) {
-    x_b(components_[k]) = b[k];
-    x_b_dot(components_[k]) = b_dot[k];
-  }
+  const int* components = components_.data();
+  ForEachEntry(static_cast<Eigen::Index>(m), [&](Eigen::Index k) {
+    x_b(components[k]) = b[k];
+    x_b_dot(components[k]) = b_dot[k];
+  });
 }
 
 void BallRegion::Cushion(const Vec& x_b, const Vec& x_b_dot, double depth, Vec& x_eps, Vec& x_eps_dot) const {
@@ -102,7 +104,7 @@ void BallRegion::Cushion(const Vec& x_b, const Vec& x_b_dot, double depth, Vec& 
   if (norm > 0.0) {
     Local u_hat;
     const double along = UnitVector(u, norm, u_dot, m, u_hat);
-    for (std::size_t k = 0; k < m; ++k) phi[k] = -h * u_hat[k];
+    ForEachEntry(static_cast<Eigen::Index>(m), [&](Eigen::Index k) { phi[k] = -h * u_hat[k]; });
     ScaledTangentialPart(u_hat, along, -h / norm, u_dot, m, phi_dot);  // −(h/‖u‖)(I − û ûᵀ) u̇
   } else {
     phi.fill(0.0);  // x_b at the centre (not a boundary point): same axis as ProjectToBoundary
@@ -111,10 +113,11 @@ void BallRegion::Cushion(const Vec& x_b, const Vec& x_b_dot, double depth, Vec& 
   }
   CopyVec(x_b, x_eps);
   CopyVec(x_b_dot, x_eps_dot);
-  for (std::size_t k = 0; k < m; ++k) {
-    x_eps(components_[k]) += phi[k];
-    x_eps_dot(components_[k]) += phi_dot[k];
-  }
+  const int* components = components_.data();
+  ForEachEntry(static_cast<Eigen::Index>(m), [&](Eigen::Index k) {
+    x_eps(components[k]) += phi[k];
+    x_eps_dot(components[k]) += phi_dot[k];
+  });
 }
 
 Ball BallRegion::InscribedBall() const {

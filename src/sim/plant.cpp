@@ -78,10 +78,10 @@ bool Plant::MayCross(double witness0, const Vec& x0, const Vec& dxdt0, double du
   // stay a margin far above it (and above rounding) before trusting the bound.
   // √n max|x_i| ≥ ‖x0‖ keeps the margin an upper bound without a square root.
   double largest = 0.0, speed_sq = 0.0;
-  for (Eigen::Index i = 0; i < x0.size(); ++i) {
+  ForEachEntry(x0.size(), [&](Eigen::Index i) {
     largest = std::max(largest, std::abs(x0[i]));
     speed_sq += dxdt0[i] * dxdt0[i];
-  }
+  });
   const double scale = std::sqrt(static_cast<double>(x0.size())) * largest;
   const double margin = std::max(1e-6 * (1.0 + scale), 100.0 * (settings_.absolute + settings_.relative * scale));
   // |w(x0)| ≤ L ‖ẋ(t0)‖ growth + margin, compared in squares.
@@ -118,10 +118,10 @@ void SearchCrossings(const regions::Region& region, const Interpolant& state_at,
 
 int Plant::Advance(Vec& x, double t0, double t1, const Vec& v, const Vec& d, CrossingList& crossings) const {
   Vec u(x.size());  // held over the tick (zero-order hold)
-  for (Eigen::Index i = 0; i < x.size(); ++i) u[i] = v[i] + d[i];
+  ForEachEntry(x.size(), [&](Eigen::Index i) { u[i] = v[i] + d[i]; });
   const auto rhs = [&](const Vec& state, Vec& dxdt, double t) {
     drift_.Evaluate(state, t, dxdt);  // (3-1): ẋ = f(x, t) + v + d
-    for (Eigen::Index i = 0; i < dxdt.size(); ++i) dxdt[i] += u[i];
+    ForEachEntry(dxdt.size(), [&](Eigen::Index i) { dxdt[i] += u[i]; });
   };
   Vec dxdt(x.size());
   rhs(x, dxdt, t0);
@@ -154,8 +154,21 @@ int Plant::Advance(Vec& x, double t0, double t1, const Vec& v, const Vec& d, Cro
 
   const double first_step = std::min(t1 - t0, 1e-3);
   if (!search) {
-    return static_cast<int>(odeint::integrate_adaptive(
-        odeint::make_controlled(settings_.absolute, settings_.relative, DormandPrince()), rhs, x, t0, t1, first_step));
+    // As odeint::integrate_adaptive, but handing the stepper ẋ(t0), already
+    // computed, and its FSAL derivative from step to step.
+    auto stepper = odeint::make_controlled(settings_.absolute, settings_.relative, DormandPrince());
+    odeint::failed_step_checker fail_checker;
+    double t = t0, dt = first_step;
+    while (t < t1) {
+      dt = std::min(dt, t1 - t);
+      if (stepper.try_step(rhs, x, dxdt, t, dt) == odeint::success) {
+        ++steps;
+        fail_checker.reset();
+      } else {
+        fail_checker();  // throws odeint::step_adjustment_error after 500 rejected trials in a row
+      }
+    }
+    return steps;
   }
   auto dense = odeint::make_dense_output(settings_.absolute, settings_.relative, DormandPrince());
   const auto state_at = [&](double t, Vec& out) { dense.calc_state(t, out); };

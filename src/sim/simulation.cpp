@@ -24,7 +24,7 @@ void AddColumns(std::vector<std::string>& columns, const std::string& name, int 
 /// ‖a − b‖ without a temporary vector (four of these per tick).
 double Distance(const Vec& a, const Vec& b) {
   double sum = 0.0;
-  for (Eigen::Index i = 0; i < a.size(); ++i) sum += (a[i] - b[i]) * (a[i] - b[i]);
+  ForEachEntry(a.size(), [&](Eigen::Index i) { sum += (a[i] - b[i]) * (a[i] - b[i]); });
   return std::sqrt(sum);
 }
 

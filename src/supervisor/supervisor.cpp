@@ -30,10 +30,10 @@ std::optional<estimation::RobustifyingTerm> MakeRobustifyingTerm(const Superviso
 /// ‖a − b‖.
 double Distance(const Vec& a, const Vec& b) {
   double squared = 0.0;
-  for (Eigen::Index i = 0; i < a.size(); ++i) {
+  ForEachEntry(a.size(), [&](Eigen::Index i) {
     const double d = a[i] - b[i];
     squared += d * d;
-  }
+  });
   return std::sqrt(squared);
 }
 
@@ -202,7 +202,7 @@ const Status& Supervisor::Step(double t, const Measurement* measurement, const V
   have_drift_ = false;
 
   // 2. This tick's measurement: observer correction or reset map.
-  const bool fresh = measurement != nullptr && measurement->state.size() == dim_ && measurement->state.allFinite();
+  const bool fresh = measurement != nullptr && measurement->state.size() == dim_ && AllFiniteEntries(measurement->state);
   if (fresh) {
     CopyVec(measurement->state, y_);
     have_measurement_ = true;
@@ -242,7 +242,8 @@ const Status& Supervisor::Step(double t, const Measurement* measurement, const V
   }
   drift_time_s_ = t;
   if (odometry != nullptr && odometry->size() == dim_) {
-    odometry_prev_ = *odometry;
+    if (!odometry_prev_) odometry_prev_.emplace();
+    CopyVec(*odometry, *odometry_prev_);
   } else {
     odometry_prev_.reset();
   }

@@ -1,3 +1,4 @@
 # tests of the math layer (header-only dwell::math)
 dwell_add_test(smoothstep_test SOURCES smoothstep_test.cpp DEPENDS dwell::math)
 dwell_add_test(roots_test SOURCES roots_test.cpp DEPENDS dwell::math)
+dwell_add_test(vector_test SOURCES vector_test.cpp DEPENDS dwell::math)

@@ -146,7 +146,7 @@ class Estimator {
                        const std::optional<Vec>& odometry_velocity, const Vec& command) const;
 
  private:
-  bool Usable(const Vec& v) const { return v.rows() == dim_ && v.allFinite(); }
+  bool Usable(const Vec& v) const { return v.rows() == dim_ && AllFiniteEntries(v); }
 
   std::shared_ptr<const models::Drift> model_;
   EstimatorConfig config_;

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
 
 namespace dwell {
 
@@ -16,13 +17,44 @@ inline constexpr int kMaxStateDim = 6;
 using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxStateDim, 1>;
 using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxStateDim, kMaxStateDim>;
 
-/// dst = src, for per-tick code: the same values as Eigen's assignment, which
-/// for a runtime size first sets up a vectorised loop and so costs about twice
-/// as much as copying the n <= kMaxStateDim doubles (~40 instructions against
-/// ~20 at n = 3). dst may be src.
+/// body(i) for i = 0, ..., n − 1 (n <= kMaxStateDim), for per-tick loops over a
+/// Vec's entries. The bound kMaxStateDim lets GCC unroll the loop completely
+/// into straight-line code with one compare per entry; a plain `i < n` loop is
+/// vectorised instead, with a scalar remainder and run-time alias checks,
+/// which at n = 3 cost more than the arithmetic (~45 instructions against ~25
+/// for a 3-vector blend). The same operations in the same order.
+template <class Body>
+inline void ForEachEntry(Eigen::Index n, Body&& body) {
+  for (Eigen::Index i = 0; i < kMaxStateDim; ++i) {
+    if (i >= n) break;
+    body(i);
+  }
+}
+
+/// dst = src for per-tick code: the same values as Eigen's assignment, which
+/// for a runtime size sets up a vectorised loop or calls memmove (~25-40
+/// instructions at n = 3 against ~8 here). dst may be src.
 inline void CopyVec(const Vec& src, Vec& dst) {
-  dst.resize(src.size());
-  std::copy_n(src.data(), src.size(), dst.data());
+  const Eigen::Index n = src.size();
+  dst.resize(n);
+  const double* from = src.data();
+  double* to = dst.data();
+  ForEachEntry(n, [&](Eigen::Index i) { to[i] = from[i]; });
+}
+
+/// v = 0 ∈ R^n, as v.setZero(n) without Eigen's run-time-size set-up.
+inline void ZeroEntries(Eigen::Index n, Vec& v) {
+  v.resize(n);
+  double* x = v.data();
+  ForEachEntry(n, [&](Eigen::Index i) { x[i] = 0.0; });
+}
+
+/// Whether every entry is finite: Vec::allFinite() without Eigen's run-time-size set-up.
+inline bool AllFiniteEntries(const Vec& v) {
+  bool finite = true;
+  const double* x = v.data();
+  ForEachEntry(v.size(), [&](Eigen::Index i) { finite = finite && std::isfinite(x[i]); });
+  return finite;
 }
 
 }  // namespace dwell
