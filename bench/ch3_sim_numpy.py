@@ -6,8 +6,8 @@ write it directly in numpy, to measure what the C++ library buys:
 
   plant     x' = 0.5 x + v + d, d ~ U[0, 0.06]^3 redrawn every tick, v and d
             held over the tick; fixed-step RK4 with one 1 ms step per tick
-            (dwell uses adaptive Dormand-Prince 5(4) with dense output and
-            crossing localisation on the interpolant: more work per tick)
+            (as dwell with timing.plant_integrator=rk4; dwell's default is
+            adaptive Dormand-Prince 5(4) with dense output: more work per tick)
   sensor    a measurement of x at every tick at which x is in F (disc r = 1)
   estimator observer (3-5)-(3-6) in F: x_hat' = f(x_hat) + v + v_r,
             v_r = k2 e_tilde + d_bar sgn(e_tilde) computed at the tick and held
