@@ -473,3 +473,18 @@ def test_switching_trajectory_by_hand():
     polyline = pl.PolylinePath(pl.PolylinePathOptions(waypoints=[[0, 0], [1, 0]], speed_mps=0.5))
     assert polyline.length_m == 1.0
     np.testing.assert_allclose(polyline.evaluate(1.0)[0], [0.5, 0.0])
+
+
+def test_plant_integrator_is_a_scenario_option_and_a_settings_field():
+    s = api.load("ch3-sim", {"timing.plant_integrator": "rk4", "duration_s": 2})
+    plant = s.simulation.plant
+    assert plant.method == _dwell.sim.PlantMethod.runge_kutta4 and plant.substeps == 1
+    assert api.load("ch3-sim").simulation.plant.method == _dwell.sim.PlantMethod.dormand_prince
+    r_rk4 = api.run(s)
+    r_dp5 = api.run("ch3-sim", {"duration_s": 2})
+    # Same sampled-data loop, two integrators of a plant that is smooth within a tick.
+    np.testing.assert_allclose(r_rk4.x, r_dp5.x, atol=1e-9)
+    settings = _dwell.sim.PlantSettings(method=_dwell.sim.PlantMethod.runge_kutta4, substeps=4)
+    assert settings.substeps == 4 and "runge_kutta4" in repr(settings)
+    with pytest.raises(_dwell.InvalidParameter, match="timing.plant_integrator = euler; expected one of: dopri5, rk4"):
+        api.load("ch3-sim", {"timing.plant_integrator": "euler"})
