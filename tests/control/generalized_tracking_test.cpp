@@ -10,6 +10,7 @@
 
 #include "../estimation/test_support.hpp"
 #include "dwell/error.hpp"
+#include "../support/test_helpers.hpp"
 
 namespace dwell::control {
 namespace {
@@ -162,15 +163,7 @@ TEST(SelectControllerInput, SwitchesOnlyTheInput) {
   EXPECT_EQ(&SelectControllerInput(std::nullopt, x_hat), &x_hat);    // p = u: x_p = x̂
 }
 
-template <class F>
-std::pair<std::string, std::string> MessageOf(F&& f) {
-  try {
-    f();
-  } catch (const InvalidParameter& e) {
-    return {e.parameter(), e.what()};
-  }
-  return {"", "<no exception>"};
-}
+using dwell::testing::MessageOf;
 
 TEST(GeneralizedTracking, ValidatesItsConfiguration) {
   const auto model = std::make_shared<ZeroTestDrift>(3);

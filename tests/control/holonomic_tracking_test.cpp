@@ -9,6 +9,7 @@
 
 #include "../estimation/test_support.hpp"
 #include "dwell/error.hpp"
+#include "../support/test_helpers.hpp"
 
 namespace dwell::control {
 namespace {
@@ -158,15 +159,7 @@ TEST(EstimateTrackingError, IsXHatMinusXBarD) {
   EXPECT_EQ(e1, Vec3(0.5, -0.5, 0.0));
 }
 
-template <class F>
-std::pair<std::string, std::string> MessageOf(F&& f) {
-  try {
-    f();
-  } catch (const InvalidParameter& e) {
-    return {e.parameter(), e.what()};
-  }
-  return {"", "<no exception>"};
-}
+using dwell::testing::MessageOf;
 
 TEST(HolonomicTrackingController, ValidatesItsConfiguration) {
   const auto model = std::make_shared<SineDrift>(3, 0.5);

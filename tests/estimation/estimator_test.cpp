@@ -18,6 +18,7 @@
 #include "dwell/error.hpp"
 #include "dwell/theory/dwell_time.hpp"
 #include "test_support.hpp"
+#include "../support/test_helpers.hpp"
 
 namespace dwell::estimation {
 namespace {
@@ -400,15 +401,7 @@ TEST_F(EstimatorStatusTest, TimeGapIsReportedAndTheClockFollowsTheCaller) {
 // Configuration: validated once, one-line messages
 // ---------------------------------------------------------------------------
 
-template <class F>
-std::pair<std::string, std::string> MessageOf(F&& f) {
-  try {
-    f();
-  } catch (const InvalidParameter& e) {
-    return {e.parameter(), e.what()};
-  }
-  return {"", "<no exception>"};
-}
+using dwell::testing::MessageOf;
 
 TEST(EstimatorConfiguration, RejectsWhatCannotWork) {
   const auto drift = Section36Drift();

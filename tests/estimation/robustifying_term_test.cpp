@@ -7,27 +7,13 @@
 #include <string>
 
 #include "dwell/error.hpp"
+#include "../support/test_helpers.hpp"
 
 namespace dwell::estimation {
 namespace {
 
-Vec V(std::initializer_list<double> values) {
-  Vec v(static_cast<Eigen::Index>(values.size()));
-  Eigen::Index i = 0;
-  for (double x : values) v[i++] = x;
-  return v;
-}
-
-/// The one-line message of the InvalidParameter thrown by f, and its key.
-template <class F>
-std::pair<std::string, std::string> MessageOf(F&& f) {
-  try {
-    f();
-  } catch (const InvalidParameter& e) {
-    return {e.parameter(), e.what()};
-  }
-  return {"", "<no exception>"};
-}
+using dwell::testing::MessageOf;
+constexpr auto V = dwell::testing::MakeVec;
 
 TEST(Sgn, IsComponentwiseWithZeroAtZero) {
   Vec out;

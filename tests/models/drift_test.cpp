@@ -15,6 +15,7 @@
 
 #include "../support/allocation_counter.hpp"
 #include "dwell/error.hpp"
+#include "../support/test_helpers.hpp"
 
 namespace dwell::models {
 namespace {
@@ -37,18 +38,7 @@ Mat RandomMat(std::mt19937_64& rng, int n) {
   return A;
 }
 
-/// The error's message, or "" if `make` did not throw InvalidParameter for `parameter`.
-template <class F>
-std::string InvalidParameterMessage(F&& make, const std::string& parameter) {
-  try {
-    make();
-  } catch (const InvalidParameter& e) {
-    EXPECT_EQ(e.parameter(), parameter);
-    return e.what();
-  }
-  ADD_FAILURE() << "no InvalidParameter for " << parameter;
-  return "";
-}
+using dwell::testing::InvalidParameterMessage;
 
 void ExpectLipschitz(const Drift& drift, std::mt19937_64& rng, int pairs) {
   const int n = drift.dim();

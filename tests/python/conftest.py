@@ -24,6 +24,14 @@ if str(PYTHON_DIR) not in sys.path:
 
 
 def find_binary() -> Optional[Path]:
+    """The `dwell` binary of the build tree the importable `_dwell` comes from, else DWELL_BINARY, else the newest."""
+    try:
+        import _dwell
+        same_build = Path(_dwell.__file__).resolve().parent.parent / "apps" / "dwell" / "dwell"
+        if same_build.is_file() and os.access(same_build, os.X_OK):
+            return same_build
+    except ImportError:
+        pass
     named = os.environ.get("DWELL_BINARY")
     if named:
         path = Path(named)

@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import find_binary
 
 _dwell = pytest.importorskip("_dwell")
 api = pytest.importorskip("dwell._api")
@@ -25,17 +26,10 @@ api = pytest.importorskip("dwell._api")
 theory = _dwell.theory
 
 
-def cli_binary() -> Path | None:
-    """The `dwell` binary built with this `_dwell` (same build tree), else DWELL_BINARY."""
-    same_build = Path(_dwell.__file__).resolve().parent.parent / "apps" / "dwell" / "dwell"
-    if same_build.is_file() and os.access(same_build, os.X_OK):
-        return same_build
-    named = os.environ.get("DWELL_BINARY")
-    return Path(named) if named and Path(named).is_file() else None
 
 
 def run_cli(*args: str) -> subprocess.CompletedProcess:
-    binary = cli_binary()
+    binary = find_binary()
     if binary is None:
         pytest.skip("no dwell binary in this build tree (and DWELL_BINARY unset)")
     return subprocess.run([str(binary), *args], capture_output=True, text=True, check=False)

@@ -9,12 +9,12 @@ same build tree (or DWELL_BINARY).
 
 from __future__ import annotations
 
-import os
 import pickle
 import subprocess
 from pathlib import Path
 
 import pytest
+from conftest import find_binary
 
 _dwell = pytest.importorskip("_dwell")
 dsweep = pytest.importorskip("dwell._sweep")
@@ -31,12 +31,6 @@ CLI_ARGS = ["ch3-sim", "-n", "3", "--seed", "11", "--duration", "4", "--set", "d
             "--grid", "disturbance.scale=1,2.5"]
 
 
-def cli_binary() -> Path | None:
-    same_build = Path(_dwell.__file__).resolve().parent.parent / "apps" / "dwell" / "dwell"
-    if same_build.is_file() and os.access(same_build, os.X_OK):
-        return same_build
-    named = os.environ.get("DWELL_BINARY")
-    return Path(named) if named and Path(named).is_file() else None
 
 
 @pytest.fixture(scope="module")
@@ -88,7 +82,7 @@ def test_local_table_equals_the_cpp_engine_with_one_and_two_jobs(local_table, tm
 
 
 def test_local_table_equals_dwell_sweep_on_the_command_line(local_table, tmp_path):
-    binary = cli_binary()
+    binary = find_binary()
     if binary is None:
         pytest.skip("no dwell binary in this build tree (and DWELL_BINARY unset)")
     listing = subprocess.run([str(binary), "--help"], capture_output=True, text=True, check=False).stdout

@@ -14,24 +14,14 @@
 
 #include "dwell/error.hpp"
 #include "region_cases.hpp"
+#include "../support/test_helpers.hpp"
 
 namespace dwell::regions {
 namespace {
 
 using testing::MakeVec;
 
-template <class F>
-std::string InvalidParameterMessage(F&& make, const std::string& parameter) {
-  try {
-    make();
-  } catch (const InvalidParameter& e) {
-    EXPECT_EQ(e.parameter(), parameter) << e.what();
-    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
-    return e.what();
-  }
-  ADD_FAILURE() << "no InvalidParameter for " << parameter;
-  return "";
-}
+using dwell::testing::InvalidParameterMessage;
 
 BallRegion Section36Disc() { return BallRegion(3, {0, 1}, MakeVec({0.0, 0.0}), 1.0); }
 

@@ -16,6 +16,7 @@
 
 #include "dwell/error.hpp"
 #include "region_cases.hpp"
+#include "../support/test_helpers.hpp"
 
 namespace dwell::regions {
 namespace {
@@ -23,18 +24,7 @@ namespace {
 using testing::MakeVec;
 using testing::P2;
 
-template <class F>
-std::string InvalidParameterMessage(F&& make, const std::string& parameter) {
-  try {
-    make();
-  } catch (const InvalidParameter& e) {
-    EXPECT_EQ(e.parameter(), parameter) << e.what();
-    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
-    return e.what();
-  }
-  ADD_FAILURE() << "no InvalidParameter for " << parameter;
-  return "";
-}
+using dwell::testing::InvalidParameterMessage;
 
 PolygonRegion Triangle() { return PolygonRegion(2, {0, 1}, {P2(0, 0), P2(4, 0), P2(0, 3)}); }
 PolygonRegion Square2() { return PolygonRegion(3, {0, 1}, {P2(0, 0), P2(2, 0), P2(2, 2), P2(0, 2)}); }

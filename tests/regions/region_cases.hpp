@@ -19,6 +19,7 @@
 #include "dwell/regions/polygon.hpp"
 #include "dwell/regions/region.hpp"
 #include "dwell/regions/union.hpp"
+#include "../support/test_helpers.hpp"
 
 namespace dwell::regions::testing {
 
@@ -36,12 +37,7 @@ inline Vec WithConstrained(Vec x, const std::vector<int>& components, const Poin
   return x;
 }
 
-inline Vec MakeVec(std::initializer_list<double> values) {
-  Vec v(static_cast<Eigen::Index>(values.size()));
-  Eigen::Index i = 0;
-  for (double value : values) v(i++) = value;
-  return v;
-}
+using dwell::testing::MakeVec;
 
 /// Roughly uniform unit directions in R^m: both signs for m = 1, a regular polygon for m = 2, a
 /// Fibonacci sphere for m = 3, seeded Gaussian directions above.

@@ -12,6 +12,7 @@
 
 #include "dwell/error.hpp"
 #include "region_cases.hpp"
+#include "../support/test_helpers.hpp"
 
 namespace dwell::regions {
 namespace {
@@ -19,18 +20,7 @@ namespace {
 using testing::MakeVec;
 using testing::P2;
 
-template <class F>
-std::string InvalidParameterMessage(F&& make, const std::string& parameter) {
-  try {
-    make();
-  } catch (const InvalidParameter& e) {
-    EXPECT_EQ(e.parameter(), parameter) << e.what();
-    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
-    return e.what();
-  }
-  ADD_FAILURE() << "no InvalidParameter for " << parameter;
-  return "";
-}
+using dwell::testing::InvalidParameterMessage;
 
 /// Two overlapping discs on x, y of a 3-state: r = 1 at the origin, r = 0.5 at (1.2, 0).
 UnionRegion TwoDiscs() {

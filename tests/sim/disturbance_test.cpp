@@ -18,16 +18,12 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+#include "../support/test_helpers.hpp"
 
 namespace dwell::sim {
 namespace {
 
-Vec MakeVec(std::initializer_list<double> values) {
-  Vec v(static_cast<Eigen::Index>(values.size()));
-  Eigen::Index i = 0;
-  for (double value : values) v(i++) = value;
-  return v;
-}
+using dwell::testing::MakeVec;
 
 constexpr int kDraws = 20000;
 constexpr double kRoundoff = 1e-15;  // relative slack for ‖·‖ of values at the bound

@@ -31,16 +31,12 @@
 
 #include "dwell/models/drift.hpp"
 #include "dwell/regions/ball.hpp"
+#include "../support/test_helpers.hpp"
 
 namespace dwell::sim {
 namespace {
 
-Vec MakeVec(std::initializer_list<double> values) {
-  Vec v(static_cast<Eigen::Index>(values.size()));
-  Eigen::Index i = 0;
-  for (double value : values) v(i++) = value;
-  return v;
-}
+using dwell::testing::MakeVec;
 
 constexpr double kCrossingTimeTol = 1e-9;  // s; see the header comment
 
@@ -56,6 +52,9 @@ std::vector<double> LineCircleTimes(const Vec& x0, const Vec& u, const Vec& c, d
   const double s = std::sqrt(disc);
   return {(-b - s) / (2.0 * a), (-b + s) / (2.0 * a)};
 }
+
+/// The fixed-step RK4 plant (crossings on the Hermite interpolant).
+PlantSettings Rk4(int substeps = 1) { return PlantSettings{.method = PlantMethod::kRungeKutta4, .substeps = substeps}; }
 
 /// Drives the plant over [0, duration] in ticks of `period_s` (as the
 /// simulator does) and collects every crossing.
@@ -101,16 +100,20 @@ TEST(PlantSingleIntegrator, CrossingTimesEqualTheLineCircleIntersections) {
     ASSERT_GT(expected[0], 0.0);  // the cases start outside and reach F after t = 0
     const double duration = std::ceil(expected[1] + 1.0);
 
-    // (1) in ticks of 10 ms, like the simulator;
-    Vec x = c.x0;
-    const std::vector<Crossing> ticked = RunTicks(plant, x, duration, 0.01, c.velocity, Vec::Zero(2));
-    ASSERT_EQ(ticked.size(), 2u);
-    EXPECT_TRUE(ticked[0].entering);
-    EXPECT_FALSE(ticked[1].entering);
-    EXPECT_NEAR(ticked[0].time_s, expected[0], kCrossingTimeTol);
-    EXPECT_NEAR(ticked[1].time_s, expected[1], kCrossingTimeTol);
-    // The end state is the straight line (exact up to rounding: 1e-12 m).
-    EXPECT_NEAR((x - (c.x0 + duration * c.velocity)).norm(), 0.0, 1e-12 * (1.0 + c.x0.norm() + duration));
+    // (1) in ticks of 10 ms, like the simulator, with either integrator;
+    for (const PlantSettings& settings : {PlantSettings{}, Rk4()}) {
+      SCOPED_TRACE(ToString(settings.method));
+      const Plant ticking(drift, disc, settings);
+      Vec x = c.x0;
+      const std::vector<Crossing> ticked = RunTicks(ticking, x, duration, 0.01, c.velocity, Vec::Zero(2));
+      ASSERT_EQ(ticked.size(), 2u);
+      EXPECT_TRUE(ticked[0].entering);
+      EXPECT_FALSE(ticked[1].entering);
+      EXPECT_NEAR(ticked[0].time_s, expected[0], kCrossingTimeTol);
+      EXPECT_NEAR(ticked[1].time_s, expected[1], kCrossingTimeTol);
+      // The end state is the straight line (exact up to rounding: 1e-12 m).
+      EXPECT_NEAR((x - (c.x0 + duration * c.velocity)).norm(), 0.0, 1e-12 * (1.0 + c.x0.norm() + duration));
+    }
 
     // (2) in one Advance over the whole interval.
     Vec y = c.x0;
@@ -224,8 +227,11 @@ TEST(PlantGraze, ExactlyTangentLineIsNotACrossing) {
   const double touch_s = 1.2345678901;
   const Vec v = MakeVec({1.0, 0.0});
   const Vec x0 = MakeVec({-touch_s, 1.0});
-  Vec x = x0;
-  EXPECT_TRUE(RunTicks(plant, x, 3.0, 0.01, v, Vec::Zero(2)).empty());
+  for (const PlantSettings& settings : {PlantSettings{}, Rk4()}) {
+    SCOPED_TRACE(ToString(settings.method));
+    Vec x = x0;
+    EXPECT_TRUE(RunTicks(Plant(drift, disc, settings), x, 3.0, 0.01, v, Vec::Zero(2)).empty());
+  }
   Vec y = x0;
   CrossingList list;
   plant.Advance(y, 0.0, 3.0, v, Vec::Zero(2), list);
@@ -334,27 +340,6 @@ TEST(PlantLinearDrift, CrossingOutOfTheDiscUnderExponentialGrowth) {
 // interpolant. On a straight line the Hermite interpolant and RK4 are exact
 // up to rounding, so the line cases keep the 1e-9 s tolerance.
 
-PlantSettings Rk4(int substeps = 1) { return PlantSettings{.method = PlantMethod::kRungeKutta4, .substeps = substeps}; }
-
-TEST(PlantRungeKutta4, CrossingTimesEqualTheLineCircleIntersections) {
-  for (const LineCase& c : LineCases()) {
-    SCOPED_TRACE(c.name);
-    const models::ZeroDrift drift(2);
-    const regions::BallRegion disc(2, {0, 1}, c.center, c.radius);
-    const Plant plant(drift, disc, Rk4());
-    const std::vector<double> expected = LineCircleTimes(c.x0, c.velocity, c.center, c.radius);
-    const double duration = std::ceil(expected[1] + 1.0);
-    Vec x = c.x0;
-    const std::vector<Crossing> ticked = RunTicks(plant, x, duration, 0.01, c.velocity, Vec::Zero(2));
-    ASSERT_EQ(ticked.size(), 2u);
-    EXPECT_TRUE(ticked[0].entering);
-    EXPECT_FALSE(ticked[1].entering);
-    EXPECT_NEAR(ticked[0].time_s, expected[0], kCrossingTimeTol);
-    EXPECT_NEAR(ticked[1].time_s, expected[1], kCrossingTimeTol);
-    EXPECT_NEAR((x - (c.x0 + duration * c.velocity)).norm(), 0.0, 1e-12 * (1.0 + c.x0.norm() + duration));
-  }
-}
-
 TEST(PlantRungeKutta4, TwoCrossingsInsideOneStepAreBothFound) {
   const models::ZeroDrift drift(2);
   const Vec center = MakeVec({0.0, 0.0});
@@ -373,14 +358,6 @@ TEST(PlantRungeKutta4, TwoCrossingsInsideOneStepAreBothFound) {
     EXPECT_NEAR(list.items[0].time_s, 5.0 + expected[0], kCrossingTimeTol);
     EXPECT_NEAR(list.items[1].time_s, 5.0 + expected[1], kCrossingTimeTol);
   }
-}
-
-TEST(PlantRungeKutta4, TangentLineIsNotACrossing) {
-  const models::ZeroDrift drift(2);
-  const regions::BallRegion disc(2, {0, 1}, MakeVec({0.0, 0.0}), 1.0);
-  const Plant plant(drift, disc, Rk4());
-  Vec x = MakeVec({-1.2345678901, 1.0});
-  EXPECT_TRUE(RunTicks(plant, x, 3.0, 0.01, MakeVec({1.0, 0.0}), Vec::Zero(2)).empty());
 }
 
 TEST(PlantRungeKutta4, LinearDriftInMillisecondTicksMatchesTheMatrixExponential) {

@@ -23,16 +23,12 @@
 
 #include "dwell/regions/ball.hpp"
 #include "dwell/sim/random.hpp"
+#include "../support/test_helpers.hpp"
 
 namespace dwell::sim {
 namespace {
 
-Vec MakeVec(std::initializer_list<double> values) {
-  Vec v(static_cast<Eigen::Index>(values.size()));
-  Eigen::Index i = 0;
-  for (double value : values) v(i++) = value;
-  return v;
-}
+using dwell::testing::MakeVec;
 
 constexpr int kSamples = 40000;
 constexpr double kSigmas = 5.0;

@@ -35,6 +35,7 @@
 // ---------------------------------------------------------------------------
 // Allocation counting (tests/support: malloc & co. and operator new/delete)
 #include "../support/allocation_counter.hpp"
+#include "../support/test_helpers.hpp"
 constexpr bool kCountingAllocations = kAllocationCountingAvailable;
 
 namespace dwell::supervisor {
@@ -42,12 +43,7 @@ namespace {
 
 using planning::SwitchingPhase;
 
-Vec MakeVec(std::initializer_list<double> values) {
-  Vec v(static_cast<Eigen::Index>(values.size()));
-  Eigen::Index i = 0;
-  for (double value : values) v(i++) = value;
-  return v;
-}
+using dwell::testing::MakeVec;
 
 // ---------------------------------------------------------------------------
 // The harness

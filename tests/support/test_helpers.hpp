@@ -1,0 +1,48 @@
+#pragma once
+// Small helpers shared by the unit tests: a Vec from a list of numbers, and
+// the key and one-line message of the InvalidParameter an expression throws.
+
+#include <gtest/gtest.h>
+
+#include <initializer_list>
+#include <string>
+#include <utility>
+
+#include "dwell/error.hpp"
+#include "dwell/math/vector.hpp"
+
+namespace dwell::testing {
+
+inline Vec MakeVec(std::initializer_list<double> values) {
+  Vec v(static_cast<Eigen::Index>(values.size()));
+  Eigen::Index i = 0;
+  for (double value : values) v(i++) = value;
+  return v;
+}
+
+/// {key, message} of the InvalidParameter that f throws, {"", "<no exception>"} if none.
+template <class F>
+std::pair<std::string, std::string> MessageOf(F&& f) {
+  try {
+    f();
+  } catch (const InvalidParameter& e) {
+    return {e.parameter(), e.what()};
+  }
+  return {"", "<no exception>"};
+}
+
+/// The message of the InvalidParameter that `make` throws; fails the test
+/// unless it names `parameter` and is one line.
+template <class F>
+std::string InvalidParameterMessage(F&& make, const std::string& parameter) {
+  const auto [key, message] = MessageOf(make);
+  if (message == "<no exception>") {
+    ADD_FAILURE() << "no InvalidParameter for " << parameter;
+    return "";
+  }
+  EXPECT_EQ(key, parameter) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  return message;
+}
+
+}  // namespace dwell::testing
