@@ -151,6 +151,16 @@ void DefFieldRepr(py::class_<T, Options...>& cls, std::initializer_list<const ch
 }
 
 // One per layer of include/dwell/, bottom to top (module.cpp calls them in this order).
+/// ValueError "<what> has k entries; expected dim" (with " (the <whose> state
+/// dimension)" when `whose` is given) unless v has dim entries.
+inline void RequireDim(const char* what, const Vec& v, int dim, const char* whose = nullptr) {
+  if (v.size() == dim) return;
+  std::string message = std::string(what) + " has " + std::to_string(v.size()) + " entries; expected " +
+                        std::to_string(dim);
+  if (whose != nullptr) message += std::string(" (the ") + whose + " state dimension)";
+  throw py::value_error(message);
+}
+
 void InitTheory(py::module_& m);
 void InitModels(py::module_& m);
 void InitRegions(py::module_& m);

@@ -15,17 +15,6 @@ namespace dwell::python {
 
 using namespace pybind11::literals;
 
-namespace {
-
-void RequireDim(const char* what, const Vec& v, int dim) {
-  if (v.size() != dim) {
-    throw py::value_error(std::string(what) + " has " + std::to_string(v.size()) + " entries; expected " +
-                          std::to_string(dim));
-  }
-}
-
-}  // namespace
-
 void InitEstimation(py::module_& m) {
   using namespace dwell::estimation;
 

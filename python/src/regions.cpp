@@ -15,16 +15,7 @@ namespace dwell::python {
 
 using namespace pybind11::literals;
 
-namespace {
-
-void RequireDim(const char* what, const Vec& v, int dim) {
-  if (v.size() != dim) {
-    throw py::value_error(std::string(what) + " has " + std::to_string(v.size()) + " entries; expected " +
-                          std::to_string(dim) + " (the region's state dimension)");
-  }
-}
-
-}  // namespace
+constexpr const char* kWhose = "region's";
 
 void InitRegions(py::module_& m) {
   using namespace dwell::regions;
@@ -44,23 +35,23 @@ void InitRegions(py::module_& m) {
       .def(
           "witness",
           [](const Region& r, const Vec& x) {
-            RequireDim("x", x, r.dim());
+            RequireDim("x", x, r.dim(), kWhose);
             return r.Witness(x);
           },
           "x"_a, "Continuous witness w(x) (a signed distance where cheap).")
       .def(
           "contains",
           [](const Region& r, const Vec& x) {
-            RequireDim("x", x, r.dim());
+            RequireDim("x", x, r.dim(), kWhose);
             return r.Contains(x);
           },
           "x"_a, "x in F iff witness(x) <= 0 (F is closed).")
       .def(
           "project_to_boundary",
           [](const Region& r, const Vec& x, const std::optional<Vec>& x_dot) {
-            RequireDim("x", x, r.dim());
+            RequireDim("x", x, r.dim(), kWhose);
             const Vec v = x_dot ? *x_dot : Vec::Zero(r.dim());
-            RequireDim("x_dot", v, r.dim());
+            RequireDim("x_dot", v, r.dim(), kWhose);
             Vec x_b(r.dim()), x_b_dot(r.dim());
             r.ProjectToBoundary(x, v, x_b, x_b_dot);
             return std::make_tuple(x_b, x_b_dot);
@@ -70,9 +61,9 @@ void InitRegions(py::module_& m) {
       .def(
           "cushion",
           [](const Region& r, const Vec& x_b, const std::optional<Vec>& x_b_dot, double depth) {
-            RequireDim("x_b", x_b, r.dim());
+            RequireDim("x_b", x_b, r.dim(), kWhose);
             const Vec v = x_b_dot ? *x_b_dot : Vec::Zero(r.dim());
-            RequireDim("x_b_dot", v, r.dim());
+            RequireDim("x_b_dot", v, r.dim(), kWhose);
             Vec x_eps(r.dim()), x_eps_dot(r.dim());
             r.Cushion(x_b, v, depth, x_eps, x_eps_dot);
             return std::make_tuple(x_eps, x_eps_dot);
@@ -133,7 +124,7 @@ void InitRegions(py::module_& m) {
       .def(
           "deepest_member",
           [](const UnionRegion& u, const Vec& x) {
-            RequireDim("x", x, u.dim());
+            RequireDim("x", x, u.dim(), kWhose);
             return u.DeepestMember(x);
           },
           "x"_a, "Index of the member with the smallest witness at x.");

@@ -19,16 +19,7 @@ namespace dwell::python {
 
 using namespace pybind11::literals;
 
-namespace {
-
-void RequireDim(const char* what, const Vec& v, int dim) {
-  if (v.size() != dim) {
-    throw py::value_error(std::string(what) + " has " + std::to_string(v.size()) + " entries; expected " +
-                          std::to_string(dim) + " (the supervisor's state dimension)");
-  }
-}
-
-}  // namespace
+constexpr const char* kWhose = "supervisor's";
 
 void InitSupervisor(py::module_& m) {
   using namespace dwell::supervisor;
@@ -170,7 +161,7 @@ void InitSupervisor(py::module_& m) {
       .def(
           "reset",
           [](Supervisor& s, double t0, const Vec& x_hat0) {
-            RequireDim("x_hat0", x_hat0, s.dim());
+            RequireDim("x_hat0", x_hat0, s.dim(), kWhose);
             s.Reset(t0, x_hat0);
           },
           "t0"_a, "x_hat0"_a, "Start at t0 with estimate x_hat0, inside F (Assumption 3.2).")
@@ -184,9 +175,9 @@ void InitSupervisor(py::module_& m) {
               } else {
                 y = Measurement{t, measurement.cast<Vec>()};
               }
-              RequireDim("measurement", y->state, s.dim());
+              RequireDim("measurement", y->state, s.dim(), kWhose);
             }
-            if (odometry) RequireDim("odometry", *odometry, s.dim());
+            if (odometry) RequireDim("odometry", *odometry, s.dim(), kWhose);
             Vec command(s.dim());
             return Status(s.Step(t, y ? &*y : nullptr, odometry ? &*odometry : nullptr, command));
           },

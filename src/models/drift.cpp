@@ -5,21 +5,17 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string_view>
 #include <utility>
 
 #include "dwell/error.hpp"
+#include "dwell/math/validate.hpp"
 
 namespace dwell::models {
 namespace {
 
-// One-line validation failure in the style of the theory layer:
-//   "LinearDrift: A = 2x3 is invalid; expected a square matrix with 1 to 6 rows".
-[[noreturn]] void Fail(std::string_view where, std::string_view name, std::string_view value,
-                       std::string_view expected) {
-  throw InvalidParameter(std::string(name), fmt::format("{}: {} = {} is invalid; expected {}", where, name, value,
-                                                        expected));
-}
+using dwell::detail::Fail;  // one line: "LinearDrift: A = 2x3 is invalid; expected a square matrix ..."
 
 void RequireStateDim(std::string_view where, int dim) {
   if (dim < 1 || dim > kMaxStateDim) {
@@ -29,15 +25,8 @@ void RequireStateDim(std::string_view where, int dim) {
 
 /// "0.5 I3" when A is a multiple of the identity, else the rows.
 std::string FormatMatrix(const Mat& A) {
-  const Mat scaled_identity = A(0, 0) * Mat::Identity(A.rows(), A.cols());
-  if (A == scaled_identity) return fmt::format("{} I{}", A(0, 0), A.rows());
-  std::string out = "[";
-  for (Eigen::Index r = 0; r < A.rows(); ++r) {
-    out += r == 0 ? "[" : ", [";
-    for (Eigen::Index c = 0; c < A.cols(); ++c) out += (c == 0 ? "" : ", ") + fmt::format("{}", A(r, c));
-    out += "]";
-  }
-  return out + "]";
+  if (const std::optional<double> k = dwell::detail::ScalarOf(A)) return fmt::format("{} I{}", *k, A.rows());
+  return dwell::detail::FormatMatrix(A);
 }
 
 }  // namespace

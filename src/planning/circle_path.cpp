@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "require.hpp"
+#include "dwell/math/validate.hpp"
 
 namespace dwell::planning {
 

@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "require.hpp"
+#include "dwell/math/validate.hpp"
 
 namespace dwell::planning {
 

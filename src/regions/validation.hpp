@@ -10,15 +10,12 @@
 #include <vector>
 
 #include "dwell/error.hpp"
+#include "dwell/math/validate.hpp"
 #include "dwell/math/vector.hpp"
 
 namespace dwell::regions::detail {
 
-[[noreturn]] inline void Fail(std::string_view where, std::string_view name, std::string_view value,
-                              std::string_view expected) {
-  throw InvalidParameter(std::string(name),
-                         fmt::format("{}: {} = {} is invalid; expected {}", where, name, value, expected));
-}
+using dwell::detail::Fail;
 
 inline void RequireStateDim(std::string_view where, int dim, int min_dim) {
   if (dim < min_dim || dim > kMaxStateDim) {

@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "dwell/theory/dwell_time.hpp"
-#include "require.hpp"
+#include "dwell/math/validate.hpp"
 
 namespace dwell::theory {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "dwell/math/roots.hpp"
-#include "require.hpp"
+#include "dwell/math/validate.hpp"
 
 namespace dwell::theory {
 namespace {

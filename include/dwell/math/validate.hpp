@@ -1,6 +1,8 @@
 #pragma once
-// Construction-time checks shared by the estimation and control layers. Each failure is one line
-// naming where, the parameter, its value and the rule, e.g.
+// Construction-time input checks shared by every layer (never on the per-tick
+// path). Each failure is one line naming where, the parameter, its value and
+// the rule, e.g.
+//   "Theorem 3.1 (3-17): V_M = -1 is invalid; expected > 0",
 //   "holonomic tracking controller (3-10): k1 = [[1, 0], [0, -1]] is invalid;
 //    expected symmetric positive definite (min eigenvalue -1)".
 
@@ -22,6 +24,11 @@ namespace dwell::detail {
                               std::string_view expected) {
   throw InvalidParameter(std::string(name),
                          fmt::format("{}: {} = {} is invalid; expected {}", where, name, value, expected));
+}
+
+[[noreturn]] inline void Fail(std::string_view where, std::string_view name, double value,
+                              std::string_view expected) {
+  Fail(where, name, fmt::format("{}", value), expected);
 }
 
 inline std::string FormatMatrix(const Mat& m) {
@@ -48,6 +55,30 @@ inline void RequireNonNegative(std::string_view where, std::string_view name, do
   RequireFinite(where, name, value);
   if (!(value >= 0.0)) Fail(where, name, fmt::format("{}", value), ">= 0");
 }
+/// value <= limit, where limit is the parameter `limit_name`.
+inline void RequireAtMost(std::string_view where, std::string_view name, double value, std::string_view limit_name,
+                          double limit) {
+  if (!(value <= limit)) Fail(where, name, value, fmt::format("<= {} = {}", limit_name, limit));
+}
+inline void RequireLess(std::string_view where, std::string_view name, double value, std::string_view limit_name,
+                        double limit) {
+  if (!(value < limit)) Fail(where, name, value, fmt::format("< {} = {}", limit_name, limit));
+}
+
+/// Runs `check` (which throws InvalidParameter) and turns it into the
+/// IsValid(std::string* error) convention.
+template <class Check>
+bool CatchInvalid(Check&& check, std::string* error) {
+  try {
+    check();
+  } catch (const InvalidParameter& e) {
+    if (error != nullptr) *error = e.what();
+    return false;
+  }
+  if (error != nullptr) error->clear();
+  return true;
+}
+
 inline void RequireDimension(std::string_view where, std::string_view name, int dim) {
   if (dim < 1 || dim > kMaxStateDim)
     Fail(where, name, fmt::format("{}", dim), fmt::format("1 <= {} <= kMaxStateDim = {}", name, kMaxStateDim));
