@@ -15,162 +15,25 @@
 // At the end of the recording the supervisor is Reset() and the recording
 // starts again (once per 12 001 or 30 001 ticks; included in the time).
 //
-// Allocations: this translation unit replaces the global operator new / delete
-// and, on glibc, malloc / calloc / realloc / memalign (Eigen's dynamic storage
-// uses malloc, not operator new) with counting versions. Counting is armed
-// only inside the timed loop; the counter "allocs" is the total over all
-// iterations and must be 0. Not available under AddressSanitizer (reported as -1).
+// Allocations: counted with the tests' counter (tests/support/allocation_counter.hpp:
+// operator new / delete and, on glibc, malloc / calloc / realloc / memalign, since
+// Eigen's dynamic storage uses malloc). Counting is armed only inside the timed
+// loop; the counter "allocs" is the total over all iterations and must be 0. Not
+// available under AddressSanitizer (reported as -1).
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstddef>
 #include <cstdlib>
 #include <ctime>
-#include <new>
 #include <string>
 #include <vector>
 
 #include "dwell/scenario/scenario.hpp"
 #include "dwell/supervisor/supervisor.hpp"
-
-// ---- allocation counter ---------------------------------------------------------
-
-namespace {
-
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-
-inline void NoteAllocation() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-}
-
-/// Counts allocations between construction and destruction.
-class CountAllocations {
- public:
-  CountAllocations() {
-    g_allocations.store(0);
-    g_counting.store(true);
-  }
-  ~CountAllocations() { g_counting.store(false); }
-  CountAllocations(const CountAllocations&) = delete;
-  CountAllocations& operator=(const CountAllocations&) = delete;
-  long count() const { return g_allocations.load(); }
-};
-
-}  // namespace
-
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kCountingAvailable = false;
-#else
-constexpr bool kCountingAvailable = true;
-
-#if defined(__GLIBC__)
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-void __libc_free(void* pointer);
-
-// glibc allows the executable to replace malloc (glibc manual, "Replacing
-// malloc"); malloc, free, calloc and realloc are replaced together.
-void* malloc(std::size_t size) noexcept {
-  NoteAllocation();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  NoteAllocation();
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) noexcept {
-  NoteAllocation();
-  return __libc_realloc(pointer, size);
-}
-void free(void* pointer) noexcept { __libc_free(pointer); }
-void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
-  NoteAllocation();
-  return __libc_memalign(alignment, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) noexcept {
-  NoteAllocation();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
-  NoteAllocation();
-  void* p = __libc_memalign(alignment, size);
-  if (p == nullptr) return 12;  // ENOMEM
-  *out = p;
-  return 0;
-}
-}  // extern "C"
-#endif  // __GLIBC__
-
-namespace {
-
-// operator new is counted here and forwarded to the uncounted libc heap, so an
-// allocation is counted once whichever path it takes.
-void* Allocate(std::size_t size) {
-  NoteAllocation();
-#if defined(__GLIBC__)
-  void* p = __libc_malloc(size == 0 ? 1 : size);
-#else
-  void* p = std::malloc(size == 0 ? 1 : size);
-#endif
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-void* AllocateAligned(std::size_t size, std::align_val_t alignment) {
-  NoteAllocation();
-#if defined(__GLIBC__)
-  void* p = __libc_memalign(static_cast<std::size_t>(alignment), size == 0 ? 1 : size);
-#else
-  void* p = std::aligned_alloc(static_cast<std::size_t>(alignment), size == 0 ? 1 : size);
-#endif
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-void Release(void* p) noexcept {
-#if defined(__GLIBC__)
-  __libc_free(p);
-#else
-  std::free(p);
-#endif
-}
-
-}  // namespace
-
-void* operator new(std::size_t size) { return Allocate(size); }
-void* operator new[](std::size_t size) { return Allocate(size); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return Allocate(size);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return Allocate(size);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new(std::size_t size, std::align_val_t alignment) { return AllocateAligned(size, alignment); }
-void* operator new[](std::size_t size, std::align_val_t alignment) { return AllocateAligned(size, alignment); }
-void operator delete(void* p) noexcept { Release(p); }
-void operator delete[](void* p) noexcept { Release(p); }
-void operator delete(void* p, std::size_t) noexcept { Release(p); }
-void operator delete[](void* p, std::size_t) noexcept { Release(p); }
-void operator delete(void* p, std::align_val_t) noexcept { Release(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { Release(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { Release(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { Release(p); }
-#endif  // !__SANITIZE_ADDRESS__
-
-// ---- benchmarks -----------------------------------------------------------------
+#include "../tests/support/allocation_counter.hpp"
 
 namespace dwell::supervisor {
 namespace {
@@ -230,7 +93,7 @@ void BM_SupervisorStep(benchmark::State& state, const std::string& name, bool me
   double measured = 0.0, excursions = 0.0;
   long allocations = -1;
   {
-    CountAllocations counter;
+    dwell::testing::AllocationCounter counter;
     for (auto _ : state) {
       if (k == length) {
         k = 0;
@@ -245,7 +108,7 @@ void BM_SupervisorStep(benchmark::State& state, const std::string& name, bool me
       excursions += s.excursion_began ? 1.0 : 0.0;
       ++k;
     }
-    if (kCountingAvailable) allocations = counter.count();
+    if (kAllocationCountingAvailable) allocations = counter.count();
   }
   state.counters["measured_share"] = PerIteration(state, measured);
   // Excursions begun per 1000 ticks: shows the planner went round its cycle.
@@ -279,7 +142,7 @@ void BM_SupervisorStepByKind(benchmark::State& state, const std::string& name) {
   double measured_ticks = 0.0, unmeasured_ticks = 0.0;
   long allocations = -1;
   {
-    CountAllocations counter;
+    dwell::testing::AllocationCounter counter;
     for (auto _ : state) {
       supervisor.Reset(0.0, rec.scenario.x_hat0);
       std::size_t k = 0;
@@ -301,7 +164,7 @@ void BM_SupervisorStepByKind(benchmark::State& state, const std::string& name) {
         (measure ? measured_ticks : unmeasured_ticks) += ticks;
       }
     }
-    if (kCountingAvailable) allocations = counter.count();
+    if (kAllocationCountingAvailable) allocations = counter.count();
   }
   const auto per = [](double total, double ticks) { return ticks > 0.0 ? total / ticks : 0.0; };
   state.counters["measured_tick"] = per(cpu_measured, measured_ticks);

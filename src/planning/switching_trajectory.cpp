@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "dwell/math/smoothstep.hpp"
-#include "require.hpp"
+#include "dwell/math/validate.hpp"
 
 namespace dwell::planning {
 namespace {
@@ -262,13 +262,11 @@ ScheduleStatus SwitchingTrajectory::BeginReset(double t_a, const Vec& x_at_reset
                                                SwitchingSchedule& schedule) const {
   if (!std::isfinite(t_a)) return ScheduleStatus::kInvalidTime;
   if (x_at_reset.size() != dim() || !x_at_reset.allFinite()) return ScheduleStatus::kInvalidAnchor;
-  if (!std::isfinite(max_dwell_s) || !(max_dwell_s > 0.0)) return ScheduleStatus::kInvalidDuration;
-  std::array<double, 5> bounds{};
-  if (!PartitionBounds(t_a, max_dwell_s, cumulative_weights_, bounds)) return ScheduleStatus::kInvalidDuration;
+  // The partitions of an excursion from t_a, anchored at the reset state (4-21).
+  if (const ScheduleStatus status = BeginExcursion(t_a, max_dwell_s, schedule); status != ScheduleStatus::kOk) {
+    return status;
+  }
   schedule.mode = ScheduleMode::kResetExcursion;
-  schedule.excursion_start_s = t_a;
-  schedule.excursion_budget_s = max_dwell_s;
-  schedule.partition_bounds_s = bounds;
   schedule.reset_anchor = x_at_reset;
   return ScheduleStatus::kOk;
 }

@@ -21,13 +21,6 @@ void AddColumns(std::vector<std::string>& columns, const std::string& name, int 
   for (int i = 0; i < n; ++i) columns.push_back(fmt::format("{}_{}", name, i));
 }
 
-/// ‖a − b‖ without a temporary vector (four of these per tick).
-double Distance(const Vec& a, const Vec& b) {
-  double sum = 0.0;
-  ForEachEntry(a.size(), [&](Eigen::Index i) { sum += (a[i] - b[i]) * (a[i] - b[i]); });
-  return std::sqrt(sum);
-}
-
 /// Accumulates peak and sum of squares of one signal.
 struct PeakRms {
   double peak = 0.0, sum_sq = 0.0;

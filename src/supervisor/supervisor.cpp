@@ -27,16 +27,6 @@ std::optional<estimation::RobustifyingTerm> MakeRobustifyingTerm(const Superviso
   return estimation::RobustifyingTerm::SlidingMode(n, c.dwell.observer_gain, c.observer_d_bar);
 }
 
-/// ‖a − b‖.
-double Distance(const Vec& a, const Vec& b) {
-  double squared = 0.0;
-  ForEachEntry(a.size(), [&](Eigen::Index i) {
-    const double d = a[i] - b[i];
-    squared += d * d;
-  });
-  return std::sqrt(squared);
-}
-
 const SupervisorConfig& Checked(const SupervisorConfig& c) {
   if (auto error = c.Validate(); !error.empty()) throw std::invalid_argument("supervisor: " + error);
   return c;

@@ -1,4 +1,4 @@
-// The per-tick Vec helpers of dwell/math/vector.hpp (ForEachEntry, CopyVec,
+// The per-tick Vec helpers of dwell/math/vector.hpp (ForEachEntry, CopyVec, Distance,
 // ZeroEntries, AllFiniteEntries) against the Eigen operations they replace:
 // exactly equal results for every size 0..kMaxStateDim, aliasing included.
 // Values come from a seeded std::mt19937_64.
@@ -41,6 +41,15 @@ TEST(CopyVec, EqualsEigenAssignment) {
     EXPECT_TRUE(dst == by_eigen);
     CopyVec(dst, dst);  // dst may be src
     EXPECT_TRUE(dst == src);
+  }
+}
+
+TEST(Distance, IsTheEuclideanNormOfTheDifference) {
+  std::mt19937_64 rng(3);
+  for (Eigen::Index n = 0; n <= kMaxStateDim; ++n) {
+    const Vec a = RandomVec(n, rng), b = RandomVec(n, rng);
+    EXPECT_DOUBLE_EQ(Distance(a, b), (a - b).norm());  // summation order may differ in the last bit
+    EXPECT_EQ(Distance(a, a), 0.0);
   }
 }
 

@@ -42,6 +42,16 @@ inline void CopyVec(const Vec& src, Vec& dst) {
   ForEachEntry(n, [&](Eigen::Index i) { to[i] = from[i]; });
 }
 
+/// ‖a − b‖ (a and b of the same size), without a temporary vector.
+inline double Distance(const Vec& a, const Vec& b) {
+  double squared = 0.0;
+  ForEachEntry(a.size(), [&](Eigen::Index i) {
+    const double d = a[i] - b[i];
+    squared += d * d;
+  });
+  return std::sqrt(squared);
+}
+
 /// v = 0 ∈ R^n, as v.setZero(n) without Eigen's run-time-size set-up.
 inline void ZeroEntries(Eigen::Index n, Vec& v) {
   v.resize(n);
