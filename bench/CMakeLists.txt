@@ -14,3 +14,5 @@ dwell_add_benchmark(supervisor_bench SOURCES supervisor_bench.cpp DEPENDS dwell:
 add_executable(supervisor_tick_driver supervisor_tick_driver.cpp)
 target_link_libraries(supervisor_tick_driver PRIVATE dwell::scenario dwell::supervisor dwell_options)
 dwell_add_benchmark(sweep_bench SOURCES sweep_bench.cpp DEPENDS dwell::scenario)
+# Not dwell: the ch3-sim loop hand-fused in plain C++, the practical floor bench/compare_numpy.py reports against.
+dwell_add_benchmark(ch3_sim_plain_bench SOURCES ch3_sim_plain_bench.cpp DEPENDS Eigen3::Eigen Boost::headers)

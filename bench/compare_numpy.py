@@ -18,8 +18,14 @@ Two dwell configurations:
 Both search for crossings only in ticks that can reach the region boundary and
 localise them with TOMS 748; the numpy baseline interpolates linearly.
 
+A third column, "plain C++" (bench/ch3_sim_plain_bench.cpp, run in the same two
+rounds), is the numpy script translated line by line into hand-fused C++ with
+fixed-size 3-vectors: not dwell, but the practical floor for this arithmetic,
+so the report says how far dwell's general seams (runtime dimension, virtual
+models, regions and paths, Odeint steppers) are from it.
+
 Usage: /usr/bin/python3 bench/compare_numpy.py [--build DIR] [--repetitions R] [--duration S]
-  --build DIR   the build tree holding bench/sim_bench (default build/helper-bench,
+  --build DIR   the build tree holding bench/sim_bench and bench/ch3_sim_plain_bench (default build/helper-bench,
                 else build/release)
 Exit status 0 always when both ran; the target (dwell >= 300x) is reported, not enforced.
 """
@@ -47,8 +53,12 @@ def find_sim_bench(build):
 
 
 def run_dwell(sim_bench, repetitions, benchmark):
+    return run_benchmark(sim_bench, repetitions, f"BM_RunScenario/{benchmark}/")
+
+
+def run_benchmark(executable, repetitions, name_filter):
     out = subprocess.run(
-        [sim_bench, f"--benchmark_filter=BM_RunScenario/{benchmark}/", "--benchmark_format=json",
+        [executable, f"--benchmark_filter={name_filter}", "--benchmark_format=json",
          f"--benchmark_repetitions={repetitions}", "--benchmark_report_aggregates_only=false"],
         check=True, capture_output=True, text=True).stdout
     runs = [b for b in json.loads(out)["benchmarks"] if b.get("run_type") == "iteration"]
@@ -83,14 +93,20 @@ def main(argv):
     with open("/proc/loadavg") as f:
         load_before = f.read().split()[:3]
 
+    plain_bench = os.path.join(os.path.dirname(sim_bench), "ch3_sim_plain_bench")
+    if not os.access(plain_bench, os.X_OK):
+        sys.exit(f"compare_numpy: no {plain_bench}; build it with cmake --build <build> --target ch3_sim_plain_bench")
     variants = {"rk4": "ch3_sim_rk4", "dopri5": "ch3_sim"}
-    dwell = {name: ([], []) for name in variants}
+    dwell = {name: ([], []) for name in list(variants) + ["plain"]}
 
     def run_all_dwell():
         for name, benchmark in variants.items():
             w, c = run_dwell(sim_bench, a.repetitions, benchmark)
             dwell[name][0].extend(w)
             dwell[name][1].extend(c)
+        w, c = run_benchmark(plain_bench, a.repetitions, "BM_PlainLoop/ch3_sim/")
+        dwell["plain"][0].extend(w)
+        dwell["plain"][1].extend(c)
 
     run_all_dwell()
     numpy_wall, numpy_cpu, metrics = run_numpy(a.repetitions, a.duration)
@@ -103,17 +119,22 @@ def main(argv):
     print(f"numpy baseline: mean max dwell {metrics['mean_max_dwell_s']:.3f} s (dwell run ch3-sim: 2.163 s), "
           f"mean min dwell {metrics['mean_min_dwell_s']:.3f} s (1.022 s), "
           f"mean time outside {metrics['mean_outside_s']:.3f} s (1.840 s)")
-    print(f"{'simulated s per s':<16}{'dwell rk4':>11}{'dwell dopri5':>14}{'numpy':>9}{'rk4 ratio':>11}{'dopri5 ratio':>14}")
+    print(f"{'simulated s per s':<16}{'dwell rk4':>11}{'dwell dopri5':>14}{'plain C++':>11}{'numpy':>9}"
+          f"{'rk4 ratio':>11}{'dopri5 ratio':>14}{'plain ratio':>13}")
     for clock, index, nw in (("wall", 0, numpy_wall), ("cpu", 1, numpy_cpu)):
         for stat, f in (("best", max), ("median", statistics.median)):
-            r, d, n = f(dwell["rk4"][index]), f(dwell["dopri5"][index]), f(nw)
-            print(f"{clock + ' ' + stat:<16}{r:>11.1f}{d:>14.1f}{n:>9.2f}{r / n:>10.0f}x{d / n:>13.0f}x")
+            r, d, pl, n = f(dwell["rk4"][index]), f(dwell["dopri5"][index]), f(dwell["plain"][index]), f(nw)
+            print(f"{clock + ' ' + stat:<16}{r:>11.1f}{d:>14.1f}{pl:>11.1f}{n:>9.2f}"
+                  f"{r / n:>10.0f}x{d / n:>13.0f}x{pl / n:>12.0f}x")
     numpy_median = statistics.median(numpy_wall)
     like = statistics.median(dwell["rk4"][0]) / numpy_median
     default = statistics.median(dwell["dopri5"][0]) / numpy_median
     verdict = "meets" if like >= TARGET_RATIO else "misses"
+    plain = statistics.median(dwell["plain"][0]) / numpy_median
     print(f"wall-clock median ratio, same integrator as the baseline (rk4): {like:.0f}x {verdict} the target of "
           f"{TARGET_RATIO:.0f}x; with dwell's default dopri5 plant: {default:.0f}x")
+    print(f"plain hand-fused C++ of the same loop: {plain:.0f}x numpy, {plain / like:.2f}x dwell rk4 "
+          f"(the target needs dwell within {plain / TARGET_RATIO:.2f}x of it)")
     return 0
 
 
