@@ -28,7 +28,7 @@ void BM_RunScenario(benchmark::State& state, const std::string& name, const std:
   int cycles = 0;
   for (auto _ : state) {
     sim::SimulationResult result = RunScenario(scenario);
-    benchmark::DoNotOptimize(result.metrics.mean_max_dwell_s);
+    benchmark::DoNotOptimize(result.metrics.ticks);  // an integer: see theory_bench.cpp's Ripple
     simulated_s += result.metrics.simulated_s;
     ticks += static_cast<double>(result.metrics.ticks);
     cycles = result.metrics.cycles;

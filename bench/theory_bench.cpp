@@ -20,9 +20,12 @@ class Ripple {
  public:
   double Next() {
     i_ = (i_ + 1) & 1023u;
-    double factor = 1.0 + static_cast<double>(i_) * 1e-9;
-    benchmark::DoNotOptimize(factor);
-    return factor;
+    // The integer, not the double, goes through DoNotOptimize: benchmark 1.7.1's
+    // "+m,r" constraint can corrupt a double lvalue under GCC 12 (seen in
+    // ch3_sim_plain_bench), and an opaque i_ hides the factor just as well.
+    std::uint32_t i = i_;
+    benchmark::DoNotOptimize(i);
+    return 1.0 + static_cast<double>(i) * 1e-9;
   }
 
  private:
