@@ -110,12 +110,11 @@ ErrorNorms Supervisor::EstimatedErrors(bool fresh) const {
 bool Supervisor::OnEntry(double t, const Vec& y) {
   status_.entered = true;
   status_.last_entry_s = t;
-  // A re-entry while the excursion is still outbound (a graze of the boundary
-  // just after leaving) keeps the plan: with a reset map x̂ is reset (the
-  // estimator did) and the budget counted from the earlier reset is the more
-  // conservative one; with an observer the next real entry computes Δt_a.
-  if (status_.phase == SwitchingPhase::kU0 || status_.phase == SwitchingPhase::kU1) return false;
   if (reset_design_) {
+    // A re-entry while the excursion is still outbound (a graze of the boundary
+    // just after leaving) resets x̂ (the estimator did) but keeps the plan: its
+    // budget, counted from the earlier reset, is the more conservative one.
+    if (status_.phase == SwitchingPhase::kU0 || status_.phase == SwitchingPhase::kU1) return false;
     // §4.3: x̂ <- x (done by the estimator) and x_σ restarts at x(t_a); e = ê = ẽ = 0.
     const ErrorNorms zero{};
     const double budget = policy_.MaxDwell(zero);
@@ -131,6 +130,10 @@ bool Supervisor::OnEntry(double t, const Vec& y) {
     }
     return false;
   }
+  // Observer design: Δt_a from this entry; the inside phase waits for the return
+  // partition to reach x_ε with feedback (UpdatePlanner), so an outbound graze
+  // changes nothing and a later real entry computes Δt_a again. Ignoring the
+  // graze instead would strand an agent that comes back during u0/u1 and stays.
   status_.min_dwell_s = policy_.MinDwell(last_measured_errors_);  // (3-16) / (4-10)
   inside_pending_ = true;
   return false;

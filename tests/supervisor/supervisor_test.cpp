@@ -17,13 +17,10 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstddef>
-#include <cstdlib>
 #include <functional>
 #include <limits>
-#include <new>
 #include <optional>
 #include <random>
 #include <stdexcept>
@@ -36,7 +33,6 @@
 // Allocation counting (tests/support: malloc & co. and operator new/delete)
 #include "../support/allocation_counter.hpp"
 #include "../support/test_helpers.hpp"
-constexpr bool kCountingAllocations = kAllocationCountingAvailable;
 
 namespace dwell::supervisor {
 namespace {
@@ -73,6 +69,7 @@ class Robot {
   // Knobs of the world.
   bool sensor_on = true;
   bool measure_next_tick_anyway = false;  ///< one measurement whatever x (a boundary graze)
+  bool measure_everywhere = false;        ///< measurements whatever x, every tick (back in F for good)
   double dropout_probability = 0.0;
   Vec offset;       ///< added to every measurement (a biased sensor)
   Vec disturbance;  ///< d, held
@@ -81,7 +78,7 @@ class Robot {
   /// One control tick: measure, Step the supervisor, advance the plant.
   const Status& Tick() {
     const double t = Now();
-    bool measured = (sensor_on && scenario_.region->Contains(x_)) || measure_next_tick_anyway;
+    bool measured = (sensor_on && scenario_.region->Contains(x_)) || measure_next_tick_anyway || measure_everywhere;
     measure_next_tick_anyway = false;
     if (measured && dropout_probability > 0.0) {
       measured = std::uniform_real_distribution<double>(0.0, 1.0)(rng_) >= dropout_probability;
@@ -284,6 +281,24 @@ INSTANTIATE_TEST_SUITE_P(
                       DeniedCase{"ch4-observer", {"dwell.ehat_T=0.12"}, "ch4_rem42"}),
     [](const ::testing::TestParamInfo<DeniedCase>& param) { return param.param.label; });
 
+TEST(SupervisorReentry, GivenAnOutboundExcursion_WhenFeedbackReturnsInU1AndStays_ThenTheInsidePhaseStillBegins) {
+  // GIVEN ch4-observer (the observer design) just out on an excursion, in u1
+  Robot robot("ch4-observer");
+  ASSERT_TRUE(robot.RunUntil([](const Status& s) { return s.mode == Mode::kDenied && s.cycle == 1; }, 20.0));
+  robot.RunSeconds(0.1);
+  ASSERT_EQ(robot.status().phase, SwitchingPhase::kU1);
+  const double planned_end_s = robot.status().excursion_start_s + robot.status().max_dwell_s;
+  // WHEN measurements come back at once and never stop (the agent re-entered and stays in F)
+  robot.measure_everywhere = true;
+  const Status& entry = robot.Tick();
+  ASSERT_TRUE(entry.entered);
+  // THEN the plan runs out to x_ε and the inside phase begins, with the Δt_a of that entry
+  EXPECT_TRUE(robot.RunUntil([](const Status& s) { return s.phase == SwitchingPhase::kInside; },
+                             planned_end_s - robot.Now() + 5.0));
+  EXPECT_EQ(robot.status().mode, Mode::kFeedback);
+  EXPECT_EQ(robot.status().cycle, 1);
+}
+
 // ---------------------------------------------------------------------------
 // (b') a late agent: the budget runs out while still denied
 
@@ -349,7 +364,6 @@ TEST(SupervisorCycle, GivenADeniedSpell_WhenMeasurementsResume_ThenModeAAndTheEn
     const Status& back = robot.Tick();
     ASSERT_TRUE(robot.last_tick_measured()) << "x = " << robot.x().transpose();
     // THEN the first measured tick is mode a and an entry at that tick ...
-    ASSERT_TRUE(robot.last_tick_measured());
     EXPECT_EQ(back.mode, Mode::kFeedback);
     EXPECT_TRUE(back.entered);
     EXPECT_EQ(back.last_entry_s, robot.LastTickTime());
@@ -418,17 +432,15 @@ TEST(SupervisorInputs, GivenTheSameMeasurements_ThenTheSameCommandsWhateverTheTr
 class NoAllocation : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(NoAllocation, GivenAWarmSupervisor_WhenItSteps10000Ticks_ThenStepNeverAllocates) {
-  if (!kCountingAllocations) GTEST_SKIP() << "allocation counting needs glibc without AddressSanitizer";
+  if (!kAllocationCountingAvailable) GTEST_SKIP() << "allocation counting needs glibc without AddressSanitizer";
   // The counter itself sees the heap.
-  testing::g_allocations.store(0);
-  testing::g_counting.store(true);
+  testing::StartCounting();
   {
     std::vector<double> heap(100, 1.0);
     Eigen::VectorXd eigen_heap(100);
     eigen_heap.setZero();
   }
-  testing::g_counting.store(false);
-  ASSERT_GE(testing::g_allocations.load(), 2);
+  ASSERT_GE(testing::StopCounting(), 2);
 
   // GIVEN a warmed-up supervisor in a world with dropouts and a disturbance
   Robot robot(GetParam(), {"initial.x_hat=[0.15,0.1,0]"}, 9);
