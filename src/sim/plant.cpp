@@ -70,12 +70,15 @@ Plant::Plant(const models::Drift& drift, const regions::Region& region, PlantSet
 
 bool Plant::MayCross(double witness0, const Vec& x0, const Vec& dxdt0, double duration) const {
   if (!bounded_reach_) return true;
+  // c: the Lipschitz constant of f, as in (3-19) / (4-9).
   // ‖ẋ(s)‖ ≤ ‖ẋ(t0)‖ + c ‖x(s) − x0‖ (f autonomous, v + d held), so by Grönwall
   // ‖x(s) − x0‖ ≤ ‖ẋ(t0)‖ (e^{cs} − 1)/c, and (e^{y} − 1)/y ≤ 1 + y for y ≤ 1.
   const double y = drift_lipschitz_ * duration;
   const double growth = y <= 1.0 ? duration * (1.0 + y) : duration * std::expm1(y) / y;
   // The numerical solution differs from the exact one by its local error:
   // stay a margin far above it (and above rounding) before trusting the bound.
+  // For RK4 the tolerances' margin suffices: its stages bound the step by
+  // h ‖ẋ(t0)‖ (1 + y/2 + y²/6 + y³/24), the series above cut short (tested up to c h = 6).
   // √n max|x_i| ≥ ‖x0‖ keeps the margin an upper bound without a square root.
   double largest = 0.0, speed_sq = 0.0;
   ForEachEntry(x0.size(), [&](Eigen::Index i) {

@@ -306,33 +306,39 @@ TEST(PlantLinearDrift, EndStateMatchesTheMatrixExponential) {
   }
 }
 
-TEST(PlantLinearDrift, TickedIntegrationMatchesTheSingleInterval) {
+TEST(PlantLinearDrift, MillisecondTicksMatchTheMatrixExponential) {
   // The simulator's 1 ms ticks over 2 s (2000 Advance calls) end where the
-  // analytic solution does, to the same 1e-8 relative.
+  // analytic solution does. Each tick is one step of either integrator, whose
+  // local error at a h = 5e-4 is ~(ah)^5/120 relative or smaller: the end
+  // state stays at rounding level (measured ~1e-14); 1e-12 leaves margin.
   const regions::BallRegion huge(3, {0, 1}, MakeVec({0.0, 0.0}), 1e6);
   const models::LinearDrift drift(Mat::Identity(3, 3) * 0.5);  // §3.6: A = 0.5 I3
-  const Plant plant(drift, huge);
   const Vec x0 = MakeVec({0.1, 0.2, 0.0}), u = MakeVec({0.03, -0.01, 0.02});
-  Vec x = x0;
-  const std::vector<Crossing> all = RunTicks(plant, x, 2.0, 0.001, u, Vec::Zero(3));
-  EXPECT_TRUE(all.empty());
   const Vec expected = x0 * std::exp(1.0) + u * (std::expm1(1.0) / 0.5);
-  EXPECT_LE((x - expected).norm(), 1e-8 * expected.norm());
+  for (const PlantSettings& settings : {PlantSettings{}, Rk4()}) {
+    SCOPED_TRACE(ToString(settings.method));
+    Vec x = x0;
+    EXPECT_TRUE(RunTicks(Plant(drift, huge, settings), x, 2.0, 0.001, u, Vec::Zero(3)).empty());
+    EXPECT_LE((x - expected).norm(), 1e-12 * expected.norm());
+  }
 }
 
 TEST(PlantLinearDrift, CrossingOutOfTheDiscUnderExponentialGrowth) {
   // ẋ = a x from x0 = (0.5, 0): leaves the unit disc when 0.5 e^{at} = 1,
-  // t = ln 2 / a. Error control (rtol 1e-8) gives |δx| <~ 1e-8 at speed
-  // a x = a, so the time is good to ~1e-8/a; 1e-7 s is the tolerance.
+  // t = ln 2 / a. At 1 ms ticks both integrators and their interpolants
+  // (dense output, cubic Hermite) are good to ~1e-14 m, so the time is good
+  // to far better than kCrossingTimeTol.
   const double a = 0.5;
   const models::LinearDrift drift(Mat::Identity(2, 2) * a);
   const regions::BallRegion disc(2, {0, 1}, MakeVec({0.0, 0.0}), 1.0);
-  const Plant plant(drift, disc);
-  Vec x = MakeVec({0.5, 0.0});
-  const std::vector<Crossing> all = RunTicks(plant, x, 2.0, 0.001, Vec::Zero(2), Vec::Zero(2));
-  ASSERT_EQ(all.size(), 1u);
-  EXPECT_FALSE(all[0].entering);
-  EXPECT_NEAR(all[0].time_s, std::log(2.0) / a, 1e-7);
+  for (const PlantSettings& settings : {PlantSettings{}, Rk4()}) {
+    SCOPED_TRACE(ToString(settings.method));
+    Vec x = MakeVec({0.5, 0.0});
+    const std::vector<Crossing> all = RunTicks(Plant(drift, disc, settings), x, 2.0, 0.001, Vec::Zero(2), Vec::Zero(2));
+    ASSERT_EQ(all.size(), 1u);
+    EXPECT_FALSE(all[0].entering);
+    EXPECT_NEAR(all[0].time_s, std::log(2.0) / a, kCrossingTimeTol);
+  }
 }
 
 // ---------------------------------------------------------------------------
@@ -358,33 +364,6 @@ TEST(PlantRungeKutta4, TwoCrossingsInsideOneStepAreBothFound) {
     EXPECT_NEAR(list.items[0].time_s, 5.0 + expected[0], kCrossingTimeTol);
     EXPECT_NEAR(list.items[1].time_s, 5.0 + expected[1], kCrossingTimeTol);
   }
-}
-
-TEST(PlantRungeKutta4, LinearDriftInMillisecondTicksMatchesTheMatrixExponential) {
-  // RK4's local error at a h = 5e-4 is ~(ah)^5/120 relative: 2000 ticks stay
-  // at rounding level; 1e-12 relative leaves margin.
-  const regions::BallRegion huge(3, {0, 1}, MakeVec({0.0, 0.0}), 1e6);
-  const models::LinearDrift drift(Mat::Identity(3, 3) * 0.5);
-  const Plant plant(drift, huge, Rk4());
-  const Vec x0 = MakeVec({0.1, 0.2, 0.0}), u = MakeVec({0.03, -0.01, 0.02});
-  Vec x = x0;
-  EXPECT_TRUE(RunTicks(plant, x, 2.0, 0.001, u, Vec::Zero(3)).empty());
-  const Vec expected = x0 * std::exp(1.0) + u * (std::expm1(1.0) / 0.5);
-  EXPECT_LE((x - expected).norm(), 1e-12 * expected.norm());
-}
-
-TEST(PlantRungeKutta4, CrossingOutOfTheDiscUnderExponentialGrowth) {
-  // The Hermite interpolant is 4th-order: at h = 1 ms its error is ~1e-14 m,
-  // so the crossing time t = ln 2 / a is good to far better than 1e-9 s.
-  const double a = 0.5;
-  const models::LinearDrift drift(Mat::Identity(2, 2) * a);
-  const regions::BallRegion disc(2, {0, 1}, MakeVec({0.0, 0.0}), 1.0);
-  const Plant plant(drift, disc, Rk4());
-  Vec x = MakeVec({0.5, 0.0});
-  const std::vector<Crossing> all = RunTicks(plant, x, 2.0, 0.001, Vec::Zero(2), Vec::Zero(2));
-  ASSERT_EQ(all.size(), 1u);
-  EXPECT_FALSE(all[0].entering);
-  EXPECT_NEAR(all[0].time_s, std::log(2.0) / a, kCrossingTimeTol);
 }
 
 TEST(PlantMethod, ParsesItsNamesAndRejectsOthersNamingTheChoices) {
@@ -442,6 +421,39 @@ TEST(PlantMayCross, IsNeverFalseWhenTheExactSolutionReachesTheBoundary) {
     }
   }
   EXPECT_GT(skipped, 3000);  // most random starts are farther than ~0.15 m from ∂F
+}
+
+TEST(PlantMayCross, IsNeverFalseWhenACoarseRk4TickCrossesTheBoundary) {
+  // The skip must hold for the numerical solution the plant would search, not
+  // only for the exact one. RK4's margin is the Dormand-Prince tolerances';
+  // that is enough because an RK4 step moves x by at most h ‖ẋ0‖ (1 + y/2 +
+  // y²/6 + y³/24), y = c h, the exact bound's series cut short. Ticks of c·h up
+  // to 6 (far coarser than any scenario's), growing, decaying and rotating
+  // drifts, against a plant that always searches (OpaqueDrift).
+  std::mt19937_64 rng(0x7c4);
+  std::uniform_real_distribution<double> coordinate(-4.0, 4.0), speed(-3.0, 3.0);
+  const regions::BallRegion disc(2, {0, 1}, MakeVec({0.0, 0.0}), 1.0);
+  Mat rotation(2, 2), spiral(2, 2);
+  rotation << 0.0, 3.0, -3.0, 0.0;
+  spiral << 1.0, 3.0, -3.0, 1.0;
+  int skipped = 0;
+  for (const Mat& A : {Mat(Mat::Identity(2, 2) * 2.0), Mat(Mat::Identity(2, 2) * -2.0), rotation, spiral}) {
+    const models::LinearDrift drift(A);
+    const OpaqueDrift opaque(drift);
+    for (const double T : {0.25, 0.5, 1.0, 2.0}) {
+      const Plant skipping(drift, disc, Rk4()), searching(opaque, disc, Rk4());
+      for (int trial = 0; trial < 2000; ++trial) {
+        const Vec x0 = MakeVec({coordinate(rng), coordinate(rng)}), u = MakeVec({speed(rng), speed(rng)});
+        if (skipping.MayCross(disc.Witness(x0), x0, Vec(A * x0 + u), T)) continue;
+        ++skipped;
+        Vec x = x0;
+        CrossingList list;
+        searching.Advance(x, 0.0, T, u, Vec::Zero(2), list);
+        ASSERT_EQ(list.size, 0u) << "A = " << A << ", T = " << T << ", x0 = " << x0.transpose();
+      }
+    }
+  }
+  EXPECT_GT(skipped, 1000);  // the bound is still useful at these steps
 }
 
 TEST(PlantMayCross, SaysTrueWithoutABoundOnFOrW) {
@@ -554,6 +566,7 @@ TEST(PlantConstruction, RejectsMismatchedDimensionsAndBadTolerances) {
   EXPECT_NO_THROW(Plant(drift2, disc2, PlantSettings{.samples_per_step = 1}));
   try {
     Plant(drift3, disc2);
+    ADD_FAILURE() << "no exception";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("dimension 3"), std::string::npos) << e.what();
   }
