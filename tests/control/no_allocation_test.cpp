@@ -16,7 +16,7 @@ using testing::AllocationCounter;
 using testing::Vec3;
 
 TEST(NoAllocation, ControllersCompute) {
-  if (!kAllocationCountingAvailable) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  if (!kAllocationCountingAvailable) GTEST_SKIP() << "allocation counting needs glibc without ASan";
   const auto model = std::make_shared<testing::SineDrift>(3, 0.5);
   const HolonomicTrackingController holonomic(model, 3.0);
   const GeneralizedTrackingController generalized(model, 0.4, 0.05, 0.02);

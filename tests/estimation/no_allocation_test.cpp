@@ -23,7 +23,7 @@ using testing::Vec3;
 class NoAllocation : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!kAllocationCountingAvailable) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+    if (!kAllocationCountingAvailable) GTEST_SKIP() << "allocation counting needs glibc without ASan";
   }
 };
 

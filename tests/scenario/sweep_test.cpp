@@ -19,6 +19,7 @@
 #include "dwell/error.hpp"
 #include "dwell/scenario/scenario.hpp"
 #include "sweep_command.hpp"
+#include "../support/test_helpers.hpp"
 
 namespace dwell::scenario {
 namespace {
@@ -130,11 +131,19 @@ TEST(SweepSpec, IndexNamesGridPointAndReplicateLastAxisFastest) {
 }
 
 TEST(SweepSpec, SampleSeedsDependOnMasterSeedAndIndexOnly) {
+  // Distinct indices of one sweep get distinct seeds, and the same index
+  // under another master seed gets another seed.
   std::set<std::uint64_t> seeds;
   for (std::size_t i = 0; i < 1000; ++i) seeds.insert(SampleSeed(1, i));
   EXPECT_EQ(seeds.size(), 1000u);
-  EXPECT_EQ(SampleSeed(1, 5), SampleSeed(1, 5));
-  EXPECT_NE(SampleSeed(1, 5), SampleSeed(2, 5));
+  for (std::size_t i = 0; i < 1000; ++i) EXPECT_NE(SampleSeed(1, i), SampleSeed(2, i)) << i;
+  // Golden values of SplitMix64(SplitMix64(master) ^ SplitMix64(index)),
+  // computed outside the library by an independent SplitMix64 (Steele, Lea,
+  // Flood 2014; it reproduces the reference generator's first output from
+  // state 0, 0xe220a8397b1dcdaf). A change here changes every sweep's samples.
+  EXPECT_EQ(SampleSeed(1, 5), 0x5656d9e97572b0f5ULL);
+  EXPECT_EQ(SampleSeed(7, 0), 0x50858203873ed679ULL);
+  EXPECT_EQ(SampleSeed(11, 13), 0xb2bfa013ebc80717ULL);
 }
 
 TEST(SweepRow, FormatAndParseRoundTripWithQuotedGridValues) {
@@ -193,6 +202,7 @@ TEST(Sweep, SampleRerunAloneEqualsItsRow) {
   const fs::path dir = Scratch("rerun");
   const SweepReport report = RunSweep(spec, dir, Jobs(2));
   const auto lines = Lines(Slurp(dir / "results.csv"));
+  ASSERT_EQ(lines.size(), SampleCount(spec) + 1);  // header + one row per sample
   std::vector<SampleRow> rows;
   for (std::size_t i = 0; i < SampleCount(spec); ++i) {
     rows.push_back(RunSample(spec, i));
@@ -310,28 +320,27 @@ TEST(Sweep, ResumingWithOtherArgumentsNamesTheDifference) {
   one.grid = {{"disturbance.scale", {"1"}}};
   one.samples_per_point = 1;
   RunSweep(one, dir, Jobs(1));
-  const auto message = [&](SweepSpec other, Shard shard = {}) -> std::string {
-    try {
-      RunSweep(other, dir, Jobs(1, shard));
-    } catch (const InvalidParameter& e) {
-      return e.what();
-    }
-    return "no error";
+  const auto message = [&](const SweepSpec& other, Shard shard = {}) {
+    return dwell::testing::MessageOf([&] { RunSweep(other, dir, Jobs(1, shard)); }).second;
+  };
+  const auto expect_names = [&](const SweepSpec& other, const std::string& expected, Shard shard = {}) {
+    const std::string m = message(other, shard);
+    EXPECT_NE(m.find(expected), std::string::npos) << "'" << m << "' should name " << expected;
   };
   SweepSpec s = one;
   s.samples_per_point = 2;
-  EXPECT_NE(message(s).find("--samples 1, this invocation has --samples 2"), std::string::npos) << message(s);
+  expect_names(s, "--samples 1, this invocation has --samples 2");
   s = one;
   s.master_seed = 8;
-  EXPECT_NE(message(s).find("--seed"), std::string::npos) << message(s);
+  expect_names(s, "--seed");
   s = one;
   s.grid = {{"disturbance.scale", {"2"}}};
-  EXPECT_NE(message(s).find("--grid disturbance.scale=1"), std::string::npos) << message(s);
+  expect_names(s, "--grid disturbance.scale=1");
   s = one;
   s.overrides = {"duration_s=21"};
-  EXPECT_NE(message(s).find("--set duration_s=20"), std::string::npos) << message(s);
-  EXPECT_NE(message(one, Shard{0, 2}).find("--shard 1/1"), std::string::npos);
-  EXPECT_EQ(message(one), "no error");
+  expect_names(s, "--set duration_s=20");
+  expect_names(one, "--shard 1/1", Shard{0, 2});
+  EXPECT_EQ(message(one), "<no exception>");
 }
 
 TEST(Sweep, BadScenarioOrGridValueFailsBeforeAnySampleRuns) {
@@ -398,8 +407,12 @@ TEST(SweepHypothesis, Ch3SimViolatesOnlyAboveTheAssumedDisturbanceBound) {
   EXPECT_EQ(inside.violations, 0);
   EXPECT_LT(inside.max_peak_over_bound, 0.1);
   EXPECT_GE(inside.cycles, 100);
-  EXPECT_GT(above.samples_with_violations, 25u);
+  // Every sample breaks a promise, and every broken promise is the threshold
+  // (2-34): each sample exits above V_T; none reaches V_M.
+  EXPECT_EQ(above.samples_with_violations, 50u);
+  EXPECT_EQ(above.violations, above.threshold_violations);
   EXPECT_GT(above.threshold_violations, 0);
+  EXPECT_EQ(above.bound_violations, 0);
 }
 
 // ---- the command ----------------------------------------------------------

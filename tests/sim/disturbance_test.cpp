@@ -261,17 +261,15 @@ TEST(DisturbanceStream, ScaleMultipliesEveryDrawAndTheBounds) {
 // ---------------------------------------------------------------------------
 // Validation and names
 
-std::string ErrorOf(const DisturbanceConfig& config, int dim) { return config.Validate(dim); }
-
 TEST(DisturbanceValidate, NamesTheOffendingField) {
   const auto expect_error = [](DisturbanceConfig config, int dim, const std::string& field) {
-    const std::string error = ErrorOf(config, dim);
+    const std::string error = config.Validate(dim);
     EXPECT_NE(error.find(field), std::string::npos) << "'" << error << "' should name " << field;
     EXPECT_EQ(error.find('\n'), std::string::npos);
     EXPECT_THROW(Disturbance(config, dim, 1), std::invalid_argument);
   };
   for (const DisturbanceConfig& ok : {Uniform(), UniformSigned(), TruncatedNormal(), NormBounded()}) {
-    EXPECT_EQ(ErrorOf(ok, 3), "");
+    EXPECT_EQ(ok.Validate(3), "");
   }
   DisturbanceConfig c = NormBounded();
   c.period_s = 0.0;
@@ -303,7 +301,7 @@ TEST(DisturbanceValidate, NamesTheOffendingField) {
   c.mean = MakeVec({0.0, 0.0});
   expect_error(c, 3, "mean");
   c.mean = Vec();  // empty mean = 0 is allowed
-  EXPECT_EQ(ErrorOf(c, 3), "");
+  EXPECT_EQ(c.Validate(3), "");
   const Disturbance zero_mean(c, 3, 1);
   EXPECT_NEAR(zero_mean.ComponentBound(), 0.03, 1e-15);
 }
@@ -314,12 +312,9 @@ TEST(DisturbanceKindNames, RoundTripAndRejectUnknown) {
     EXPECT_EQ(ParseDisturbanceKind(ToString(kind)), kind);
   }
   EXPECT_EQ(ToString(DisturbanceKind::kTruncatedNormal), "truncated_normal");
-  try {
-    ParseDisturbanceKind("gaussian");
-    ADD_FAILURE() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("gaussian"), std::string::npos);
-  }
+  const std::string message =
+      dwell::testing::MessageOf<std::invalid_argument>([] { ParseDisturbanceKind("gaussian"); }).second;
+  EXPECT_NE(message.find("gaussian"), std::string::npos) << message;
 }
 
 }  // namespace

@@ -167,12 +167,9 @@ TEST(WriteRunDirectory, UncreatableDirectoryThrowsWithThePath) {
   const fs::path plain = tmp.path() / "plain";
   WriteFileAtomically(plain, "x");
   const SimulationResult empty;
-  try {
-    WriteRunDirectory(plain / "run", empty, nlohmann::json::object(), "");
-    ADD_FAILURE() << "no exception";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find((plain / "run").string()), std::string::npos) << e.what();
-  }
+  const std::string message =
+      RuntimeErrorOf([&] { WriteRunDirectory(plain / "run", empty, nlohmann::json::object(), ""); });
+  EXPECT_NE(message.find((plain / "run").string()), std::string::npos) << message;
 }
 
 TEST(TableToCsv, HeaderThenOneLinePerRowWithTwelveSignificantDigits) {
@@ -195,10 +192,12 @@ TEST(CyclesToCsv, HasAHeaderAndFifteenFieldsPerCycle) {
   int n = 0;
   while (std::getline(lines, line)) {
     EXPECT_EQ(std::count(line.begin(), line.end(), ','), 14) << line;
-    if (n > 0) {
+    if (n == 0) {
+      EXPECT_TRUE(line.ends_with(",late,threshold_violated,bound_violated")) << line;
+    } else {
       EXPECT_EQ(line.rfind("2,", 0), 0u) << line;
       EXPECT_NE(line.find(",16.25,"), std::string::npos) << line;
-      EXPECT_NE(line.find(",1,0,0"), std::string::npos) << line;  // late, threshold, bound
+      EXPECT_TRUE(line.ends_with(",1,0,0")) << line;  // the last columns: late, threshold_violated, bound_violated
     }
     ++n;
   }

@@ -24,8 +24,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <iostream>
 #include <limits>
+#include <optional>
+#include <ostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -40,13 +41,16 @@ namespace {
 /// arithmetic as the test (sums of a few doubles of size <= 100 s).
 constexpr double kTimeSlack = 1e-9;
 
-scenario::Scenario Load(const std::string& name, std::vector<std::string> overrides) {
-  return scenario::LoadScenario(name, overrides);
-}
+using scenario::LoadScenario;
 
-std::size_t Column(const Table& table, const std::string& name) {
+/// Index of column `name`; std::nullopt, and a failure naming the column, if
+/// the table has none (callers ASSERT the result before indexing with it).
+std::optional<std::size_t> Column(const Table& table, const std::string& name) {
   const auto it = std::find(table.columns.begin(), table.columns.end(), name);
-  EXPECT_NE(it, table.columns.end()) << "no column " << name;
+  if (it == table.columns.end()) {
+    ADD_FAILURE() << "no column " << name;
+    return std::nullopt;
+  }
   return static_cast<std::size_t>(it - table.columns.begin());
 }
 
@@ -75,7 +79,7 @@ TEST_P(WithinHypotheses, GivenTheAssumedDisturbance_WhenRunOverSeveralSeeds_Then
     // GIVEN the built-in scenario with its designed disturbance.
     std::vector<std::string> overrides = {"duration_s=" + c.duration, "seed=" + std::to_string(seed)};
     overrides.insert(overrides.end(), c.extra.begin(), c.extra.end());
-    const scenario::Scenario s = Load(c.scenario, overrides);
+    const scenario::Scenario s = LoadScenario(c.scenario, overrides);
     const bool reset_design = supervisor::UsesResetMap(s.supervisor.dwell.condition);
 
     // WHEN it runs.
@@ -122,12 +126,13 @@ TEST_P(WithinHypotheses, GivenTheAssumedDisturbance_WhenRunOverSeveralSeeds_Then
     // outside F the true bounded value (V_σ or ‖e‖) never exceeds V_M / e_M.
     ASSERT_EQ(s.simulation.record_every, 1);
     const Table& t = r.series;
-    const std::size_t inside = Column(t, "inside"), bounded = Column(t, "bounded"), e = Column(t, "e");
+    const auto inside = Column(t, "inside"), bounded = Column(t, "bounded"), e = Column(t, "e");
+    ASSERT_TRUE(inside && bounded && e);
     ASSERT_EQ(t.rows(), static_cast<std::size_t>(m.ticks));
     double peak_e = 0.0, peak_bounded_outside = 0.0;
     for (std::size_t row = 0; row < t.rows(); ++row) {
-      peak_e = std::max(peak_e, At(t, row, e));
-      if (At(t, row, inside) == 0.0) peak_bounded_outside = std::max(peak_bounded_outside, At(t, row, bounded));
+      peak_e = std::max(peak_e, At(t, row, *e));
+      if (At(t, row, *inside) == 0.0) peak_bounded_outside = std::max(peak_bounded_outside, At(t, row, *bounded));
     }
     EXPECT_LE(peak_bounded_outside, m.upper_bound);
     EXPECT_EQ(peak_bounded_outside, m.peak_bounded_value);  // the metric is the series' maximum
@@ -174,11 +179,13 @@ TEST(MinimumDwell, GivenTheObserverDesigns_ThenThePlannerNeverLeavesBeforeTheMin
     for (std::uint64_t seed : {1u, 2u}) {
       SCOPED_TRACE(::testing::Message() << name << ", seed " << seed);
       const scenario::Scenario s =
-          Load(name, {std::string("duration_s=") + (std::string(name) == "ch3-sim" ? "10" : "60"),
-                      "seed=" + std::to_string(seed)});
+          LoadScenario(name, {std::string("duration_s=") + (std::string(name) == "ch3-sim" ? "10" : "60"),
+                              "seed=" + std::to_string(seed)});
       const SimulationResult r = scenario::RunScenario(s);
       const Table& t = r.series;
-      const std::size_t mode = Column(t, "mode"), cycle = Column(t, "cycle"), time = Column(t, "t");
+      const auto mode_column = Column(t, "mode"), cycle_column = Column(t, "cycle"), time_column = Column(t, "t");
+      ASSERT_TRUE(mode_column && cycle_column && time_column);
+      const std::size_t mode = *mode_column, cycle = *cycle_column, time = *time_column;
       ASSERT_GE(r.cycles.size(), 2u);
       for (std::size_t i = 0; i < r.cycles.size(); ++i) {
         SCOPED_TRACE(::testing::Message() << "cycle " << i);
@@ -198,8 +205,6 @@ TEST(MinimumDwell, GivenTheObserverDesigns_ThenThePlannerNeverLeavesBeforeTheMin
   // Both kinds of start occur in these runs, so both branches were exercised.
   EXPECT_GT(planner_started, 0);
   EXPECT_GT(agent_left_first, 0);
-  std::cout << "[          ] excursions begun by the planner: " << planner_started
-            << ", after the agent had left F: " << agent_left_first << "\n";
 }
 
 TEST(MinimumDwell, GivenTheSection37IntermediatePoint_ThenTheAgentStaysInFForTheMinimumDwell) {
@@ -211,8 +216,8 @@ TEST(MinimumDwell, GivenTheSection37IntermediatePoint_ThenTheAgentStaysInFForThe
     for (std::uint64_t seed : {1u, 2u, 3u}) {
       SCOPED_TRACE(::testing::Message() << name << ", seed " << seed);
       const scenario::Scenario s =
-          Load(name, {std::string("duration_s=") + (std::string(name) == "ch3-sim" ? "10" : "60"),
-                      "seed=" + std::to_string(seed), "planner.intermediate_scale=0.7"});
+          LoadScenario(name, {std::string("duration_s=") + (std::string(name) == "ch3-sim" ? "10" : "60"),
+                              "seed=" + std::to_string(seed), "planner.intermediate_scale=0.7"});
       const SimulationResult r = scenario::RunScenario(s);
       EXPECT_EQ(r.metrics.violations(), 0);
       ASSERT_GE(r.cycles.size(), 3u);
@@ -252,15 +257,11 @@ void ExpectViolationBookkeepingConsistent(const SimulationResult& r) {
   EXPECT_EQ(m.violations(), late + threshold + bound);
   // Every tick outside F with the true value above the bound is counted once.
   const Table& t = r.series;
-  const auto it_inside = std::find(t.columns.begin(), t.columns.end(), "inside");
-  const auto it_bounded = std::find(t.columns.begin(), t.columns.end(), "bounded");
-  ASSERT_NE(it_inside, t.columns.end());
-  ASSERT_NE(it_bounded, t.columns.end());
-  const auto inside = static_cast<std::size_t>(it_inside - t.columns.begin());
-  const auto bounded = static_cast<std::size_t>(it_bounded - t.columns.begin());
+  const auto inside = Column(t, "inside"), bounded = Column(t, "bounded");
+  ASSERT_TRUE(inside && bounded);
   int ticks_over = 0;
   for (std::size_t row = 0; row < t.rows(); ++row) {
-    if (At(t, row, inside) == 0.0 && At(t, row, bounded) > m.upper_bound) ++ticks_over;
+    if (At(t, row, *inside) == 0.0 && At(t, row, *bounded) > m.upper_bound) ++ticks_over;
   }
   EXPECT_EQ(m.bound_violation_ticks, ticks_over);
 }
@@ -273,8 +274,8 @@ TEST(BreakingTheHypothesis, GivenCh4ResetWithThreeTimesTheAssumedPersistentDistu
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     SCOPED_TRACE(seed);
     const scenario::Scenario s =
-        Load("ch4-reset", {"duration_s=60", "seed=" + std::to_string(seed), "disturbance.scale=3",
-                           "disturbance.period_s=20"});
+        LoadScenario("ch4-reset", {"duration_s=60", "seed=" + std::to_string(seed), "disturbance.scale=3",
+                                   "disturbance.period_s=20"});
     // WHEN it runs
     const SimulationResult r = scenario::RunScenario(s);
     // THEN the broken promise shows up as violations, and the books balance.
@@ -293,7 +294,7 @@ TEST(BreakingTheHypothesis, GivenCh3SimWithFiveTimesTheAssumedDisturbance_ThenVi
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     SCOPED_TRACE(seed);
     const scenario::Scenario s =
-        Load("ch3-sim", {"duration_s=10", "seed=" + std::to_string(seed), "disturbance.scale=5"});
+        LoadScenario("ch3-sim", {"duration_s=10", "seed=" + std::to_string(seed), "disturbance.scale=5"});
     const SimulationResult r = scenario::RunScenario(s);
     EXPECT_GT(r.metrics.violations(), 0);
     EXPECT_GT(r.metrics.bound_violation_ticks, 0);
@@ -323,8 +324,8 @@ TEST(Determinism, GivenTheSameScenarioAndSeed_WhenRunTwice_ThenTheRunsAreIdentic
   for (const char* name : {"ch3-sim", "ch4-reset"}) {
     SCOPED_TRACE(name);
     const std::vector<std::string> overrides = {"duration_s=6", "seed=7"};
-    const SimulationResult a = scenario::RunScenario(Load(name, overrides));
-    const SimulationResult b = scenario::RunScenario(Load(name, overrides));
+    const SimulationResult a = scenario::RunScenario(LoadScenario(name, overrides));
+    const SimulationResult b = scenario::RunScenario(LoadScenario(name, overrides));
     EXPECT_EQ(a.series.columns, b.series.columns);
     ASSERT_EQ(a.series.values.size(), b.series.values.size());
     EXPECT_TRUE(a.series.values == b.series.values);  // exact ==, every value of every row
@@ -334,14 +335,14 @@ TEST(Determinism, GivenTheSameScenarioAndSeed_WhenRunTwice_ThenTheRunsAreIdentic
     ExpectSameCycles(a.cycles, b.cycles);
 
     // A different seed gives a different run (so the comparison above can fail).
-    const SimulationResult c = scenario::RunScenario(Load(name, {"duration_s=6", "seed=8"}));
+    const SimulationResult c = scenario::RunScenario(LoadScenario(name, {"duration_s=6", "seed=8"}));
     EXPECT_FALSE(a.series.values == c.series.values);
   }
 }
 
 TEST(Determinism, GivenOneSupervisor_WhenItRunsTwoSimulations_ThenTheSecondEqualsTheFirst) {
   // Simulate() resets the supervisor: no state leaks from one run into the next.
-  const scenario::Scenario s = Load("ch3-sim", {"duration_s=6", "seed=3"});
+  const scenario::Scenario s = LoadScenario("ch3-sim", {"duration_s=6", "seed=3"});
   supervisor::Supervisor sup(s.supervisor);
   const SimulationResult a = Simulate(s.simulation, *s.plant, *s.region, sup, s.x0, s.x_hat0);
   const SimulationResult b = Simulate(s.simulation, *s.plant, *s.region, sup, s.x0, s.x_hat0);
@@ -353,11 +354,11 @@ TEST(Determinism, GivenOneSupervisor_WhenItRunsTwoSimulations_ThenTheSecondEqual
 // Decimation
 
 TEST(Decimation, GivenRecordEveryK_ThenEveryKthRowIsKeptAndTheMetricsAreUnchanged) {
+  const SimulationResult full = scenario::RunScenario(LoadScenario("ch3-sim", {"duration_s=5", "seed=4"}));
   for (int k : {7, 50}) {
     SCOPED_TRACE(k);
-    const SimulationResult full = scenario::RunScenario(Load("ch3-sim", {"duration_s=5", "seed=4"}));
-    const SimulationResult thin =
-        scenario::RunScenario(Load("ch3-sim", {"duration_s=5", "seed=4", "output.record_every=" + std::to_string(k)}));
+    const SimulationResult thin = scenario::RunScenario(
+        LoadScenario("ch3-sim", {"duration_s=5", "seed=4", "output.record_every=" + std::to_string(k)}));
     ASSERT_EQ(full.series.columns, thin.series.columns);
     const std::size_t ticks = full.series.rows();
     ASSERT_EQ(ticks, static_cast<std::size_t>(full.metrics.ticks));
@@ -433,7 +434,7 @@ TEST(SimulationConfigValidate, NamesTheFieldAtFault) {
 }
 
 TEST(SimulateArguments, RejectsInvalidConfigurationStartOutsideFAndDimensionMismatch) {
-  const scenario::Scenario s = Load("ch4-reset", {"duration_s=1"});
+  const scenario::Scenario s = LoadScenario("ch4-reset", {"duration_s=1"});
   supervisor::Supervisor sup(s.supervisor);
   SimulationConfig bad = s.simulation;
   bad.sensor.period_s = 1.5 * bad.control_period_s;

@@ -8,10 +8,11 @@
 //     and stays below it before: the budget and the bound tell one story;
 //  3. Validate names the rule a configuration breaks.
 //
-// Seeded std::mt19937_64 inputs; 1e-9 relative is the tolerance of (2): the
+// Seeded std::mt19937_64 inputs; 1e-13 relative is the tolerance of (2): the
 // maximum dwell is a closed form (or, for Theorem 4.1, a TOMS 748 root to a
-// few ulp in τ), so the bound evaluated there equals the limit to ~1e-15;
-// 1e-9 leaves room for the conditioning of the exponentials.
+// few ulp in τ), so the bound evaluated there equals the limit to ~1e-15
+// (worst measured over these samples: 1.2e-15); 1e-13 leaves two orders of
+// magnitude for the conditioning of the exponentials.
 
 #include "dwell/supervisor/dwell_policy.hpp"
 
@@ -19,17 +20,19 @@
 
 #include <cmath>
 #include <random>
+#include <source_location>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "dwell/theory/dwell_time.hpp"
+#include "../support/test_helpers.hpp"
 
 namespace dwell::supervisor {
 namespace {
 
 constexpr int kSamples = 500;
-constexpr double kRel = 1e-9;
+constexpr double kRel = 1e-13;
 
 /// §3.6: k1 = k2 = 3, f = 0.5 x (c = 0.5), d ~ U[0, 0.06]³ (d̄ = 0.06√3), V_M = 0.2025, V_T = 1e-4.
 DwellPolicyConfig Chapter3(DwellCondition condition) {
@@ -277,7 +280,11 @@ TEST(DwellPolicyBound, BoundedValueAndLimitsFollowTheChapter) {
 // ---------------------------------------------------------------------------
 // 3. Validation and names
 
-void ExpectInvalid(const DwellPolicyConfig& c, const std::string& field) {
+/// A failure names the case: the caller's line and the field it expects.
+void ExpectInvalid(const DwellPolicyConfig& c, const std::string& field,
+                   const std::source_location where = std::source_location::current()) {
+  const ::testing::ScopedTrace trace(where.file_name(), static_cast<int>(where.line()),
+                                     ToString(c.condition) + ": " + field);
   const std::string error = c.Validate();
   EXPECT_NE(error.find(field), std::string::npos) << "'" << error << "' should name " << field;
   EXPECT_EQ(error.find('\n'), std::string::npos);
@@ -336,13 +343,10 @@ TEST(DwellConditionNames, RoundTripAndClassify) {
   EXPECT_FALSE(UsesResetMap(DwellCondition::kRem42));
   EXPECT_TRUE(BoundsLyapunovValue(DwellCondition::kRem31));
   EXPECT_FALSE(BoundsLyapunovValue(DwellCondition::kThm41));
-  try {
-    ParseDwellCondition("thm9.9");
-    ADD_FAILURE() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("thm9.9"), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("rem4.2-reset"), std::string::npos);  // lists the names
-  }
+  const std::string message =
+      dwell::testing::MessageOf<std::invalid_argument>([] { ParseDwellCondition("thm9.9"); }).second;
+  EXPECT_NE(message.find("thm9.9"), std::string::npos) << message;
+  EXPECT_NE(message.find("rem4.2-reset"), std::string::npos) << message;  // lists the names
 }
 
 }  // namespace

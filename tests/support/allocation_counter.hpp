@@ -7,12 +7,12 @@
 // dynamic storage with std::malloc, not operator new — counting operator new
 // alone would miss exactly the allocations a fixed-capacity Vec must avoid.
 //
-// Under AddressSanitizer (which owns malloc) nothing is replaced and
+// Under AddressSanitizer (which owns malloc), or off glibc (where malloc
+// cannot be interposed this way), nothing is replaced and
 // kAllocationCountingAvailable is false; the tests then skip.
 
 #include <atomic>
 #include <cstddef>
-#include <cstdlib>
 #include <new>
 
 namespace dwell::testing {
@@ -49,12 +49,11 @@ inline void NoteAllocation() {
 
 }  // namespace dwell::testing
 
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__) || !defined(__GLIBC__)
 inline constexpr bool kAllocationCountingAvailable = false;
 #else
 inline constexpr bool kAllocationCountingAvailable = true;
 
-#if defined(__GLIBC__)
 extern "C" {
 void* __libc_malloc(std::size_t size);
 void* __libc_calloc(std::size_t count, std::size_t size);
@@ -93,38 +92,23 @@ int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept
   return 0;
 }
 }  // extern "C"
-#endif  // __GLIBC__
 
 // Global operator new/delete, counted and forwarded to the (uncounted) libc heap
 // so an allocation is counted once whichever path it takes.
 namespace dwell::testing::detail {
 inline void* Allocate(std::size_t size) {
   NoteAllocation();
-#if defined(__GLIBC__)
   void* p = __libc_malloc(size == 0 ? 1 : size);
-#else
-  void* p = std::malloc(size == 0 ? 1 : size);
-#endif
   if (p == nullptr) throw std::bad_alloc();
   return p;
 }
 inline void* AllocateAligned(std::size_t size, std::align_val_t alignment) {
   NoteAllocation();
-#if defined(__GLIBC__)
   void* p = __libc_memalign(static_cast<std::size_t>(alignment), size == 0 ? 1 : size);
-#else
-  void* p = std::aligned_alloc(static_cast<std::size_t>(alignment), size == 0 ? 1 : size);
-#endif
   if (p == nullptr) throw std::bad_alloc();
   return p;
 }
-inline void Release(void* p) noexcept {
-#if defined(__GLIBC__)
-  __libc_free(p);
-#else
-  std::free(p);
-#endif
-}
+inline void Release(void* p) noexcept { __libc_free(p); }
 }  // namespace dwell::testing::detail
 
 void* operator new(std::size_t size) { return dwell::testing::detail::Allocate(size); }
@@ -157,4 +141,4 @@ void operator delete(void* p, std::align_val_t) noexcept { dwell::testing::detai
 void operator delete[](void* p, std::align_val_t) noexcept { dwell::testing::detail::Release(p); }
 void operator delete(void* p, std::size_t, std::align_val_t) noexcept { dwell::testing::detail::Release(p); }
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { dwell::testing::detail::Release(p); }
-#endif  // !__SANITIZE_ADDRESS__
+#endif  // glibc without AddressSanitizer

@@ -1,6 +1,7 @@
 #pragma once
 // Small helpers shared by the unit tests: a Vec from a list of numbers, and
-// the key and one-line message of the InvalidParameter an expression throws.
+// the key and one-line message of the InvalidParameter (or other exception)
+// an expression throws.
 
 #include <gtest/gtest.h>
 
@@ -20,13 +21,20 @@ inline Vec MakeVec(std::initializer_list<double> values) {
   return v;
 }
 
-/// {key, message} of the InvalidParameter that f throws, {"", "<no exception>"} if none.
-template <class F>
+/// {key, message} of the exception E (InvalidParameter unless named) that f
+/// throws, {"", "<no exception>"} if none. The key is E's parameter() if it
+/// has one (InvalidParameter), "" otherwise (e.g. MessageOf<std::invalid_argument>).
+/// An exception of another type propagates and fails the test as usual.
+template <class E = InvalidParameter, class F>
 std::pair<std::string, std::string> MessageOf(F&& f) {
   try {
     f();
-  } catch (const InvalidParameter& e) {
-    return {e.parameter(), e.what()};
+  } catch (const E& e) {
+    if constexpr (requires { e.parameter(); }) {
+      return {e.parameter(), e.what()};
+    } else {
+      return {"", e.what()};
+    }
   }
   return {"", "<no exception>"};
 }
