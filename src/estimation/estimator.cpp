@@ -133,7 +133,7 @@ EstimatorStatus Estimator::CorrectWith(EstimatorState& state, double t_s, const 
     state.last_measurement_time_s = t_s;
     if (config_.correction == CorrectionMode::kResetMap) {
       ApplyResetMap(x, state.x_hat);  // §4.3: x̂ ← x
-      state.v_r.setZero(dim_);
+      ZeroEntries(dim_, state.v_r);
       state.reset_applied = true;
     } else {
       robustifying_term_->Compute(state.e_tilde, state.v_r);  // (3-6)/(4-19) or footnote 1, ch. 3

@@ -44,7 +44,7 @@ void PropagateThroughModel(const models::Drift& model, double t_s, double dt_s, 
   Stepper stepper;
   int step = 0;
   if (drift_at_start != nullptr) {
-    Vec dxdt(input.size());  // x̂'(t_s) = f(x̂, t_s) + u, the first stage of the first step
+    Vec dxdt(input.size());  // (3-5)/(3-7)/(4-18): x̂'(t_s) = f(x̂, t_s) + u, the first stage of the first step
     ForEachEntry(input.size(), [&](Eigen::Index i) { dxdt[i] = (*drift_at_start)[i] + input[i]; });
     stepper.do_step(system, x_hat, dxdt, t_s, h);
     step = 1;

@@ -16,12 +16,7 @@ namespace dwell::models {
 namespace {
 
 using dwell::detail::Fail;  // one line: "LinearDrift: A = 2x3 is invalid; expected a square matrix ..."
-
-void RequireStateDim(std::string_view where, int dim) {
-  if (dim < 1 || dim > kMaxStateDim) {
-    Fail(where, "dim", std::to_string(dim), fmt::format("an integer in 1..{} (kMaxStateDim)", kMaxStateDim));
-  }
-}
+using dwell::detail::RequireStateDim;
 
 /// "0.5 I3" when A is a multiple of the identity, else the rows.
 std::string FormatMatrix(const Mat& A) {
@@ -33,7 +28,7 @@ std::string FormatMatrix(const Mat& A) {
 
 ZeroDrift::ZeroDrift(int dim) : dim_(dim) { RequireStateDim("ZeroDrift", dim); }
 
-void ZeroDrift::Evaluate(const Vec& /*x*/, double /*t*/, Vec& f) const { f.setZero(dim_); }
+void ZeroDrift::Evaluate(const Vec& /*x*/, double /*t*/, Vec& f) const { ZeroEntries(dim_, f); }
 
 std::string ZeroDrift::Describe() const { return fmt::format("zero drift (single integrator), n = {}", dim_); }
 

@@ -44,14 +44,12 @@ bool PlanarEmbedding::IsValid(std::string* error) const {
 
 void PlanarEmbedding::Write(double p_x, double p_y, double v_x, double v_y, double heading_rad,
                             double heading_rate_rad_s, Vec& g, Vec& g_dot) const {
-  g.resize(dim);
-  g_dot.resize(dim);
   if (constant_values.size() == dim) {
     CopyVec(constant_values, g);
   } else {
-    ForEachEntry(dim, [&](Eigen::Index i) { g[i] = 0.0; });
+    ZeroEntries(dim, g);
   }
-  ForEachEntry(dim, [&](Eigen::Index i) { g_dot[i] = 0.0; });
+  ZeroEntries(dim, g_dot);
   g[x_component] = p_x;
   g[y_component] = p_y;
   g_dot[x_component] = v_x;

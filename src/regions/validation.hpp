@@ -16,12 +16,7 @@
 namespace dwell::regions::detail {
 
 using dwell::detail::Fail;
-
-inline void RequireStateDim(std::string_view where, int dim, int min_dim) {
-  if (dim < min_dim || dim > kMaxStateDim) {
-    Fail(where, "dim", std::to_string(dim), fmt::format("an integer in {}..{} (kMaxStateDim)", min_dim, kMaxStateDim));
-  }
-}
+using dwell::detail::RequireStateDim;
 
 /// "[0, 1]".
 inline std::string FormatIndices(const int* begin, const int* end) {

@@ -79,6 +79,13 @@ bool CatchInvalid(Check&& check, std::string* error) {
   return true;
 }
 
+/// A state dimension n in min_dim..kMaxStateDim, reported as the parameter "dim".
+inline void RequireStateDim(std::string_view where, int dim, int min_dim = 1) {
+  if (dim < min_dim || dim > kMaxStateDim) {
+    Fail(where, "dim", std::to_string(dim), fmt::format("an integer in {}..{} (kMaxStateDim)", min_dim, kMaxStateDim));
+  }
+}
+
 inline void RequireDimension(std::string_view where, std::string_view name, int dim) {
   if (dim < 1 || dim > kMaxStateDim)
     Fail(where, name, fmt::format("{}", dim), fmt::format("1 <= {} <= kMaxStateDim = {}", name, kMaxStateDim));
