@@ -75,9 +75,13 @@ std::function<int()> AddRunCommand(CLI::App& app, std::ostream& out, std::ostrea
     } else {
       PrintSummary(out, s, result.metrics, dir);
     }
-    // The data is written; a report that cannot be made is said once and is not a failure of the run.
-    if (!o->no_report) MakeReport(dir, o->quiet ? err : out, err, false);
-    (void)err;
+    // The data is written; a report that cannot be made on this machine (no
+    // python3 or matplotlib) is said once and is not a failure of the run, a
+    // report that was tried and failed is.
+    if (!o->no_report) {
+      const int code = MakeReport(dir, o->quiet ? err : out, err, false);
+      if (code != kOk && code != kReportUnavailable) return kFailure;
+    }
     return kOk;
   };
 }

@@ -20,6 +20,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
 #include <thread>
 
 #include "dwell/error.hpp"
@@ -233,6 +234,37 @@ void CheckSameSweep(const fs::path& file, const nlohmann::json& stored, const nl
   if (stored.at("scenario_fingerprint") != wanted.at("scenario_fingerprint")) {
     fail("scenario", "another text of scenario '" + a.scenario + "' (the file or the built-in changed since)",
          "the current text");
+  }
+}
+
+/// Reads DIR/sweep.json (`spec_file`, which exists) and throws InvalidParameter
+/// unless it describes the sweep `wanted` (CheckSameSweep).
+void CheckStoredSweep(const fs::path& spec_file, const nlohmann::json& wanted) {
+  try {
+    CheckSameSweep(spec_file, nlohmann::json::parse(ReadText(spec_file)), wanted);
+  } catch (const nlohmann::json::exception& e) {
+    throw InvalidParameter("-o", fmt::format("{}: not a readable sweep description ({})", spec_file.string(), e.what()));
+  }
+}
+
+/// Throws InvalidParameter("-o") unless `directory` is a directory or a path
+/// where one can be made: not empty, and neither it nor the nearest existing
+/// path above it is a file.
+void CheckOutputPath(const fs::path& directory) {
+  if (directory.empty()) throw InvalidParameter("-o", "-o '': expected the path of a sweep directory");
+  for (fs::path p = directory; !p.empty(); p = p.parent_path()) {
+    std::error_code ec;
+    const fs::file_status st = fs::status(p, ec);
+    if (fs::exists(st)) {
+      if (fs::is_directory(st)) return;
+      if (p == directory) {
+        throw InvalidParameter("-o", fmt::format("-o {}: is a file, not a directory; expected a sweep directory",
+                                                 directory.string()));
+      }
+      throw InvalidParameter("-o", fmt::format("-o {}: {} is a file, not a directory; expected a sweep directory",
+                                               directory.string(), p.string()));
+    }
+    if (p == p.parent_path()) return;
   }
 }
 
@@ -469,13 +501,21 @@ void ValidateSpec(const SweepSpec& spec) {
     }
     if (axis.values.empty()) throw InvalidParameter("--grid", fmt::format("--grid {}=: no values", axis.key));
     if (!keys.insert(axis.key).second) throw InvalidParameter("--grid", fmt::format("--grid {}: key given twice", axis.key));
-    if (points > std::numeric_limits<std::size_t>::max() / axis.values.size()) {
-      throw InvalidParameter("--grid", "--grid: too many grid points");
+    std::set<std::string> values;
+    for (const auto& v : axis.values) {
+      if (!values.insert(v).second) {
+        throw InvalidParameter("--grid", fmt::format("--grid {}: value {} given twice", axis.key, v));
+      }
+    }
+    if (points > kMaxSweepSamples / axis.values.size()) {
+      throw InvalidParameter("--grid", fmt::format("--grid: more than {0} grid points; expected at most {0} samples in one sweep",
+                                                   kMaxSweepSamples));
     }
     points *= axis.values.size();
   }
-  if (points > std::numeric_limits<std::size_t>::max() / spec.samples_per_point) {
-    throw InvalidParameter("--samples", "--samples: too many samples");
+  if (spec.samples_per_point > kMaxSweepSamples / points) {
+    throw InvalidParameter("--samples", fmt::format("--samples {} × {} grid point(s): expected at most {} samples in one sweep",
+                                                    spec.samples_per_point, points, kMaxSweepSamples));
   }
 }
 
@@ -664,6 +704,7 @@ SweepReport RunSweep(const SweepSpec& spec, const fs::path& directory, const Swe
   if (options.shard.count < 1 || options.shard.index >= options.shard.count) {
     throw InvalidParameter("--shard", fmt::format("--shard {}: expected k/N with 1 <= k <= N", options.shard.ToString()));
   }
+  CheckOutputPath(directory);
   const std::string fingerprint = CheckScenario(spec);
   const nlohmann::json spec_json = SpecJson(spec, options.shard, fingerprint);
 
@@ -671,13 +712,7 @@ SweepReport RunSweep(const SweepSpec& spec, const fs::path& directory, const Swe
   const DirectoryLock lock(directory);
   const fs::path spec_file = directory / kSpecFile;
   if (fs::exists(spec_file)) {
-    nlohmann::json stored;
-    try {
-      stored = nlohmann::json::parse(ReadText(spec_file));
-      CheckSameSweep(spec_file, stored, spec_json);
-    } catch (const nlohmann::json::exception& e) {
-      throw InvalidParameter("-o", fmt::format("{}: not a readable sweep description ({})", spec_file.string(), e.what()));
-    }
+    CheckStoredSweep(spec_file, spec_json);
   } else {
     sim::WriteFileAtomically(spec_file, spec_json.dump(2) + "\n");
   }
@@ -741,6 +776,17 @@ SweepReport RunSweep(const SweepSpec& spec, const fs::path& directory, const Swe
 SweepReport MergeSweeps(const std::vector<fs::path>& shards, const fs::path& output) {
   const auto start = std::chrono::steady_clock::now();
   if (shards.empty()) throw InvalidParameter("--merge", "--merge: no shard directories given");
+  CheckOutputPath(output);
+  for (const auto& dir : shards) {
+    // The same directory however it is spelled (fs::equivalent: same file, so
+    // same canonical path, symlinks and "a/../a" included).
+    std::error_code ec;
+    if (fs::equivalent(dir, output, ec)) {
+      throw InvalidParameter("-o", fmt::format("-o {}: is also given to --merge ({}); expected a directory other than "
+                                               "the shards",
+                                               output.string(), dir.string()));
+    }
+  }
   std::optional<SweepSpec> spec;
   nlohmann::json first;
   std::size_t count = 0;
@@ -755,19 +801,29 @@ SweepReport MergeSweeps(const std::vector<fs::path>& shards, const fs::path& out
     } catch (const nlohmann::json::exception& e) {
       throw InvalidParameter("--merge", fmt::format("{}: not a readable sweep description ({})", spec_file.string(), e.what()));
     }
-    const Shard shard = ParseShard(stored.at("shard").get<std::string>());
-    if (!spec) {
-      spec = SpecFromJson(stored);
-      first = stored;
-      count = shard.count;
-    } else {
-      nlohmann::json same = stored;
-      same["shard"] = first.at("shard");
-      CheckSameSweep(spec_file, same, first);
-      if (shard.count != count) {
-        throw InvalidParameter("--merge", fmt::format("--merge {}: shard {} is not one of {} shards like {}", dir.string(),
-                                                      shard.ToString(), count, shards.front().string()));
+    Shard shard;
+    try {
+      try {
+        shard = ParseShard(stored.at("shard").get<std::string>());
+        if (!spec) ValidateSpec(SpecFromJson(stored));
+      } catch (const InvalidParameter& e) {
+        throw InvalidParameter("--merge", fmt::format("{}: {}", spec_file.string(), e.what()));
       }
+      if (!spec) {
+        spec = SpecFromJson(stored);
+        first = stored;
+        count = shard.count;
+      } else {
+        nlohmann::json same = stored;
+        same["shard"] = first.at("shard");
+        CheckSameSweep(spec_file, same, first);
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw InvalidParameter("--merge", fmt::format("{}: not a readable sweep description ({})", spec_file.string(), e.what()));
+    }
+    if (shard.count != count) {
+      throw InvalidParameter("--merge", fmt::format("--merge {}: shard {} is not one of {} shards like {}", dir.string(),
+                                                    shard.ToString(), count, shards.front().string()));
     }
     if (!seen.insert(shard.index).second) {
       throw InvalidParameter("--merge", fmt::format("--merge {}: shard {} given twice", dir.string(), shard.ToString()));
@@ -821,6 +877,7 @@ SweepReport MergeSweeps(const std::vector<fs::path>& shards, const fs::path& out
   spec_json["shard"] = whole.ToString();
   fs::create_directories(output);
   const DirectoryLock lock(output);
+  if (fs::exists(output / kSpecFile)) CheckStoredSweep(output / kSpecFile, spec_json);
   sim::WriteFileAtomically(output / kSpecFile, spec_json.dump(2) + "\n");
   std::string journal = FormatHeader(*spec) + "\n";
   for (const auto& [index, line] : merged.lines) journal += line + "\n";

@@ -37,9 +37,11 @@ std::string Slurp(const fs::path& path) {
   return s.str();
 }
 
-Result RunBinary(const std::vector<std::string>& args) {
+/// Runs the binary with `args`; `env` ("NAME=value ...") is prefixed to the shell command.
+Result RunBinary(const std::vector<std::string>& args, const std::string& env = "") {
   const fs::path err_file = ScratchDir("stderr.txt");
-  std::string command = DWELL_BINARY;
+  std::string command = env.empty() ? std::string() : env + " ";
+  command += DWELL_BINARY;
   for (const auto& a : args) command += " '" + a + "'";
   command += " 2>" + err_file.string();
   FILE* pipe = ::popen(command.c_str(), "r");
@@ -110,6 +112,30 @@ TEST(DwellRun, BadInputIsOneLineAndExitCode2) {
     EXPECT_EQ(r.out, "");
   }
   EXPECT_FALSE(fs::exists(dir / "summary.json"));
+}
+
+TEST(DwellRun, AReportThatFailsFailsTheRunButAMissingPythonDoesNot) {
+  // A package directory that passes MakeReport's check, so the interpreter is run.
+  const fs::path package = ScratchDir("package");
+  fs::create_directories(package / "dwell" / "report");
+  std::ofstream(package / "dwell" / "report" / "__main__.py") << "";
+  const std::string pythonpath = "DWELL_PYTHONPATH='" + package.string() + "'";
+
+  const fs::path failed = ScratchDir("report-failed");
+  Result r = RunBinary({"run", "ch4-reset", "--duration", "5", "-q", "-o", failed.string()},
+                       pythonpath + " DWELL_PYTHON=/bin/false");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("dwell: error: making the report for " + failed.string() + " failed"), std::string::npos) << r.err;
+  EXPECT_GT(fs::file_size(failed / "summary.json"), 0u);  // the data is kept
+
+  const fs::path skipped = ScratchDir("report-skipped");
+  r = RunBinary({"run", "ch4-reset", "--duration", "5", "-q", "-o", skipped.string()},
+                pythonpath + " DWELL_PYTHON=/nonexistent/python3");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, skipped.string() + "\n");
+  EXPECT_EQ(Lines(r.err), 1u) << r.err;
+  EXPECT_EQ(r.err.rfind("dwell: report skipped: ", 0), 0u) << r.err;
+  EXPECT_GT(fs::file_size(skipped / "summary.json"), 0u);
 }
 
 TEST(DwellRun, ScenarioFileErrorsNameTheFileAndLine) {

@@ -57,9 +57,14 @@ struct SweepSpec {
   std::uint64_t master_seed = 1;
 };
 
+/// Most samples one sweep may have (grid points × samples_per_point): the
+/// sample list and the results table are held in memory.
+inline constexpr std::size_t kMaxSweepSamples = 10'000'000;
+
 /// Throws dwell::InvalidParameter naming the field when the spec is malformed
-/// (no scenario, samples_per_point 0, empty or duplicate grid axes, "seed" in
-/// overrides or grid). Does not load the scenario.
+/// (no scenario, samples_per_point 0, empty or duplicate grid axes, a value
+/// given twice in one axis, "seed" in overrides or grid, more than
+/// kMaxSweepSamples samples). Does not load the scenario.
 void ValidateSpec(const SweepSpec& spec);
 
 /// Number of grid points (1 without a grid) and of samples (points × samples_per_point).
@@ -178,8 +183,10 @@ struct SweepReport {
 /// Runs (or resumes) the sweep of `options.shard` into `directory` (created
 /// if missing) and writes the final files. Throws dwell::InvalidParameter for
 /// a bad spec, scenario or override (every grid point is loaded once before
-/// any sample runs) and when `directory` holds a sweep with another spec or
-/// shard (the message names the difference); std::runtime_error for I/O errors.
+/// any sample runs), when `directory` is empty or is (or lies under) a file
+/// that is not a directory, and when `directory` holds a sweep with another
+/// spec or shard (the message names the difference); all before anything is
+/// written. std::runtime_error for I/O errors.
 SweepReport RunSweep(const SweepSpec& spec, const std::filesystem::path& directory, const SweepOptions& options);
 
 /// Merges the directories of all N shards of one sweep (each finished) into
@@ -187,7 +194,9 @@ SweepReport RunSweep(const SweepSpec& spec, const std::filesystem::path& directo
 /// summary and a sweep.json of shard 1/1, plus a journal, so resuming
 /// `output` with the unsharded arguments finds every sample done. Throws
 /// dwell::InvalidParameter when the inputs are not the complete, finished,
-/// distinct shards of one spec.
+/// distinct shards of one spec, when `output` is one of them (same canonical
+/// path), is not a usable directory path (as for RunSweep) or holds a
+/// different sweep (output/sweep.json must describe the same spec, shard 1/1).
 SweepReport MergeSweeps(const std::vector<std::filesystem::path>& shards, const std::filesystem::path& output);
 
 }  // namespace dwell::scenario

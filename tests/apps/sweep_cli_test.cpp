@@ -1,0 +1,179 @@
+// `dwell sweep`, end to end through the real binary: bad numbers, grids and
+// output directories are one line on stderr with exit code 2 and write
+// nothing; --merge never replaces another sweep or one of its own inputs.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string out;
+  std::string err;
+};
+
+fs::path ScratchRoot() { return fs::temp_directory_path() / ("dwell-sweep-cli-" + std::to_string(::getpid())); }
+
+fs::path ScratchDir(const std::string& name) {
+  const fs::path dir = ScratchRoot() / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir.parent_path());
+  return dir;
+}
+
+/// Removes this process's scratch directories after the last test.
+class RemoveScratch : public ::testing::Environment {
+ public:
+  void TearDown() override { fs::remove_all(ScratchRoot()); }
+};
+[[maybe_unused]] ::testing::Environment* const kRemoveScratch = ::testing::AddGlobalTestEnvironment(new RemoveScratch);
+
+std::string Slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Runs the binary with `args` (each single-quoted for the shell), in `cwd` when given.
+Result RunBinary(const std::vector<std::string>& args, const fs::path& cwd = {}) {
+  const fs::path err_file = ScratchRoot() / "stderr.txt";
+  std::string command = cwd.empty() ? std::string() : "cd '" + cwd.string() + "' && ";
+  command += DWELL_BINARY;
+  command += " sweep";
+  for (const auto& a : args) command += " '" + a + "'";
+  command += " 2>" + err_file.string();
+  FILE* pipe = ::popen(command.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buffer{};
+  while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, Slurp(err_file)};
+}
+
+std::size_t Lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
+
+/// Every file of `dir` with its contents.
+std::map<std::string, std::string> Snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.is_regular_file() && entry.path().filename() != "sweep.lock") {
+      files[entry.path().filename().string()] = Slurp(entry.path());
+    }
+  }
+  return files;
+}
+
+/// A usage error: exit code 2, one line "dwell: error: ..." naming `option`, nothing on stdout.
+void ExpectUsageError(const Result& r, const std::string& option, const std::string& what) {
+  EXPECT_EQ(r.code, 2) << what << ": " << r.err;
+  EXPECT_EQ(Lines(r.err), 1u) << what << ": " << r.err;
+  EXPECT_EQ(r.err.rfind("dwell: error: ", 0), 0u) << what << ": " << r.err;
+  EXPECT_NE(r.err.find(option), std::string::npos) << what << ": " << r.err;
+  EXPECT_EQ(r.out, "") << what;
+}
+
+const std::vector<std::string> kSmall = {"ch4-reset", "--duration", "10", "--seed", "4", "-q"};
+
+std::vector<std::string> Small(std::vector<std::string> extra) {
+  std::vector<std::string> args = kSmall;
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
+
+TEST(DwellSweep, BadNumbersAndGridsAreOneLineExitCode2AndWriteNothing) {
+  const fs::path dir = ScratchDir("bad");
+  const std::string o = dir.string();
+  struct Case {
+    std::vector<std::string> args;
+    std::string option, value;
+  };
+  const std::vector<Case> cases = {
+      {Small({"-n", "-3", "-o", o}), "--samples", "-3"},
+      {Small({"-n", "2", "-j", "-1", "-o", o}), "--jobs", "-1"},
+      {{"ch4-reset", "-n", "2", "--seed", "-1", "-o", o}, "--seed", "-1"},
+      {Small({"-n", "2.5", "-o", o}), "--samples", "2.5"},
+      {Small({"-n", "100000000000", "-o", o}), "--samples", "100000000000"},  // more than kMaxSweepSamples
+      {Small({"-n", "5000000", "--grid", "disturbance.scale=1,2,3", "-o", o}), "--samples", "5000000"},
+      {Small({"-n", "2", "--grid", "disturbance.scale=1,1", "-o", o}), "--grid", "disturbance.scale"},
+      {Small({"-n", "2", "--grid", "disturbance.scale=1, 2 ,2", "-o", o}), "--grid", "2"},
+      {Small({"-n", "2", "--jobs", "0", "-o", o}), "--jobs", "0"},
+  };
+  for (const auto& c : cases) {
+    const Result r = RunBinary(c.args);
+    const std::string what = c.option + " " + c.value;
+    ExpectUsageError(r, c.option, what);
+    EXPECT_NE(r.err.find(c.value), std::string::npos) << what << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir)) << what << ": the error came after the directory was made";
+  }
+}
+
+TEST(DwellSweep, OutputThatIsAFileOrEmptyIsAUsageError) {
+  const fs::path root = ScratchDir("files");
+  fs::create_directories(root);
+  const fs::path file = root / "notes.txt";
+  std::ofstream(file) << "keep me\n";
+  for (const std::string& o : {file.string(), (file / "sub").string(), std::string()}) {
+    const Result r = RunBinary(Small({"-n", "1", "-o", o}));
+    ExpectUsageError(r, "-o", "-o '" + o + "'");
+    EXPECT_NE(r.err.find("-o " + (o.empty() ? "''" : o)), std::string::npos) << r.err;
+    EXPECT_EQ(Slurp(file), "keep me\n");
+  }
+  // --merge checks -o the same way, before it reads the shards.
+  const Result r = RunBinary({"--merge", root.string(), "-o", file.string()});
+  ExpectUsageError(r, "-o " + file.string(), "--merge -o file");
+  EXPECT_EQ(Slurp(file), "keep me\n");
+}
+
+TEST(DwellSweep, MergeRefusesAnotherSweepAndItsOwnInputs) {
+  const fs::path s1 = ScratchDir("s1"), s2 = ScratchDir("s2"), other = ScratchDir("other"), merged = ScratchDir("m");
+  ASSERT_EQ(RunBinary(Small({"-n", "2", "--shard", "1/2", "-o", s1.string()})).code, 0);
+  ASSERT_EQ(RunBinary(Small({"-n", "2", "--shard", "2/2", "-o", s2.string()})).code, 0);
+  ASSERT_EQ(RunBinary(Small({"-n", "1", "-o", other.string()})).code, 0);  // another sweep: one sample
+  const auto other_before = Snapshot(other), s1_before = Snapshot(s1), s2_before = Snapshot(s2);
+
+  // OUT holds a different sweep: refused, naming the difference, and left as it was.
+  Result r = RunBinary({"--merge", s1.string(), s2.string(), "-o", other.string()});
+  ExpectUsageError(r, "--samples 1", "--merge into another sweep");
+  EXPECT_EQ(Snapshot(other), other_before);
+
+  // OUT is one of the inputs, however it is spelled.
+  fs::create_symlink(s1, ScratchDir("link"));
+  for (const fs::path& out :
+       {s1, s2, s1 / ".." / "s1", fs::path(s1.string() + "/"), ScratchRoot() / "link"}) {
+    r = RunBinary({"--merge", s1.string(), s2.string(), "-o", out.string()});
+    ExpectUsageError(r, "-o " + out.string(), "--merge -o " + out.string());
+  }
+  r = RunBinary({"--merge", "s1", "s2", "-o", "./s2"}, ScratchRoot());  // relative spellings
+  ExpectUsageError(r, "-o ./s2", "--merge -o ./s2");
+  EXPECT_EQ(Snapshot(s1), s1_before);
+  EXPECT_EQ(Snapshot(s2), s2_before);
+
+  // A new directory, then the same merge again (the same sweep, so allowed).
+  r = RunBinary({"--merge", s1.string(), s2.string(), "-q", "-o", merged.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, merged.string() + "\n");
+  const auto merged_files = Snapshot(merged);
+  r = RunBinary({"--merge", s1.string(), s2.string(), "-q", "-o", merged.string()});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(Snapshot(merged).at("results.csv"), merged_files.at("results.csv"));
+  // And the merged directory is the finished unsharded sweep ("002" is decimal 2, not octal).
+  r = RunBinary(Small({"-n", "002", "-o", merged.string()}));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(Snapshot(merged).at("results.csv"), merged_files.at("results.csv"));
+}
+
+}  // namespace
