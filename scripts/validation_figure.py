@@ -20,6 +20,9 @@ import sys
 
 import matplotlib
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "python"))
+from dwell._files import write_atomically  # noqa: E402  (standard library only)
+
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
@@ -28,18 +31,46 @@ GRID_KEY = "disturbance.scale"
 COLOURS = ["#1b9e77", "#d95f02", "#7570b3", "#e7298a"]
 
 
+def fail(message):
+    """One line on stderr and exit status 2 (a missing or malformed input file)."""
+    print(f"validation_figure.py: error: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
 def read_sweep(directory):
-    with open(os.path.join(directory, "sweep.json"), encoding="utf-8") as f:
-        spec = json.load(f)
-    with open(os.path.join(directory, "results.csv"), newline="", encoding="utf-8") as f:
-        rows = list(csv.DictReader(f))
+    spec_path = os.path.join(directory, "sweep.json")
+    results_path = os.path.join(directory, "results.csv")
+    try:
+        with open(spec_path, encoding="utf-8") as f:
+            spec = json.load(f)
+        with open(results_path, newline="", encoding="utf-8") as f:
+            rows = list(csv.DictReader(f))
+    except OSError as e:
+        fail(f"{e.filename}: {e.strerror} (expected a sweep directory made by scripts/validation_study.sh)")
+    except json.JSONDecodeError as e:
+        fail(f"{spec_path}: not valid JSON ({e})")
+    except csv.Error as e:
+        fail(f"{results_path}: not a CSV table ({e})")
+    if not isinstance(spec, dict) or not isinstance(spec.get("scenario"), str):
+        fail(f"{spec_path}: no \"scenario\" name; expected the sweep.json that `dwell sweep` writes")
     if not rows:
-        sys.exit(f"validation_figure.py: {directory}/results.csv has no rows")
+        fail(f"{results_path} has no rows")
     if GRID_KEY not in rows[0]:
-        sys.exit(f"validation_figure.py: {directory} is not a sweep over --grid {GRID_KEY}=...")
+        fail(f"{directory} is not a sweep over --grid {GRID_KEY}=...")
+    if "peak_over_bound" not in rows[0]:
+        fail(f"{results_path} has no peak_over_bound column")
     by_scale = {}
-    for row in rows:
-        by_scale.setdefault(row[GRID_KEY], []).append(float(row["peak_over_bound"]))
+    for line, row in enumerate(rows, start=2):
+        text = row["peak_over_bound"]
+        try:
+            value = float(text)
+        except (TypeError, ValueError):
+            fail(f"{results_path}:{line}: peak_over_bound = {text!r}; expected a number")
+        try:
+            float(row[GRID_KEY])
+        except (TypeError, ValueError):
+            fail(f"{results_path}:{line}: {GRID_KEY} = {row[GRID_KEY]!r}; expected a number")
+        by_scale.setdefault(row[GRID_KEY], []).append(value)
     return spec, {k: np.array(v) for k, v in by_scale.items()}
 
 
@@ -68,7 +99,8 @@ def main():
         ax.set_title(f"{scenario}, {sum(v.size for v in by_scale.values())} samples", fontsize=10)
         ax.legend(fontsize=7, frameon=False, loc="upper right")
     fig.tight_layout()
-    fig.savefig(args.output, dpi=90)
+    extension = os.path.splitext(args.output)[1].lstrip(".") or "png"
+    write_atomically(args.output, lambda temporary: fig.savefig(temporary, dpi=90, format=extension))
     size_kb = os.path.getsize(args.output) / 1024
     print(f"{args.output}: {size_kb:.0f} KB")
 

@@ -19,14 +19,19 @@ __version__ = "0.1.0"
 
 
 def __getattr__(name: str) -> Any:
-    # Lazily forward public names to the compiled API; private and dunder probes
-    # (copy, pickle, inspect, the import system's own "_api" lookup) stay plain misses.
+    # Lazily forward the names of dwell._api.__all__ to the compiled API. Anything else,
+    # including private and dunder probes (copy, pickle, inspect, the import system's own
+    # lookups), is a plain miss, so hasattr() is False and `from dwell import report`
+    # imports the subpackage.
     if name.startswith("_"):
         raise AttributeError(f"module 'dwell' has no attribute '{name}'")
     import importlib
 
-    api = importlib.import_module("dwell._api")  # ImportError naming _dwell when the bindings are not built
     try:
-        return getattr(api, name)
-    except AttributeError:
-        raise AttributeError(f"module 'dwell' has no attribute '{name}'") from None
+        api = importlib.import_module("dwell._api")
+    except ImportError as e:  # _dwell is not built (or not on PYTHONPATH)
+        raise AttributeError(f"module 'dwell' has no attribute '{name}' "
+                             f"(the compiled API is unavailable: {e})") from e
+    if name not in api.__all__:
+        raise AttributeError(f"module 'dwell' has no attribute '{name}'")
+    return getattr(api, name)

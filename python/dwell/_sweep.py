@@ -26,12 +26,15 @@ build), and read the scenario when it is a YAML path rather than a built-in.
 from __future__ import annotations
 
 import os
-import tempfile
 from collections.abc import Iterable, Mapping
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
+import numpy as np
+
 import _dwell
+
+from ._files import write_atomically
 
 # dwell._api imports this module at its end (and re-exports sweep, SweepResult,
 # SweepSpec, make_spec as dwell.<name>); its helpers are imported where used,
@@ -110,11 +113,13 @@ def make_spec(spec: Any) -> SweepSpec:
                     grid=_grid_axes(spec.get("grid")))
     samples = spec.get("samples", spec.get("samples_per_point", 1))
     seed = spec.get("seed", spec.get("master_seed", 1))
-    for name, value in (("samples", samples), ("seed", seed)):
-        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
-            raise _invalid(name, f"sweep: {name} = {value!r}; expected an integer >= {1 if name == 'samples' else 0}")
-    out.samples_per_point = samples
-    out.master_seed = seed
+    for name, value, low, high, expected in (("samples", samples, 1, None, "an integer >= 1"),
+                                             ("seed", seed, 0, 2**64 - 1, "an integer in 0..2**64-1")):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) \
+                or value < low or (high is not None and value > high):
+            raise _invalid(name, f"sweep: {name} = {value!r}; expected {expected}")
+    out.samples_per_point = int(samples)
+    out.master_seed = int(seed)
     return out
 
 
@@ -179,16 +184,7 @@ class SweepResult:
     def write(self, path: str | os.PathLike) -> str:
         """Writes the table to `path` atomically (temporary file in the same directory, then rename)."""
         path = os.fspath(path)
-        directory = os.path.dirname(os.path.abspath(path))
-        fd, temporary = tempfile.mkstemp(prefix=".results-", suffix=".tmp", dir=directory)
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
-                f.write(self.table)
-            os.replace(temporary, path)
-        except BaseException:
-            if os.path.exists(temporary):
-                os.remove(temporary)
-            raise
+        write_atomically(path, lambda p: p.write_text(self.table, encoding="utf-8", newline=""))
         return path
 
     def __len__(self) -> int:

@@ -68,24 +68,8 @@ def dwell_binary() -> Path:
     return binary
 
 
-def _help(binary: Path, *args: str) -> str:
-    return subprocess.run([str(binary), *args, "--help"], capture_output=True, text=True, check=False).stdout
-
-
 @pytest.fixture(scope="session")
-def run_has_no_report_flag(dwell_binary: Path) -> bool:
-    return "--no-report" in _help(dwell_binary, "run")
-
-
-@pytest.fixture(scope="session")
-def cli_has_report(dwell_binary: Path) -> bool:
-    listing = _help(dwell_binary)
-    return any(line.strip().startswith("report") for line in listing.splitlines())
-
-
-@pytest.fixture(scope="session")
-def make_run(tmp_path_factory: pytest.TempPathFactory, dwell_binary: Path, run_has_no_report_flag: bool
-             ) -> Callable[..., Path]:
+def make_run(tmp_path_factory: pytest.TempPathFactory, dwell_binary: Path) -> Callable[..., Path]:
     """make_run(scenario, *extra_args) -> a run directory (data only), made once per session."""
     made: Dict[tuple, Path] = {}
     base = tmp_path_factory.mktemp("runs")
@@ -94,9 +78,7 @@ def make_run(tmp_path_factory: pytest.TempPathFactory, dwell_binary: Path, run_h
         key = (scenario, *extra)
         if key not in made:
             directory = base / f"{scenario}-{len(made)}"
-            args = [str(dwell_binary), "run", scenario, "-o", str(directory), "-q", *extra]
-            if run_has_no_report_flag:
-                args.append("--no-report")
+            args = [str(dwell_binary), "run", scenario, "-o", str(directory), "-q", *extra, "--no-report"]
             done = subprocess.run(args, capture_output=True, text=True, check=False)
             assert done.returncode == 0, f"{' '.join(args)} failed ({done.returncode}): {done.stderr}"
             made[key] = directory

@@ -12,7 +12,6 @@ import json
 import math
 import os
 import pickle
-import re
 import subprocess
 from pathlib import Path
 
@@ -50,6 +49,10 @@ def test_module_mirrors_the_layers_and_submodules_import():
             assert getattr(api, layer) is getattr(_dwell, layer)
     assert _dwell.MAX_STATE_DIM == 6
     assert issubclass(_dwell.InvalidParameter, ValueError)
+    import dwell  # forwards exactly dwell._api.__all__
+
+    assert all(getattr(dwell, name) is getattr(api, name) for name in api.__all__)
+    assert not hasattr(dwell, "yaml_value") and not hasattr(dwell, "np") and not hasattr(dwell, "_dwell")
 
 
 def test_vectors_and_matrices_round_trip_as_float64_arrays():
@@ -308,15 +311,15 @@ def test_invalid_scenario_values_raise_invalid_parameter_with_the_cli_message():
 def test_other_errors_are_value_and_type_errors():
     with pytest.raises(ValueError, match=r"scenario 'no-such': no such built-in scenario or readable file \(built-in: "):
         api.load("no-such")
-    with pytest.raises(ValueError, match=r"unknown key|never read|planner\.nope"):
+    with pytest.raises(ValueError, match=r"^ch3-sim\.yaml: unknown key planner\.nope; expected one of: blend, "):
         api.load("ch3-sim", {"planner.nope": 1})
-    with pytest.raises(ValueError, match=r"<dict>: expected a mapping|state_dim|name"):
+    with pytest.raises(ValueError, match=r"^<dict>:1: missing key state_dim \(a number >= 1\)$"):
         api.load({"name": "x"})
     with pytest.raises(ValueError, match=r"Theorem 3\.1 \(3-17\).*V_M"):
         theory.thm31_max_loss_of_feedback_dwell(2.0, 0.06, -1.0, 0.0)
     with pytest.raises(ValueError, match="rem4.2"):
         theory.budget("rem4.2", e_M=0.9)  # d_bar missing
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"^unknown condition 'no-such'; expected one of: thm2\.1, thm3\.1, "):
         theory.budget("no-such")
     with pytest.raises(TypeError):
         theory.rem42_max_loss_of_feedback_dwell("0.05", 0.9)
@@ -477,7 +480,7 @@ def test_plant_integrator_is_a_scenario_option_and_a_settings_field():
     r_rk4 = api.run(s)
     r_dp5 = api.run("ch3-sim", {"duration_s": 2})
     # Same sampled-data loop, two integrators of a plant that is smooth within a tick.
-    np.testing.assert_allclose(r_rk4.x, r_dp5.x, atol=1e-9)
+    np.testing.assert_allclose(r_rk4.x, r_dp5.x, rtol=0, atol=1e-12)  # measured: 1.3e-14
     settings = _dwell.sim.PlantSettings(method=_dwell.sim.PlantMethod.runge_kutta4, substeps=4)
     assert settings.substeps == 4 and "runge_kutta4" in repr(settings)
     with pytest.raises(_dwell.InvalidParameter, match="timing.plant_integrator = euler; expected one of: dopri5, rk4"):

@@ -16,9 +16,9 @@ from typing import Callable, Dict, List
 import numpy as np
 import pytest
 
-from conftest import report_env
+from conftest import PYTHON_DIR, report_env
 
-from dwell.report import EXIT_BAD_RUN, EXIT_UNAVAILABLE, load_run, make_report
+from dwell.report import EXIT_BAD_OPTION, EXIT_BAD_RUN, EXIT_UNAVAILABLE, load_run, make_report
 from dwell.report.decimate import change_indices, minmax_indices, path_indices, runs_by_value, spans
 from dwell.report.rundir import RunDirectoryError
 
@@ -129,7 +129,10 @@ def test_html_holds_metrics_dwell_table_and_scenario(builtin_scenario: str, repo
     text = (directory / "report.html").read_text(encoding="utf-8")
     run = load_run(directory)
     assert run.title in text
-    assert "Summary metrics" in text or "Metrics" in text
+    # the metrics table: a header row, then one row per metric of summary.json
+    assert "<h3>Metrics</h3><table id='metrics'>" in text
+    metrics = text.split("<table id='metrics'>", 1)[1].split("</tbody>", 1)[0]
+    assert metrics.count("<tr>") == 1 + len(run.metrics) and len(run.metrics) > 5
     assert "Dwell times per cycle" in text
     # one table row per cycle of cycles.csv
     body = text.split("Dwell times per cycle", 1)[1].split("<tbody>", 1)[1].split("</tbody>", 1)[0]
@@ -172,6 +175,80 @@ def test_figures_are_skipped_not_failed_when_the_run_lacks_what_they_need(copy_r
     assert [name for name, _ in result.skipped] == ["bounded"]
     assert "bounded_quantity" in result.skipped[0][1]
     assert "bounded" in (directory / "report.html").read_text()  # says what was not drawn
+
+
+def test_only_remakes_some_figures_and_the_page_keeps_the_others(copy_run: Callable[..., Path]) -> None:
+    directory = copy_run("ch4-reset")
+    make_report(directory)
+    before = {name: (directory / "figures" / f"{name}.svg").stat().st_mtime_ns for name in EXPECTED_FIGURES}
+    done = subprocess.run([sys.executable, "-m", "dwell.report", str(directory), "--only", "budget,dwell",
+                           "--formats", "png", "-q"], capture_output=True, text=True, env=report_env(), check=False)
+    assert done.returncode == 0 and done.stdout == "", done.stderr
+    refs = [r for r in references(directory / "report.html").refs if r.startswith("figures/")]
+    for name in EXPECTED_FIGURES:
+        assert f"figures/{name}.png" in refs, f"report.html dropped {name}"
+        if name not in ("budget", "dwell"):
+            assert f"figures/{name}.svg" in refs
+            assert (directory / "figures" / f"{name}.svg").stat().st_mtime_ns == before[name], f"{name} remade"
+    assert list(dict.fromkeys(r for r in refs if r.endswith(".png"))) == [f"figures/{n}.png" for n in EXPECTED_FIGURES]
+    result = make_report(directory, only=["errors"], formats=["svg"])
+    assert result.figures == [directory / "figures" / "errors.svg"]
+    refs = references(directory / "report.html").refs
+    assert all(f"figures/{name}.png" in refs for name in EXPECTED_FIGURES if name != "errors")
+    assert "figures/errors.svg" in refs and "figures/errors.png" not in refs  # the page shows what was just made
+    with pytest.raises(ValueError, match=r"unknown figure nope; expected one of: trajectory, errors, bounded, "):
+        make_report(directory, only=["nope"])
+
+
+BAD_OPTIONS = {
+    "unknown figure": (["--only", "trajectory,nope"], "--only 'trajectory,nope': unknown figure nope; expected a "
+                       "comma-separated list of: trajectory, errors, bounded, budget, dwell"),
+    "no figure": (["--only", ""], "--only '': no figure given; expected a comma-separated list of: trajectory, "),
+    "unknown format": (["--formats", "jpg"], "--formats 'jpg': unknown figure format jpg; expected a "
+                       "comma-separated list of: png, svg, pdf"),
+    "no format": (["--formats", ""], "--formats '': no figure format given; expected a comma-separated list of: png, "),
+}
+
+
+@pytest.mark.parametrize("bad", sorted(BAD_OPTIONS))
+def test_a_bad_option_is_one_line_and_exit_2(bad: str, copy_run: Callable[..., Path]) -> None:
+    args, message = BAD_OPTIONS[bad]
+    directory = copy_run("ch4-reset")
+    before = digest(directory)
+    done = subprocess.run([sys.executable, "-m", "dwell.report", str(directory), *args], capture_output=True,
+                          text=True, env=report_env(), check=False)
+    assert done.returncode == EXIT_BAD_OPTION == 2, done.stderr
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"dwell.report: error: {message}"), done.stderr
+    assert digest(directory) == before and not (directory / "figures").exists()
+
+
+def test_written_files_get_the_umask_mode_not_mkstemps(copy_run: Callable[..., Path]) -> None:
+    directory = copy_run("ch4-reset")
+    old = os.umask(0o027)
+    try:
+        result = make_report(directory, only=["budget"])
+    finally:
+        os.umask(old)
+    for path in [result.html, *result.figures]:
+        assert path.stat().st_mode & 0o777 == 0o640, f"{path.name}: {oct(path.stat().st_mode & 0o777)}"
+
+
+def test_the_report_package_imports_without_the_compiled_module(tmp_path: Path) -> None:
+    """With only python/ on the path (no _dwell): `from dwell import report` works, other names are AttributeErrors."""
+    code = ("import dwell\n"
+            "from dwell import report\n"
+            "import dwell.report.rundir\n"
+            "assert report.EXIT_BAD_RUN == 2 and not hasattr(dwell, 'x') and not hasattr(dwell, 'run')\n"
+            "try:\n"
+            "    dwell.run\n"
+            "except AttributeError as e:\n"
+            "    assert isinstance(e.__cause__, ImportError) and '_dwell' in str(e), e\n"
+            "    print('ok')\n")
+    env = dict(os.environ, PYTHONPATH=str(PYTHON_DIR))
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, cwd=tmp_path,
+                          check=False)
+    assert done.returncode == 0 and done.stdout == "ok\n", done.stderr
 
 
 # --- broken run directories --------------------------------------------------------------
@@ -249,13 +326,10 @@ def test_missing_matplotlib_says_so_in_one_line(make_run: Callable[..., Path], t
     assert len(lines) == 1 and "matplotlib" in lines[0], done.stderr
 
 
-# --- the dwell command line (skipped until `dwell report` / the default report are wired) ------
+# --- the dwell command line ------------------------------------------------------------------
 
 
-def test_dwell_report_command(cli_has_report: bool, dwell_binary: Path, copy_run: Callable[..., Path],
-                              tmp_path: Path) -> None:
-    if not cli_has_report:
-        pytest.skip("`dwell report` is not wired into the CLI yet")
+def test_dwell_report_command(dwell_binary: Path, copy_run: Callable[..., Path], tmp_path: Path) -> None:
     directory = copy_run("ch4-reset")
     done = subprocess.run([str(dwell_binary), "report", str(directory)], capture_output=True, text=True, check=False)
     assert done.returncode == 0, done.stderr
@@ -272,9 +346,7 @@ def test_dwell_report_command(cli_has_report: bool, dwell_binary: Path, copy_run
     assert len(done.stderr.strip().splitlines()) == 1 and "python" in done.stderr.lower()
 
 
-def test_dwell_run_makes_the_report_by_default(run_has_no_report_flag: bool, dwell_binary: Path, tmp_path: Path) -> None:
-    if not run_has_no_report_flag:
-        pytest.skip("`dwell run` does not make the report by default yet (no --no-report)")
+def test_dwell_run_makes_the_report_by_default(dwell_binary: Path, tmp_path: Path) -> None:
     with_report, without = tmp_path / "with", tmp_path / "without"
     done = subprocess.run([str(dwell_binary), "run", "ch4-reset", "-o", str(with_report), "-q"], capture_output=True,
                           text=True, check=False)

@@ -9,10 +9,12 @@ same build tree (or DWELL_BINARY).
 
 from __future__ import annotations
 
+import os
 import pickle
 import subprocess
 from pathlib import Path
 
+import numpy as np
 import pytest
 from conftest import find_binary
 
@@ -85,9 +87,6 @@ def test_local_table_equals_dwell_sweep_on_the_command_line(local_table, tmp_pat
     binary = find_binary()
     if binary is None:
         pytest.skip("no dwell binary in this build tree (and DWELL_BINARY unset)")
-    listing = subprocess.run([str(binary), "--help"], capture_output=True, text=True, check=False).stdout
-    if not any(line.strip().startswith("sweep") for line in listing.splitlines()):
-        pytest.skip(f"{binary} has no 'sweep' command yet (the in-process C++ engine is compared above)")
     for jobs in ("1", "2"):
         out = tmp_path / f"cli{jobs}"
         done = subprocess.run([str(binary), "sweep", *CLI_ARGS, "--jobs", jobs, "-o", str(out), "-q"],
@@ -123,6 +122,19 @@ def test_result_table_tools(local_table, tmp_path):
     assert [p["grid_values"] for p in summary] == [["1"], ["2.5"]] and all(p["samples"] == 3 for p in summary)
     path = result.write(tmp_path / "results.csv")
     assert Path(path).read_text() == local_table
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["results.csv"]  # no temporary left behind
+
+
+@pytest.mark.parametrize("umask", [0o022, 0o077, 0o002])
+def test_written_table_gets_the_umask_mode_not_mkstemps(local_table, tmp_path, umask):
+    result = dsweep.SweepResult(dsweep.make_spec(SPEC), list(enumerate(local_table.splitlines()[1:])))
+    old = os.umask(umask)
+    try:
+        path = Path(result.write(tmp_path / "results.csv"))
+    finally:
+        os.umask(old)
+    assert path.stat().st_mode & 0o777 == 0o666 & ~umask
+    assert path.read_text() == local_table
 
 
 def test_bad_specs_raise_in_the_caller():
@@ -136,8 +148,13 @@ def test_bad_specs_raise_in_the_caller():
         dsweep.sweep(dict(SPEC, grid={"disturbance.scale": ["-1"]}))
     with pytest.raises(TypeError, match="unknown key"):
         dsweep.make_spec(dict(SPEC, sample=3))
-    with pytest.raises(ValueError, match="samples"):
-        dsweep.sweep(dict(SPEC, samples=0))
+    with pytest.raises(_dwell.InvalidParameter, match=r"^sweep: samples = 0; expected an integer >= 1$"):
+        dsweep.make_spec(dict(SPEC, samples=0))
+    for seed in (-1, 2**64, np.int64(-3), 1.0, True):
+        with pytest.raises(_dwell.InvalidParameter, match=r"^sweep: seed = .*; expected an integer in 0\.\.2\*\*64-1$"):
+            dsweep.make_spec(dict(SPEC, seed=seed))
+    spec = dsweep.make_spec(dict(SPEC, seed=np.uint64(2**64 - 1), samples=np.int32(2)))
+    assert spec.master_seed == 2**64 - 1 and spec.samples_per_point == 2
     with pytest.raises(ValueError, match="jobs"):
         dsweep.sweep(SPEC, jobs=0)
     with pytest.raises(IndexError):

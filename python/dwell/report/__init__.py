@@ -22,12 +22,13 @@ from __future__ import annotations
 from typing import Any
 
 __all__ = ["make_report", "load_run", "RunDirectoryError", "figure_registry", "EXIT_OK", "EXIT_FAILURE",
-           "EXIT_BAD_RUN", "EXIT_UNAVAILABLE"]
+           "EXIT_BAD_RUN", "EXIT_BAD_OPTION", "EXIT_UNAVAILABLE"]
 
 # Exit codes of `python3 -m dwell.report` (apps/dwell/report_command.cpp relies on them).
 EXIT_OK = 0
 EXIT_FAILURE = 1       # anything unexpected
 EXIT_BAD_RUN = 2       # the run directory is missing a file or holds a malformed one
+EXIT_BAD_OPTION = 2    # a bad --formats / --only value (2, as argparse's own usage errors)
 EXIT_UNAVAILABLE = 3   # numpy or matplotlib is not installed
 
 

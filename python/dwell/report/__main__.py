@@ -1,8 +1,9 @@
 """python3 -m dwell.report RUN_DIR [...]: (re)make the figures and report.html of a run.
 
 Exit codes: 0 done, 1 unexpected failure, 2 bad run directory (the message
-names the file), 3 numpy or matplotlib missing (one line on stderr; the run's
-data is untouched).
+names the file) or a bad --formats / --only (the message lists the valid
+names), 3 numpy or matplotlib missing (one line on stderr; the run's data is
+untouched).
 """
 
 from __future__ import annotations
@@ -10,9 +11,9 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from typing import List, Optional
+from typing import List, Optional, Sequence
 
-from . import EXIT_BAD_RUN, EXIT_FAILURE, EXIT_OK, EXIT_UNAVAILABLE
+from . import EXIT_BAD_RUN, EXIT_BAD_OPTION, EXIT_FAILURE, EXIT_OK, EXIT_UNAVAILABLE
 
 PLOTTING_MODULES = ("numpy", "matplotlib")
 
@@ -25,6 +26,16 @@ def _prog() -> str:
 def _missing_module(error: ImportError) -> Optional[str]:
     name = (error.name or "").split(".")[0]
     return name if name in PLOTTING_MODULES else None
+
+
+def _names(option: str, value: str, what: str, valid: Sequence[str]) -> List[str]:
+    """An option's comma-separated names; ValueError (one line listing the valid names) for none or an unknown one."""
+    names = [n.strip() for n in value.split(",") if n.strip()]
+    unknown = [n for n in names if n not in valid]
+    if unknown or not names:
+        problem = f"unknown {what} {', '.join(unknown)}" if unknown else f"no {what} given"
+        raise ValueError(f"{option} {value!r}: {problem}; expected a comma-separated list of: {', '.join(valid)}")
+    return names
 
 
 def main(argv: Optional[List[str]] = None) -> int:
@@ -40,8 +51,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     prog = _prog()
     try:
         from .rundir import RunDirectoryError, load_run
-        from .build import make_report
-        from .figures import figures_for
+        from .build import SUPPORTED_FORMATS, make_report
+        from .figures import FIGURES, figures_for
     except ImportError as e:
         missing = _missing_module(e)
         if missing is None:
@@ -51,13 +62,17 @@ def main(argv: Optional[List[str]] = None) -> int:
               file=sys.stderr)
         return EXIT_UNAVAILABLE
     try:
+        formats = _names("--formats", args.formats, "figure format", SUPPORTED_FORMATS)
+        only = _names("--only", args.only, "figure", [spec.name for spec in FIGURES]) if args.only is not None else None
+    except ValueError as e:
+        print(f"{prog}: error: {e}", file=sys.stderr)
+        return EXIT_BAD_OPTION
+    try:
         run = load_run(args.directory)
         if args.list:
             for spec, reason in figures_for(run):
                 print(f"{spec.name:<12} {'applies' if reason is None else 'skipped: ' + reason}")
             return EXIT_OK
-        formats = [f.strip() for f in args.formats.split(",") if f.strip()]
-        only = [f.strip() for f in args.only.split(",")] if args.only else None
         result = make_report(args.directory, formats=formats, only=only, run=run)
     except RunDirectoryError as e:
         print(f"{prog}: error: {e}", file=sys.stderr)

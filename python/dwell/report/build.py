@@ -8,19 +8,21 @@ import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, List, Optional, Sequence, Tuple
+from typing import List, Optional, Sequence, Tuple
 
 # Figures are matplotlib.figure.Figure objects saved through their format's canvas
 # (Agg for PNG): pyplot and the interactive backend are never touched.
 from matplotlib import rc_context
 
+from .._files import write_atomically
 from . import html, style, tables
-from .figures import figures_for
+from .figures import FIGURES, figures_for
 from .rundir import Run, load_run
 
 FIGURE_DIR = "figures"
 REPORT = "report.html"
-FORMATS = ("png", "svg")
+FORMATS = ("png", "svg")             # the default
+SUPPORTED_FORMATS = ("png", "svg", "pdf")
 
 
 @dataclass
@@ -31,17 +33,6 @@ class ReportResult:
     skipped: List[Tuple[str, str]] = field(default_factory=list)
     notes: List[str] = field(default_factory=list)
     seconds: float = 0.0
-
-
-def write_atomically(path: Path, write: Callable[[Path], None]) -> None:
-    """Writes to a temporary name, then renames: an interrupted report never leaves a half file."""
-    temporary = path.with_name(f"{path.name}.tmp-{os.getpid()}")
-    try:
-        write(temporary)
-        os.replace(temporary, path)
-    finally:
-        if temporary.exists():
-            temporary.unlink()
 
 
 def _render(run: Run, spec, formats: Sequence[str]) -> Tuple[dict, List[Path], List[str]]:
@@ -66,6 +57,18 @@ def _render(run: Run, spec, formats: Sequence[str]) -> Tuple[dict, List[Path], L
     if "png" not in entry:  # the page shows PNGs; else whatever was made
         entry["png"] = entry[formats[0]]
     return entry, written, run.notes[notes_before:]
+
+
+def _existing_entry(run: Run, spec) -> Optional[dict]:
+    """The report entry of a figure from its files already in figures/ (None if there are none)."""
+    files = {fmt: f"{FIGURE_DIR}/{spec.name}.{fmt}" for fmt in SUPPORTED_FORMATS
+             if (run.directory / FIGURE_DIR / f"{spec.name}.{fmt}").is_file()}
+    if not files:
+        return None
+    entry = {"name": spec.name, "title": spec.title, "caption": spec.caption(run), "dissertation": spec.dissertation,
+             **files}
+    entry.setdefault("png", next(iter(files.values())))
+    return entry
 
 
 _WORK: Optional[Tuple[Run, list, Sequence[str]]] = None  # what forked workers render (inherited, not pickled)
@@ -110,7 +113,8 @@ def make_report(directory: "str | Path", formats: Sequence[str] = FORMATS, only:
                 run: Optional[Run] = None, jobs: Optional[int] = None) -> ReportResult:
     """Reads the run directory and writes figures/<name>.{png,svg} and report.html into it.
 
-    `only` restricts to some figure names; `jobs` is the number of processes
+    `only` restricts to some figure names (the page still shows the files
+    already in figures/ of the others that apply); `jobs` is the number of processes
     rendering figures (default: DWELL_REPORT_JOBS, else 1). Raises
     RunDirectoryError for a missing or malformed run directory (before
     anything is written).
@@ -118,25 +122,32 @@ def make_report(directory: "str | Path", formats: Sequence[str] = FORMATS, only:
     start = time.perf_counter()
     run = run if run is not None else load_run(directory)
     formats = list(formats) or list(FORMATS)
-    unknown = [f for f in formats if f not in ("png", "svg", "pdf")]
+    unknown = [f for f in formats if f not in SUPPORTED_FORMATS]
     if unknown:
-        raise ValueError(f"unknown figure format {', '.join(unknown)} (png, svg, pdf)")
+        raise ValueError(f"unknown figure format {', '.join(unknown)}; expected one of: {', '.join(SUPPORTED_FORMATS)}")
+    unknown = [name for name in (only or ()) if name not in [spec.name for spec in FIGURES]]
+    if unknown:
+        raise ValueError(f"unknown figure {', '.join(unknown)}; expected one of: {', '.join(s.name for s in FIGURES)}")
     directory = run.directory
     (directory / FIGURE_DIR).mkdir(exist_ok=True)
     result = ReportResult(directory=directory, html=directory / REPORT)
     specs = []
+    kept = {}  # figures left out by `only` but made before: the page still shows their files
     for spec, reason in figures_for(run):
         if only is not None and spec.name not in only:
+            if reason is None:
+                kept[spec.name] = _existing_entry(run, spec)
             continue
         if reason is not None:
             result.skipped.append((spec.name, reason))
         else:
             specs.append(spec)
-    entries = []
+    rendered = {}
     for entry, written, notes in _render_all(run, specs, formats, jobs if jobs is not None else default_jobs(len(specs))):
-        entries.append(entry)
+        rendered[entry["name"]] = entry
         result.figures.extend(written)
         run.notes.extend(n for n in notes if n not in run.notes)
+    entries = [e for e in (rendered.get(spec.name) or kept.get(spec.name) for spec in FIGURES) if e is not None]
     data_files = [name for name in [run.files.get("timeseries"), run.files.get("cycles"), run.files.get("scenario"),
                                     "summary.json"] if name and (directory / name).is_file()]
     page = html.render(run, entries,
