@@ -10,6 +10,7 @@ dwell_add_benchmark(theory_bench SOURCES theory_bench.cpp DEPENDS dwell::theory)
 # Closed-loop throughput per built-in scenario, and per-tick Supervisor::Step latency / allocations.
 dwell_add_benchmark(sim_bench SOURCES sim_bench.cpp DEPENDS dwell::scenario)
 dwell_add_benchmark(supervisor_bench SOURCES supervisor_bench.cpp DEPENDS dwell::scenario dwell::supervisor)
+target_include_directories(supervisor_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)  # the tests' allocation counter
 # A plain executable that steps a ch3-sim supervisor N times, for bench/callgrind_tick.sh.
 add_executable(supervisor_tick_driver supervisor_tick_driver.cpp)
 target_link_libraries(supervisor_tick_driver PRIVATE dwell::scenario dwell::supervisor dwell_options)

@@ -45,10 +45,10 @@ constexpr double kOmega = std::numbers::pi / 5.0;
 constexpr double kWeights[4] = {0.0, 0.3, 0.4, 0.3};
 constexpr double kAlphaS = 0.05;  // minimum inside duration (Remark 3.3)
 constexpr double kTimeoutS = 1.5 * kPeriodS;
-constexpr double kLambdaS = 2.0 * std::min(kK1, kK2 - kLipschitz);  // (3-19)
-constexpr double kLambdaU = 2.0 * kLipschitz + 1.0;                 // (3-20)
+constexpr double kLambdaS = 2.0 * std::min(kK1, kK2 - kLipschitz);  // (3-20)
+constexpr double kLambdaU = 2.0 * kLipschitz + 1.0;                 // (3-19)
 const double kCushionM = 2.0 * std::sqrt(kVM);
-const double kDelta = 0.5 * (0.06 * std::sqrt(3.0)) * (0.06 * std::sqrt(3.0));  // δ = d̄₂²/2
+const double kDelta = 0.5 * (0.06 * std::sqrt(3.0)) * (0.06 * std::sqrt(3.0));  // δ = d̄₂²/2 (3-19)
 
 enum Phase { kIdle, kInside, kAwaitingExit, kU0, kU1, kU2, kU3, kAtCushion };
 enum ScheduleMode { kScheduleIdle, kScheduleInside, kScheduleExcursion };

@@ -33,7 +33,7 @@
 
 #include "dwell/scenario/scenario.hpp"
 #include "dwell/supervisor/supervisor.hpp"
-#include "../tests/support/allocation_counter.hpp"
+#include "allocation_counter.hpp"  // tests/support, on this target's include path
 
 namespace dwell::supervisor {
 namespace {
