@@ -78,6 +78,7 @@ METRICS: List[tuple] = [
     ("bound_violation_cycles", "cycles over the bound", ""),
     ("threshold_violations", "exits above the threshold", ""),
     ("late_reentries", "late re-entries", ""),
+    ("min_dwell_shortfalls", "exits before the planned minimum dwell", ""),
     ("violations", "violations (all kinds)", ""),
     ("ticks", "control ticks", ""),
     ("simulated_s", "simulated time", "s"),
@@ -158,7 +159,6 @@ def dwell_table(run: Run) -> Optional[TableData]:
     rows: List[List[str]] = []
     q = run.bounded_quantity
     value_name = {"V": "V_σ", "e": "‖ê‖"}.get(q or "", "value")
-    tick = float(run.summary.get("control_period_s") or 0.0)
     has = {name: name in c for name in ("late", "threshold_violated", "bound_violated", "time_on_path_s", "value_at_exit", "peak_outside")}
     for i in range(len(c)):
         entry = c["entry_s"][i]
@@ -174,7 +174,7 @@ def dwell_table(run: Run) -> Optional[TableData]:
         if has["bound_violated"] and c["bound_violated"][i] > 0:
             flags.append("bound")
         exit_time = c["exit_s"][i]
-        if exit_time >= 0 and c["actual_inside_s"][i] < c["planned_min_dwell_s"][i] - tick:
+        if exit_time >= 0 and c["actual_inside_s"][i] < c["planned_min_dwell_s"][i]:  # as min_dwell_shortfalls
             flags.append("left before min. dwell")
         if ongoing:
             flags.append("ongoing at end")
@@ -193,14 +193,14 @@ def dwell_table(run: Run) -> Optional[TableData]:
             v = values[np.isfinite(values) & (values >= 0)]
             return "—" if v.size == 0 else f"{float(np.mean(v)):.3f}"
 
-        footer.append(["mean", "", mean(c["planned_min_dwell_s"]), mean(c["actual_inside_s"]), "",
+        footer.append(["mean", "", mean(c["planned_min_dwell_s"]), mean(c["actual_inside_s"][done]), "",
                        mean(c["planned_max_dwell_s"]), mean(c["actual_outside_s"][done]), "",
                        mean(c["time_on_path_s"][done]) if has["time_on_path_s"] else "—", ""])
     note = ("Planned dwell times are the budget the supervisor computed (minimum at entry, maximum at the start of the "
             "excursion); actual times are measured on the true state's crossings of ∂F. 'budget used' is time outside over "
             f"the planned maximum. Flags: late re-entry, {value_name} above the threshold at exit, bound exceeded outside, "
-            "left F before the planned minimum dwell was served (by more than a control period; derived here from "
-            "the times above, not flagged in cycles.csv).")
+            "left F before the planned minimum dwell was served (the cycles counted by min_dwell_shortfalls). Means "
+            "of actual times are over the completed cycles, as in the summary metrics.")
     return TableData("Dwell times per cycle (as Table 3-1)", header, rows, footer, note=note,
                      numeric=[True] * (len(header) - 1) + [False])
 
