@@ -23,6 +23,7 @@ add_subdirectory(supervisor)
 add_subdirectory(sim)
 add_subdirectory(scenario)
 add_subdirectory(apps)
+add_subdirectory(golden)
 if(NOT DWELL_SANITIZE)  # the installed archives would need the sanitizer runtime
   add_subdirectory(install)
 endif()
