@@ -53,8 +53,8 @@ std::string DisturbanceConfig::Validate(int dim) const {
   return "unknown kind";
 }
 
-Disturbance::Disturbance(const DisturbanceConfig& config, int dim, std::uint64_t seed)
-    : config_(config), dim_(dim), rng_(StreamSeed(seed, Stream::kDisturbance)), value_(Vec::Zero(dim)) {
+Disturbance::Disturbance(const DisturbanceConfig& config, int dim, std::uint64_t seed, AgentIndex agent)
+    : config_(config), dim_(dim), rng_(StreamSeed(seed, Stream::kDisturbance, agent)), value_(Vec::Zero(dim)) {
   if (auto error = config.Validate(dim); !error.empty()) throw std::invalid_argument("disturbance: " + error);
   if (config_.kind == DisturbanceKind::kTruncatedNormal && config_.mean.size() == 0) config_.mean = Vec::Zero(dim);
 }

@@ -18,11 +18,11 @@ std::string SensorConfig::Validate() const {
   return {};
 }
 
-Sensor::Sensor(const SensorConfig& config, const regions::Region& region, std::uint64_t seed)
+Sensor::Sensor(const SensorConfig& config, const regions::Region& region, std::uint64_t seed, AgentIndex agent)
     : config_(config),
       region_(region),
-      noise_rng_(StreamSeed(seed, Stream::kSensorNoise)),
-      dropout_rng_(StreamSeed(seed, Stream::kSensorDropout)) {
+      noise_rng_(StreamSeed(seed, Stream::kSensorNoise, agent)),
+      dropout_rng_(StreamSeed(seed, Stream::kSensorDropout, agent)) {
   if (auto error = config.Validate(); !error.empty()) throw std::invalid_argument("sensor: " + error);
 }
 

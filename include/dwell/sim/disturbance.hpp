@@ -42,7 +42,9 @@ struct DisturbanceConfig {
 class Disturbance {
  public:
   /// Throws std::invalid_argument when config.Validate(dim) is not empty.
-  Disturbance(const DisturbanceConfig& config, int dim, std::uint64_t seed);
+  /// Draws from the disturbance stream of `agent` for master seed `seed`
+  /// (random.hpp; agent 0 for a single agent).
+  Disturbance(const DisturbanceConfig& config, int dim, std::uint64_t seed, AgentIndex agent = 0);
 
   /// d(t) for t >= 0. Draws are made in order of their hold intervals, so the
   /// sequence depends only on the seed; calls must not go back in time past

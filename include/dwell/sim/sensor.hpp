@@ -28,8 +28,9 @@ using supervisor::Measurement;
 
 class Sensor {
  public:
-  /// `region` must outlive the sensor.
-  Sensor(const SensorConfig& config, const regions::Region& region, std::uint64_t seed);
+  /// `region` must outlive the sensor. Noise and dropout draw from the streams
+  /// of `agent` for master seed `seed` (random.hpp; agent 0 for a single agent).
+  Sensor(const SensorConfig& config, const regions::Region& region, std::uint64_t seed, AgentIndex agent = 0);
   /// A measurement of `x_true` at time t, or nothing when x_true ∉ F or the
   /// sample dropped out. No allocation.
   std::optional<Measurement> Sample(double t, const Vec& x_true);

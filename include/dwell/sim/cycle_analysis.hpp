@@ -1,0 +1,138 @@
+#pragma once
+/// The cycle analysis of one agent's run: from the excursions its supervisor
+/// planned, the crossings of ∂F its plant localised and a few true values per
+/// tick, the switching cycles (planned against actual dwell times, the value
+/// at exit, the peak outside) and the metrics the dissertation reports.
+///
+/// Fed during the loop (AddPlan, AddTick, AddCrossings: appends to arrays
+/// reserved for the run's ticks, no other work), evaluated once at the end
+/// (Finish). A world keeps one per agent. The metrics come from every tick,
+/// never from a decimated record. Not for a robot: it needs the true state.
+///
+/// How a cycle is matched with what physically happened: a cycle is one
+/// planned excursion; its spell outside F is the longest spell [exit, entry)
+/// whose exit lies in the excursion's window, from its start less the
+/// detection lag (feedback timeout + one tick) to the next excursion's start
+/// less the lag. Short grazes of ∂F around the exit are thereby ignored. A
+/// spell that never ended has entry −1 and counts as late once the run
+/// outlasts the deadline.
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "dwell/sim/design_facts.hpp"
+#include "dwell/sim/plant.hpp"
+
+namespace dwell::sim {
+
+/// One excursion: from the planner's decision to leave until the next entry.
+struct Cycle {
+  int index = 0;
+  double inside_start_s = 0.0;     ///< physical entry that began the preceding inside spell (0 for the first)
+  double planned_min_dwell_s = 0.0;
+  double excursion_start_s = 0.0;  ///< planner began the excursion (budget clock starts)
+  double planned_max_dwell_s = 0.0;
+  double exit_s = -1.0;            ///< physical exit from F (crossing time), -1 if none
+  double entry_s = -1.0;           ///< physical re-entry (crossing time), -1 if none
+  double actual_inside_s = 0.0;    ///< physical time in F before this exit
+  double actual_outside_s = 0.0;   ///< entry_s − exit_s
+  double value_at_exit = 0.0;      ///< true V_σ (ch. 3) or ‖ê‖ (ch. 4) at the physical exit, vs the threshold
+  double peak_outside = 0.0;       ///< peak true bounded value (V_σ or ‖e‖) while outside
+  double time_on_path_s = 0.0;     ///< time the trajectory spent in u2 (on the path)
+  bool late = false;               ///< re-entered after excursion_start + Δt_u (or never)
+  bool threshold_violated = false; ///< value_at_exit > threshold
+  bool bound_violated = false;     ///< peak_outside > upper bound
+};
+
+struct Metrics {
+  int cycles = 0;                   ///< excursions that ended with a re-entry
+  double mean_max_dwell_s = 0.0;    ///< average planned Δt_u
+  double mean_min_dwell_s = 0.0;    ///< average planned Δt_a
+  double planned_outside_inside_ratio = 0.0;  ///< mean Δt_u / mean Δt_a
+  double mean_outside_s = 0.0, mean_inside_s = 0.0;  ///< physical
+  double time_outside_inside_ratio = 0.0;            ///< physical
+  double path_share_of_max_dwell = 0.0;   ///< Σ time on path / Σ Δt_u, over completed cycles
+  double peak_e = 0, rms_e = 0, peak_e_hat = 0, rms_e_hat = 0, peak_e_tilde = 0, rms_e_tilde = 0, peak_z = 0, rms_z = 0;
+  double peak_V = 0.0;                     ///< true V_σ = ½‖z‖²
+  double peak_bounded_value = 0.0;         ///< V_σ (ch. 3) or ‖e‖ (ch. 4)
+  double upper_bound = 0.0, threshold = 0.0;
+  double peak_over_bound = 0.0;            ///< peak_bounded_value / upper_bound
+  int bound_violation_ticks = 0;           ///< ticks outside F with the true bounded value above its bound
+  int bound_violation_cycles = 0;          ///< excursions with such a tick
+  int threshold_violations = 0;            ///< exits with the threshold not met
+  int late_reentries = 0;                  ///< excursions that overran Δt_u (incl. one never ended)
+  /// Exits after less time in F than the planned minimum dwell (the agent
+  /// drifted out before the inside phase ended). Not a violation by itself:
+  /// the threshold at exit, which the minimum dwell exists to guarantee, is
+  /// checked separately.
+  int min_dwell_shortfalls = 0;
+  /// Violations of the theorems' promises: excursions whose bound was exceeded
+  /// (2-33), exits above the threshold (2-34), excursions that overran Δt_u.
+  int violations() const { return bound_violation_cycles + threshold_violations + late_reentries; }
+  std::int64_t ticks = 0;
+  double simulated_s = 0.0;
+  bool crossing_overflow = false;
+};
+
+/// What Finish() returns.
+struct CycleReport {
+  std::vector<Cycle> cycles;
+  Metrics metrics;
+};
+
+class CycleAnalysis {
+ public:
+  /// Ticks k = 0, 1, ... at t = k · control_period_s; `expected_ticks` (the
+  /// number of AddTick calls the run will make) only sizes the per-tick arrays.
+  CycleAnalysis(const DesignFacts& facts, double control_period_s, std::int64_t expected_ticks);
+
+  /// An excursion the planner began (in order of their starts).
+  void AddPlan(const PlannedExcursion& plan) { plans_.push_back(plan); }
+
+  /// Tick k's true errors (called once per tick, in order). `outside`: the
+  /// true state is outside F at the tick, as the crossings so far say;
+  /// `on_path`: the planner is in its path phase.
+  void AddTick(const TrueErrors& errors, bool outside, bool on_path) {
+    e_.Add(errors.e);
+    e_hat_.Add(errors.e_hat);
+    e_tilde_.Add(errors.e_tilde);
+    z_.Add(errors.z);
+    peak_V_ = std::max(peak_V_, errors.V);
+    tick_value_at_exit_.push_back(errors.value_at_exit);
+    tick_bounded_.push_back(errors.bounded);
+    tick_outside_.push_back(static_cast<unsigned char>(outside));
+    tick_on_path_.push_back(static_cast<unsigned char>(on_path));
+  }
+
+  /// The crossings the plant localised in one step (in time order).
+  void AddCrossings(const CrossingList& crossings) {
+    crossing_overflow_ = crossing_overflow_ || crossings.overflowed;
+    for (std::size_t i = 0; i < crossings.size; ++i) crossings_.push_back(crossings.items[i]);
+  }
+
+  /// The cycles and the metrics of the ticks added so far.
+  CycleReport Finish() const;
+
+ private:
+  /// Peak and sum of squares of one signal.
+  struct PeakRms {
+    double peak = 0.0, sum_sq = 0.0;
+    void Add(double v) {
+      peak = std::max(peak, v);
+      sum_sq += v * v;
+    }
+  };
+
+  DesignFacts facts_;
+  double T_;  ///< control period
+  PeakRms e_, e_hat_, e_tilde_, z_;
+  double peak_V_ = 0.0;
+  bool crossing_overflow_ = false;
+  std::vector<PlannedExcursion> plans_;
+  std::vector<Crossing> crossings_;
+  std::vector<double> tick_value_at_exit_, tick_bounded_;
+  std::vector<unsigned char> tick_outside_, tick_on_path_;
+};
+
+}  // namespace dwell::sim

@@ -1,0 +1,141 @@
+#pragma once
+/// The time-series recorder of one agent: one row per recorded tick with the
+/// true state, the supervisor's estimate, reference and command, its mode,
+/// phase, cycle, bound and budget, and the true errors. The columns are listed
+/// once, in ListAgentColumns below: adding a column is one line there.
+///
+/// Without a prefix the columns are those of every run directory's
+/// timeseries.csv (t, x_0.., x_hat_0.., x_sigma_0.., v_0.., mode, ...). With a
+/// prefix ("relay.", "e1.") every agent column is prefixed (relay.x_0,
+/// e1.x_hat_0), so a world can keep several agents side by side: either one
+/// Recorder per agent, or one row assembled from each agent's WriteRow after a
+/// single "t" (Options::time_column = false).
+///
+/// Record() is called every tick and keeps tick 0 and then one tick in
+/// `record_every`; the only allocation is the table's growth (Reserve()
+/// avoids it for a run of known length). Not a metrics source: metrics come
+/// from every tick (cycle_analysis.hpp), never from the decimated record.
+
+#include <algorithm>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dwell/math/vector.hpp"
+#include "dwell/sim/design_facts.hpp"
+#include "dwell/supervisor/supervisor.hpp"
+
+namespace dwell::sim {
+
+/// Column names and row-major values.
+struct Table {
+  std::vector<std::string> columns;
+  std::vector<double> values;  ///< rows × columns
+  std::size_t rows() const { return columns.empty() ? 0 : values.size() / columns.size(); }
+};
+
+/// One tick of one agent as the recorder sees it (references, nothing copied).
+struct AgentTick {
+  const Vec& x;                        ///< true state (dim n)
+  const Vec& v;                        ///< command applied over the next period (dim n)
+  bool inside;                         ///< true state in F at this tick
+  const supervisor::Status& status;    ///< the supervisor's status after this tick's Step
+  const TrueErrors& errors;            ///< CalcTrueErrors of this tick
+};
+
+/// The agent columns, each listed once: `columns.Scalar(name, value)` or
+/// `columns.Vector(name, value)` (name_0 .. name_{n-1}), where value maps an
+/// AgentTick to a double or to a Vec of dim n. The supervisor's Status is read
+/// here (and in design_facts.hpp) only.
+template <class Columns>
+void ListAgentColumns(Columns& columns) {
+  using supervisor::Mode;
+  columns.Vector("x", [](const AgentTick& a) -> const Vec& { return a.x; });
+  columns.Vector("x_hat", [](const AgentTick& a) -> const Vec& { return a.status.x_hat; });
+  columns.Vector("x_sigma", [](const AgentTick& a) -> const Vec& { return a.status.x_sigma; });
+  columns.Vector("v", [](const AgentTick& a) -> const Vec& { return a.v; });
+  columns.Scalar("mode", [](const AgentTick& a) { return static_cast<double>(a.status.mode == Mode::kDenied); });
+  columns.Scalar("inside", [](const AgentTick& a) { return static_cast<double>(a.inside); });
+  columns.Scalar("phase", [](const AgentTick& a) { return static_cast<double>(a.status.phase); });
+  columns.Scalar("cycle", [](const AgentTick& a) { return static_cast<double>(a.status.cycle); });
+  columns.Scalar("e", [](const AgentTick& a) { return a.errors.e; });
+  columns.Scalar("e_hat", [](const AgentTick& a) { return a.errors.e_hat; });
+  columns.Scalar("e_tilde", [](const AgentTick& a) { return a.errors.e_tilde; });
+  columns.Scalar("z", [](const AgentTick& a) { return a.errors.z; });
+  columns.Scalar("V", [](const AgentTick& a) { return a.errors.V; });
+  columns.Scalar("bounded", [](const AgentTick& a) { return a.errors.bounded; });
+  columns.Scalar("bound", [](const AgentTick& a) { return a.status.worst_case_bound; });
+  columns.Scalar("budget_left", [](const AgentTick& a) { return a.status.budget_left_s; });
+}
+
+class Recorder {
+ public:
+  struct Options {
+    /// Prepended to every agent column ("relay." gives relay.x_0); empty: the
+    /// single-agent names. Not applied to "t", the world's clock.
+    std::string prefix;
+    /// A "t" column first. A world that assembles one row from several
+    /// agents' WriteRow writes t once itself and sets this false.
+    bool time_column = true;
+    int record_every = 1;  ///< keep tick 0 and then one tick in record_every (>= 1)
+  };
+
+  /// Agent of state dimension `dim` (1..kMaxStateDim). Throws
+  /// std::invalid_argument for a bad dimension or record_every < 1.
+  Recorder(int dim, Options options);
+  explicit Recorder(int dim) : Recorder(dim, Options{}) {}
+
+  /// Column names: "t" (if time_column), then the prefixed agent columns.
+  const std::vector<std::string>& columns() const { return table_.columns; }
+  /// Number of agent cells WriteRow writes (columns() less "t").
+  std::size_t agent_width() const { return agent_width_; }
+
+  /// Reserves rows for ticks 0..last_tick.
+  void Reserve(std::int64_t last_tick);
+
+  /// Called once per tick, in order; appends a row at tick 0 and then every
+  /// record_every-th tick.
+  void Record(double t, const AgentTick& tick) {
+    if (--countdown_ != 0) return;
+    countdown_ = options_.record_every;
+    double* cell = row_.data();
+    if (options_.time_column) *cell++ = t;
+    cell = WriteRow(tick, cell);
+    table_.values.insert(table_.values.end(), row_.data(), cell);
+  }
+
+  /// Writes this agent's agent_width() cells of one row from `cell`; returns one past the last.
+  double* WriteRow(const AgentTick& tick, double* cell) const {
+    RowWriter writer{tick, cell, dim_};
+    ListAgentColumns(writer);
+    return writer.cell;
+  }
+
+  const Table& table() const { return table_; }
+  /// Moves the table out; the recorder is empty afterwards.
+  Table TakeTable() { return std::move(table_); }
+
+ private:
+  struct RowWriter {
+    const AgentTick& tick;
+    double* cell;
+    int dim;
+    template <class Value>
+    void Scalar(const char* /*name*/, Value value) {
+      *cell++ = value(tick);
+    }
+    template <class Value>
+    void Vector(const char* /*name*/, Value value) {
+      cell = std::copy_n(value(tick).data(), dim, cell);
+    }
+  };
+
+  int dim_;
+  Options options_;
+  std::size_t agent_width_ = 0;
+  long countdown_ = 1;  ///< tick 0 is recorded
+  std::vector<double> row_;
+  Table table_;
+};
+
+}  // namespace dwell::sim

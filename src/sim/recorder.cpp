@@ -1,0 +1,48 @@
+#include "dwell/sim/recorder.hpp"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+namespace dwell::sim {
+namespace {
+
+/// Collects the column names of ListAgentColumns.
+struct NameCollector {
+  std::vector<std::string>& names;
+  const std::string& prefix;
+  int dim;
+  template <class Value>
+  void Scalar(const char* name, Value /*value*/) {
+    names.push_back(prefix + name);
+  }
+  template <class Value>
+  void Vector(const char* name, Value /*value*/) {
+    for (int i = 0; i < dim; ++i) names.push_back(fmt::format("{}{}_{}", prefix, name, i));
+  }
+};
+
+}  // namespace
+
+Recorder::Recorder(int dim, Options options) : dim_(dim), options_(std::move(options)) {
+  if (dim < 1 || dim > kMaxStateDim) {
+    throw std::invalid_argument(fmt::format("recorder: dim = {}; expected 1..{}", dim, kMaxStateDim));
+  }
+  if (options_.record_every < 1) {
+    throw std::invalid_argument(fmt::format("recorder: record_every = {}; expected >= 1", options_.record_every));
+  }
+  if (options_.time_column) table_.columns.emplace_back("t");
+  const std::size_t before = table_.columns.size();
+  NameCollector collector{table_.columns, options_.prefix, dim_};
+  ListAgentColumns(collector);
+  agent_width_ = table_.columns.size() - before;
+  row_.resize(table_.columns.size());
+}
+
+void Recorder::Reserve(std::int64_t last_tick) {
+  if (last_tick < 0) return;
+  const auto rows = static_cast<std::size_t>(last_tick / options_.record_every + 2);
+  table_.values.reserve(rows * table_.columns.size());
+}
+
+}  // namespace dwell::sim
