@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
-#include <stdexcept>
+#include <utility>
+
+#include "dwell/error.hpp"
 
 namespace dwell::sim {
 namespace {
@@ -26,10 +28,11 @@ struct NameCollector {
 
 Recorder::Recorder(int dim, Options options) : dim_(dim), options_(std::move(options)) {
   if (dim < 1 || dim > kMaxStateDim) {
-    throw std::invalid_argument(fmt::format("recorder: dim = {}; expected 1..{}", dim, kMaxStateDim));
+    throw InvalidParameter("dim", fmt::format("recorder: dim = {}; expected 1..{}", dim, kMaxStateDim));
   }
   if (options_.record_every < 1) {
-    throw std::invalid_argument(fmt::format("recorder: record_every = {}; expected >= 1", options_.record_every));
+    throw InvalidParameter(
+        "record_every", fmt::format("recorder: record_every = {}; expected >= 1", options_.record_every));
   }
   if (options_.time_column) table_.columns.emplace_back("t");
   const std::size_t before = table_.columns.size();

@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dwell/math/vector.hpp"
@@ -81,7 +82,7 @@ class Recorder {
   };
 
   /// Agent of state dimension `dim` (1..kMaxStateDim). Throws
-  /// std::invalid_argument for a bad dimension or record_every < 1.
+  /// InvalidParameter ("dim", "record_every") for a bad dimension or record_every < 1.
   Recorder(int dim, Options options);
   explicit Recorder(int dim) : Recorder(dim, Options{}) {}
 
