@@ -35,10 +35,11 @@ import numpy as np
 import _dwell
 
 from ._files import write_atomically
+from ._overrides import override_strings, yaml_value
 
-# dwell._api imports this module at its end (and re-exports sweep, SweepResult,
-# SweepSpec, make_spec as dwell.<name>); its helpers are imported where used,
-# so there is no import cycle whichever module is imported first.
+# dwell._api imports this module and re-exports sweep, SweepResult, SweepSpec
+# and make_spec as dwell.<name>; this module imports only the lower
+# dwell._overrides and dwell._files, never dwell._api.
 
 _sw = _dwell.sweep
 SweepSpec = _sw.SweepSpec
@@ -59,8 +60,6 @@ def _grid_axes(grid: Any) -> list:
     """Grid axes from {key: [values]}, ["key=v1,v2", ...] or GridAxis objects. Values that are not str
     are written as YAML (:func:`dwell.yaml_value`); a str is used verbatim, so it appears in the table
     exactly as given (as `dwell sweep --grid key=v1,v2` does)."""
-    from ._api import yaml_value
-
     if grid is None:
         return []
     axes = []
@@ -90,8 +89,6 @@ def make_spec(spec: Any) -> SweepSpec:
     ``duration_s`` (``--duration``). Raises InvalidParameter (ValueError) for a
     malformed spec, TypeError for an unknown key.
     """
-    from ._api import override_strings
-
     if isinstance(spec, SweepSpec):
         return spec
     if not isinstance(spec, Mapping):
@@ -123,21 +120,10 @@ def make_spec(spec: Any) -> SweepSpec:
     return out
 
 
-def _spec_state(spec: SweepSpec) -> tuple:
-    """Plain-data form of a spec (what the Dask tasks carry)."""
-    return (spec.scenario, list(spec.overrides), [(a.key, list(a.values)) for a in spec.grid],
-            spec.samples_per_point, spec.master_seed)
-
-
-def _spec_from_state(state: tuple) -> SweepSpec:
-    scenario, overrides, grid, samples, seed = state
-    return SweepSpec(scenario=scenario, overrides=overrides, grid=[_sw.GridAxis(k, v) for k, v in grid],
-                     samples_per_point=samples, master_seed=seed)
-
-
-def run_sample_line(index: int, state: tuple) -> tuple[int, str]:
-    """One sample's CSV line (the Dask task; also usable with any executor)."""
-    return index, _sw.format_row(_sw.run_sample(_spec_from_state(state), index))
+def run_sample_line(index: int, spec: SweepSpec) -> tuple[int, str]:
+    """One sample's CSV line (the Dask task; also usable with any executor). A SweepSpec pickles
+    itself (its C++ bindings), so a task carries the spec as it is."""
+    return index, _sw.format_row(_sw.run_sample(spec, index))
 
 
 class SweepResult:
@@ -168,10 +154,7 @@ class SweepResult:
 
     def summary(self) -> list[dict]:
         """Per grid point: samples, violations, worst and mean peak/bound, mean dwell times."""
-        fields = ("grid_point", "grid_values", "samples", "samples_with_violations", "violations",
-                  "bound_violations", "threshold_violations", "late_reentries", "cycles", "max_peak_over_bound",
-                  "mean_peak_over_bound", "mean_max_dwell_s", "mean_min_dwell_s", "mean_rms_e", "max_peak_e")
-        return [{f: getattr(p, f) for f in fields} for p in _sw.summarize(self.spec, self.rows)]
+        return [p.to_dict() for p in _sw.summarize(self.spec, self.rows)]
 
     def to_pandas(self):
         """results.csv as a pandas DataFrame."""
@@ -208,11 +191,10 @@ def sweep(spec: Any, client: Any = None, *, jobs: int | None = None) -> SweepRes
     spec = make_spec(spec)
     _sw.check_spec(spec)
     count = _sw.sample_count(spec)
-    state = _spec_state(spec)
     if client is not None:
         if jobs is not None:
             raise TypeError("sweep: jobs applies to local runs; the Dask cluster decides its own parallelism")
-        futures = client.map(run_sample_line, range(count), state=state, pure=True)
+        futures = client.map(run_sample_line, range(count), spec=spec, pure=True)
         lines = client.gather(futures)
     else:
         if jobs is None:
@@ -220,8 +202,8 @@ def sweep(spec: Any, client: Any = None, *, jobs: int | None = None) -> SweepRes
         if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
             raise ValueError(f"sweep: jobs = {jobs!r}; expected an integer >= 1")
         if jobs == 1 or count <= 1:
-            lines = [run_sample_line(i, state) for i in range(count)]
+            lines = [run_sample_line(i, spec) for i in range(count)]
         else:
             with ThreadPoolExecutor(max_workers=min(jobs, count)) as pool:
-                lines = list(pool.map(lambda i: run_sample_line(i, state), range(count)))
+                lines = list(pool.map(lambda i: run_sample_line(i, spec), range(count)))
     return SweepResult(spec, list(lines))

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "common.hpp"
@@ -39,6 +40,14 @@ SweepSpec SpecFromState(const py::tuple& t) {
   s.samples_per_point = t[3].cast<std::size_t>();
   s.master_seed = t[4].cast<std::uint64_t>();
   return s;
+}
+
+/// A read-only attribute per column of `columns` (the table's one list of columns).
+template <class Class, class Columns>
+void DefColumns(Class& cls, const Columns& columns) {
+  for (const auto& column : columns) {
+    std::visit([&](auto member) { cls.def_readonly(column.name, member, column.doc); }, column.member);
+  }
 }
 
 void RequireIndex(const SweepSpec& spec, std::size_t index) {
@@ -119,20 +128,9 @@ void InitSweep(py::module_& m) {
   row.def_readonly("index", &SampleRow::index)
       .def_readonly("seed", &SampleRow::seed)
       .def_readonly("grid_point", &SampleRow::grid_point)
-      .def_readonly("grid_values", &SampleRow::grid_values)
-      .def_readonly("cycles", &SampleRow::cycles)
-      .def_readonly("violations", &SampleRow::violations)
-      .def_readonly("bound_violations", &SampleRow::bound_violations, "(2-33)")
-      .def_readonly("threshold_violations", &SampleRow::threshold_violations, "(2-34)")
-      .def_readonly("late_reentries", &SampleRow::late_reentries)
-      .def_readonly("peak_over_bound", &SampleRow::peak_over_bound)
-      .def_readonly("peak_bounded_value", &SampleRow::peak_bounded_value)
-      .def_readonly("upper_bound", &SampleRow::upper_bound)
-      .def_readonly("mean_max_dwell_s", &SampleRow::mean_max_dwell_s)
-      .def_readonly("mean_min_dwell_s", &SampleRow::mean_min_dwell_s)
-      .def_readonly("rms_e", &SampleRow::rms_e)
-      .def_readonly("peak_e", &SampleRow::peak_e)
-      .def("format", &FormatRow, "The row's CSV line (no newline), as results.csv.")
+      .def_readonly("grid_values", &SampleRow::grid_values);
+  DefColumns(row, kSampleMetricColumns);
+  row.def("format", &FormatRow, "The row's CSV line (no newline), as results.csv.")
       .def(py::pickle(
           [](const SampleRow& r) { return py::make_tuple(FormatRow(r), r.grid_values.size()); },
           [](const py::tuple& t) { return ParseRow(t[0].cast<std::string>(), t[1].cast<std::size_t>()); }));
@@ -164,22 +162,21 @@ void InitSweep(py::module_& m) {
   m.def("parse_shard", &ParseShard, "text"_a, "'k/N' with 1 <= k <= N.");
   m.def("shard_indices", &ShardIndices, "spec"_a, "shard"_a);
 
-  py::class_<PointSummary>(m, "PointSummary", "Statistics of one grid point over its samples.")
-      .def_readonly("grid_point", &PointSummary::grid_point)
-      .def_readonly("grid_values", &PointSummary::grid_values)
-      .def_readonly("samples", &PointSummary::samples)
-      .def_readonly("samples_with_violations", &PointSummary::samples_with_violations)
-      .def_readonly("violations", &PointSummary::violations)
-      .def_readonly("bound_violations", &PointSummary::bound_violations)
-      .def_readonly("threshold_violations", &PointSummary::threshold_violations)
-      .def_readonly("late_reentries", &PointSummary::late_reentries)
-      .def_readonly("cycles", &PointSummary::cycles)
-      .def_readonly("max_peak_over_bound", &PointSummary::max_peak_over_bound)
-      .def_readonly("mean_peak_over_bound", &PointSummary::mean_peak_over_bound)
-      .def_readonly("mean_max_dwell_s", &PointSummary::mean_max_dwell_s)
-      .def_readonly("mean_min_dwell_s", &PointSummary::mean_min_dwell_s)
-      .def_readonly("mean_rms_e", &PointSummary::mean_rms_e)
-      .def_readonly("max_peak_e", &PointSummary::max_peak_e);
+  py::class_<PointSummary> point(m, "PointSummary", "Statistics of one grid point over its samples.");
+  point.def_readonly("grid_point", &PointSummary::grid_point).def_readonly("grid_values", &PointSummary::grid_values);
+  DefColumns(point, kPointSummaryColumns);
+  point.def(
+      "to_dict",
+      [](const PointSummary& p) {
+        py::dict out;
+        out["grid_point"] = p.grid_point;
+        out["grid_values"] = p.grid_values;
+        for (const auto& column : kPointSummaryColumns) {
+          std::visit([&](auto member) { out[column.name] = p.*member; }, column.member);
+        }
+        return out;
+      },
+      "grid_point, grid_values, then the columns of summary.csv in order (kPointSummaryColumns).");
   m.def("summarize", &Summarize, "spec"_a, "rows"_a, "Per grid point statistics of `rows` (sorted by index).");
 
   py::class_<SweepProgress>(m, "SweepProgress")

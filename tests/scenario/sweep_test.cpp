@@ -14,6 +14,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "dwell/error.hpp"
@@ -172,6 +173,45 @@ TEST(SweepRow, FormatAndParseRoundTripWithQuotedGridValues) {
             "mean_min_dwell_s,rms_e,peak_e");
 }
 
+TEST(SweepRow, SummariesUseTheRowsAsWritten) {
+  SampleRow r;
+  r.index = 3;
+  r.seed = 9;
+  r.grid_values = {"1"};
+  r.cycles = 2;
+  r.peak_over_bound = 1.0 / 3.0;
+  r.mean_max_dwell_s = 2.0 / 3.0;
+  r.rms_e = 0.1 + 0.2;  // 0.30000000000000004, written as 0.3
+  const SampleRow rounded = RoundAsWritten(r);
+  EXPECT_NE(rounded.peak_over_bound, r.peak_over_bound);  // 12 significant digits, not the double
+  EXPECT_EQ(rounded.rms_e, 0.3);
+  const SampleRow parsed = ParseRow(FormatRow(r), 1);
+  EXPECT_EQ(FormatRow(rounded), FormatRow(parsed));
+  for (const auto& column : kSampleMetricColumns) {
+    std::visit([&](auto member) { EXPECT_EQ(rounded.*member, parsed.*member) << column.name; }, column.member);
+  }
+  // Summarize gives the same statistics for the fresh row and the row read back.
+  SweepSpec spec;
+  spec.scenario = "ch4-reset";
+  spec.grid = {{"disturbance.scale", {"1"}}};
+  spec.samples_per_point = 4;
+  const PointSummary fresh = Summarize(spec, {r}).at(0), read = Summarize(spec, {parsed}).at(0);
+  for (const auto& column : kPointSummaryColumns) {
+    std::visit([&](auto member) { EXPECT_EQ(fresh.*member, read.*member) << column.name; }, column.member);
+  }
+  EXPECT_EQ(fresh.mean_peak_over_bound, parsed.peak_over_bound);
+}
+
+TEST(SweepRow, EveryColumnIsInTheHeaderOnceAndInStructOrder) {
+  const std::string header = FormatHeader(std::vector<std::string>{});
+  std::string names = "index,seed,grid_point";
+  for (const auto& column : kSampleMetricColumns) names += std::string(",") + column.name;
+  EXPECT_EQ(header, names);
+  std::set<std::string> unique;
+  for (const auto& column : kSampleMetricColumns) EXPECT_TRUE(unique.insert(column.name).second) << column.name;
+  for (const auto& column : kPointSummaryColumns) EXPECT_TRUE(unique.insert(std::string("summary.") + column.name).second);
+}
+
 // ---- determinism ----------------------------------------------------------
 
 TEST(Sweep, ResultsAreByteIdenticalForOneAndTwoThreads) {
@@ -262,6 +302,28 @@ TEST(Sweep, MergedShardsEqualTheUnshardedTable) {
 }
 
 // ---- resume ---------------------------------------------------------------
+
+TEST(Sweep, MergeComparesGridsAsValuesNotAsText) {
+  // Shard 1/2 has one value "1,2"; shard 2/2 has the values "1" and "2": both
+  // print as --grid a=1,2, yet they are different sweeps.
+  const auto write_shard = [](const std::string& name, const std::string& shard, const std::string& values) {
+    const fs::path dir = Scratch(name);
+    fs::create_directories(dir);
+    Spit(dir / "sweep.json", R"({"format": "dwell-sweep-1", "scenario": "ch4-reset", "overrides": [],
+      "grid": [{"key": "a", "values": )" + values + R"(}], "samples_per_point": 1, "master_seed": 1,
+      "shard": ")" + shard + R"(", "scenario_fingerprint": "0"})");
+    return dir;
+  };
+  const fs::path one = write_shard("grid-text-1", "1/2", R"(["1,2"])");
+  const fs::path two = write_shard("grid-text-2", "2/2", R"(["1", "2"])");
+  SampleRow row;  // shard 1/2 finished: its one sample, index 0
+  row.seed = SampleSeed(1, 0);
+  row.grid_values = {"1,2"};
+  Spit(one / "results.csv", FormatHeader(std::vector<std::string>{"a"}) + "\n" + FormatRow(row) + "\n");
+  const auto [key, message] = dwell::testing::MessageOf([&] { MergeSweeps({one, two}, Scratch("grid-text-m")); });
+  EXPECT_EQ(key, "--grid") << message;
+  EXPECT_NE(message.find(R"(grid [{"key":"a","values":["1","2"]}])"), std::string::npos) << message;
+}
 
 TEST(Sweep, ResumeRecomputesExactlyTheMissingSamples) {
   const SweepSpec spec = SmallSpec();

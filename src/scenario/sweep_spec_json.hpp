@@ -1,0 +1,26 @@
+#pragma once
+// The JSON form of a sweep spec (private to src/scenario): sweep.json holds
+// SpecJson, summary.json repeats its grid (GridJson).
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+#include "dwell/scenario/sweep_spec.hpp"
+
+namespace dwell::scenario::sweep_detail {
+
+/// The "format" of sweep.json.
+inline constexpr const char* kSweepFormat = "dwell-sweep-1";
+
+/// [{"key": ..., "values": [...]}, ...], one object per axis, in order.
+nlohmann::json GridJson(const std::vector<GridAxis>& grid);
+
+/// sweep.json: format, the spec's fields, the shard ("k/N") and the
+/// fingerprint of the scenario text.
+nlohmann::json SpecJson(const SweepSpec& spec, const Shard& shard, const std::string& fingerprint);
+
+/// The spec of a SpecJson. Throws nlohmann::json::exception when a field is missing or of another type.
+SweepSpec SpecFromJson(const nlohmann::json& j);
+
+}  // namespace dwell::scenario::sweep_detail
