@@ -58,7 +58,7 @@ def _invalid(parameter: str, message: str) -> Exception:
 
 def _grid_axes(grid: Any) -> list:
     """Grid axes from {key: [values]}, ["key=v1,v2", ...] or GridAxis objects. Values that are not str
-    are written as YAML (:func:`dwell.yaml_value`); a str is used verbatim, so it appears in the table
+    are written as YAML (:func:`dwell._overrides.yaml_value`); a str is used verbatim, so it appears in the table
     exactly as given (as `dwell sweep --grid key=v1,v2` does)."""
     if grid is None:
         return []

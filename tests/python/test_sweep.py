@@ -50,6 +50,20 @@ def test_dwell_sweep_is_the_function():
     assert callable(dwell.sweep) and dwell.sweep is dsweep.sweep  # the package forwards to dwell._api
 
 
+def test_imports_go_one_way():
+    import ast
+
+    package = Path(dsweep.__file__).parent
+
+    def imported(module: str) -> set[str]:
+        tree = ast.parse((package / f"{module}.py").read_text())
+        return {node.module for node in ast.walk(tree) if isinstance(node, ast.ImportFrom) and node.level == 1}
+
+    assert "_api" not in imported("_sweep") and "_overrides" in imported("_sweep")
+    assert imported("_overrides") == set()
+    assert {"_sweep", "_overrides"} <= imported("_api")
+
+
 def test_spec_from_a_dict_matches_the_cli_spec():
     spec = dsweep.make_spec(SPEC)
     assert spec.scenario == "ch3-sim" and spec.samples_per_point == 3 and spec.master_seed == 11
@@ -81,6 +95,15 @@ def test_local_table_equals_the_cpp_engine_with_one_and_two_jobs(local_table, tm
         report = _dwell.sweep.run_sweep(spec, str(directory), jobs=jobs)
         assert report.total == 6 and report.computed == 6
         assert (directory / "results.csv").read_text() == local_table
+    # SweepResult.summary() has summary.csv's columns, in order, and its values.
+    header, *points = (directory / "summary.csv").read_text().splitlines()
+    summary = dsweep.SweepResult(spec, list(enumerate(local_table.splitlines()[1:]))).summary()
+    assert list(summary[0]) == ["grid_point", "grid_values"] + header.split(",")[2:]
+    assert len(points) == len(summary) == 2
+    for p, line in zip(summary, points):
+        cells = line.split(",")
+        assert cells[:2] == [str(p["grid_point"]), p["grid_values"][0]]
+        assert cells[2:] == [format(v, ".12g") if isinstance(v, float) else str(v) for v in list(p.values())[2:]]
 
 
 def test_local_table_equals_dwell_sweep_on_the_command_line(local_table, tmp_path):
