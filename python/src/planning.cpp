@@ -164,7 +164,7 @@ void InitPlanning(py::module_& m) {
       "Switching trajectory x_bar_d (3-24) / auxiliary trajectory x_sigma (4-20), (4-21): blends between the\n"
       "path g, the boundary point x_b (or x_int) and the cushion x_eps with H(S, q, r) = S q + (1 - S) r.\n"
       "Immutable; the schedule is a SwitchingSchedule the caller owns.")
-      .def(py::init([](std::shared_ptr<regions::Region> region, std::shared_ptr<Path> path,
+      .def(py::init([](std::shared_ptr<regions::ShapedRegion> region, std::shared_ptr<Path> path,
                        SwitchingTrajectoryOptions o) {
              return std::make_shared<SwitchingTrajectory>(std::move(region), std::move(path), std::move(o));
            }),

@@ -1,11 +1,17 @@
-/// include/dwell/regions/: feedback regions F (ball/disc, convex polygon, union).
+/// include/dwell/regions/: feedback regions F (membership Region, ShapedRegion: ball/disc, convex polygon,
+/// union).
 /// Every map returns fresh numpy arrays; (x_b, x_b_dot) and (x_eps, x_eps_dot)
 /// come back as tuples.
 
+#include <fmt/format.h>
+
 #include <string>
 #include <tuple>
+#include <utility>
+#include <vector>
 
 #include "common.hpp"
+#include "dwell/math/validate.hpp"
 #include "dwell/regions/ball.hpp"
 #include "dwell/regions/polygon.hpp"
 #include "dwell/regions/region.hpp"
@@ -29,8 +35,8 @@ void InitRegions(py::module_& m) {
 
   py::class_<Region, std::shared_ptr<Region>>(
       m, "Region",
-      "Where the agent gets state feedback (Sections 3.2, 4.2). Witness w(x) < 0 inside, 0 on the boundary,\n"
-      "> 0 outside; boundary projection x_b; cushion x_eps = x_b + Phi (4-16); inscribed ball.")
+      "Where the agent gets state feedback (Sections 3.2, 4.2): membership only. Witness w(x) < 0 inside,\n"
+      "0 on the boundary, > 0 outside. ShapedRegion adds the planning geometry.")
       .def_property_readonly("dim", &Region::dim, "state dimension n")
       .def(
           "witness",
@@ -39,6 +45,8 @@ void InitRegions(py::module_& m) {
             return r.Witness(x);
           },
           "x"_a, "Continuous witness w(x) (a signed distance where cheap).")
+      .def("witness_lipschitz", &Region::WitnessLipschitz,
+           "L with |w(x) - w(y)| <= L |x - y| (1 for a signed distance; inf when unknown).")
       .def(
           "contains",
           [](const Region& r, const Vec& x) {
@@ -46,9 +54,16 @@ void InitRegions(py::module_& m) {
             return r.Contains(x);
           },
           "x"_a, "x in F iff witness(x) <= 0 (F is closed).")
+      .def("describe", &Region::Describe)
+      .def("__repr__", [](const Region& r) { return "<Region " + r.Describe() + ">"; });
+
+  py::class_<ShapedRegion, Region, std::shared_ptr<ShapedRegion>>(
+      m, "ShapedRegion",
+      "A Region a switching trajectory can plan against (Sections 3.5, 4.4): boundary projection x_b,\n"
+      "cushion x_eps = x_b + Phi (4-16), inscribed ball.")
       .def(
           "project_to_boundary",
-          [](const Region& r, const Vec& x, const std::optional<Vec>& x_dot) {
+          [](const ShapedRegion& r, const Vec& x, const std::optional<Vec>& x_dot) {
             RequireDim("x", x, r.dim(), kWhose);
             const Vec v = x_dot ? *x_dot : Vec::Zero(r.dim());
             RequireDim("x_dot", v, r.dim(), kWhose);
@@ -60,7 +75,7 @@ void InitRegions(py::module_& m) {
           "(x_b, x_b_dot): closest point on the boundary (Sections 3.5, 4.4) and x_b_dot = (dx_b/dx) x_dot.")
       .def(
           "cushion",
-          [](const Region& r, const Vec& x_b, const std::optional<Vec>& x_b_dot, double depth) {
+          [](const ShapedRegion& r, const Vec& x_b, const std::optional<Vec>& x_b_dot, double depth) {
             RequireDim("x_b", x_b, r.dim(), kWhose);
             const Vec v = x_b_dot ? *x_b_dot : Vec::Zero(r.dim());
             RequireDim("x_b_dot", v, r.dim(), kWhose);
@@ -71,13 +86,11 @@ void InitRegions(py::module_& m) {
           "x_b"_a, "x_b_dot"_a = py::none(), "depth"_a = 0.0,
           "(x_eps, x_eps_dot): cushion x_eps = x_b + Phi pointing into F (4-16); depth clamped to\n"
           "[0, max_cushion_depth()].")
-      .def("inscribed_ball", &Region::InscribedBall, "Largest ball inside F (in the constrained components).")
-      .def("max_cushion_depth", &Region::MaxCushionDepth,
-           "Largest depth for which the ball of that radius around every cushion point lies in F.")
-      .def("describe", &Region::Describe)
-      .def("__repr__", [](const Region& r) { return "<Region " + r.Describe() + ">"; });
+      .def("inscribed_ball", &ShapedRegion::InscribedBall, "Largest ball inside F (in the constrained components).")
+      .def("max_cushion_depth", &ShapedRegion::MaxCushionDepth,
+           "Largest depth for which the ball of that radius around every cushion point lies in F.");
 
-  py::class_<BallRegion, Region, std::shared_ptr<BallRegion>>(
+  py::class_<BallRegion, ShapedRegion, std::shared_ptr<BallRegion>>(
       m, "BallRegion", "F = {x : |P x - c| <= r}: interval, disc or ball in the chosen components (Sections 3.6, 4.6).")
       .def(py::init<int, std::vector<int>, const Vec&, double>(), "dim"_a, "components"_a, "center"_a, "radius"_a,
            "dim: state dimension; components: constrained indices (e.g. [0, 1]); center: one entry per\n"
@@ -86,7 +99,7 @@ void InitRegions(py::module_& m) {
       .def_property_readonly("center", &BallRegion::center)
       .def_property_readonly("radius", &BallRegion::radius);
 
-  py::class_<PolygonRegion, Region, std::shared_ptr<PolygonRegion>>(
+  py::class_<PolygonRegion, ShapedRegion, std::shared_ptr<PolygonRegion>>(
       m, "PolygonRegion", "A strictly convex polygon in two components of the state (stored counter-clockwise).")
       .def(py::init([](int dim, std::array<int, 2> components, const std::vector<std::array<double, 2>>& vertices) {
              std::vector<Eigen::Vector2d> v;
@@ -109,25 +122,47 @@ void InitRegions(py::module_& m) {
                              },
                              "(m, 2) array, counter-clockwise");
 
-  py::class_<UnionRegion, Region, std::shared_ptr<UnionRegion>>(
-      m, "UnionRegion", "F = F_1 u ... u F_m over the same state space (exact outside F, conservative inside).")
+  // One helper per kind over UnionOf<Member>: members and deepest_member are the same code for both.
+  const auto union_members = [](const auto& u) {
+    std::vector<std::shared_ptr<Region>> out;
+    for (const auto& r : u.members()) out.push_back(std::const_pointer_cast<Region>(RegionPtr(r)));
+    return out;
+  };
+  const auto deepest_member = [](const auto& u, const Vec& x) {
+    RequireDim("x", x, u.dim(), kWhose);
+    return u.DeepestMember(x);
+  };
+
+  py::class_<UnionRegion, ShapedRegion, std::shared_ptr<UnionRegion>>(
+      m, "UnionRegion", "F = F_1 u ... u F_m of shaped regions over the same state space, itself shaped (exact outside F,\n"
+      "conservative inside). A union with a membership-only member is a MembershipUnion.")
       .def(py::init([](const std::vector<std::shared_ptr<Region>>& members) {
-             return std::make_shared<UnionRegion>(std::vector<RegionPtr>(members.begin(), members.end()));
+             std::vector<ShapedRegionPtr> shaped;
+             for (std::size_t k = 0; k < members.size(); ++k) {
+               auto as_shaped = std::dynamic_pointer_cast<const ShapedRegion>(RegionPtr(members[k]));
+               if (members[k] && !as_shaped) {
+                 dwell::detail::Fail("UnionRegion", fmt::format("members[{}]", k), members[k]->Describe(),
+                                     "a shaped region (ball, polygon or a union of those); use MembershipUnion "
+                                     "for membership-only members");
+               }
+               shaped.push_back(std::move(as_shaped));
+             }
+             return std::make_shared<UnionRegion>(std::move(shaped));
            }),
            "members"_a)
-      .def_property_readonly("members",
-                             [](const UnionRegion& u) {
-                               std::vector<std::shared_ptr<Region>> out;
-                               for (const auto& r : u.members()) out.push_back(std::const_pointer_cast<Region>(r));
-                               return out;
-                             })
-      .def(
-          "deepest_member",
-          [](const UnionRegion& u, const Vec& x) {
-            RequireDim("x", x, u.dim(), kWhose);
-            return u.DeepestMember(x);
-          },
-          "x"_a, "Index of the member with the smallest witness at x.");
+      .def_property_readonly("members", [union_members](const UnionRegion& u) { return union_members(u); })
+      .def("deepest_member", [deepest_member](const UnionRegion& u, const Vec& x) { return deepest_member(u, x); },
+           "x"_a, "Index of the member with the smallest witness at x.");
+
+  py::class_<MembershipUnion, Region, std::shared_ptr<MembershipUnion>>(
+      m, "MembershipUnion", "F = F_1 u ... u F_m of any regions over the same state space: membership only.")
+      .def(py::init([](const std::vector<std::shared_ptr<Region>>& members) {
+             return std::make_shared<MembershipUnion>(std::vector<RegionPtr>(members.begin(), members.end()));
+           }),
+           "members"_a)
+      .def_property_readonly("members", [union_members](const MembershipUnion& u) { return union_members(u); })
+      .def("deepest_member", [deepest_member](const MembershipUnion& u, const Vec& x) { return deepest_member(u, x); },
+           "x"_a, "Index of the member with the smallest witness at x.");
 }
 
 }  // namespace dwell::python

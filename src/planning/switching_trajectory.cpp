@@ -175,7 +175,7 @@ bool SwitchingTrajectoryOptions::IsValid(std::string* error) const {
 
 // ---- trajectory ---------------------------------------------------------------
 
-SwitchingTrajectory::SwitchingTrajectory(regions::RegionPtr region, PathPtr path, SwitchingTrajectoryOptions options)
+SwitchingTrajectory::SwitchingTrajectory(regions::ShapedRegionPtr region, PathPtr path, SwitchingTrajectoryOptions options)
     : region_(std::move(region)), path_(std::move(path)), options_(std::move(options)) {
   options_.Validate();
   if (!region_) detail::Fail(kWhere, "region", "null", "a feedback region");

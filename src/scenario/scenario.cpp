@@ -60,9 +60,9 @@ std::shared_ptr<const models::Drift> ReadDrift(YamlReader r, int n) {
   return drift;
 }
 
-regions::RegionPtr ReadRegion(YamlReader r, int n, nlohmann::json& geometry) {
+regions::ShapedRegionPtr ReadRegion(YamlReader r, int n, nlohmann::json& geometry) {
   const std::string type = r.Choice("type", {"disc", "polygon", "union"});
-  regions::RegionPtr region;
+  regions::ShapedRegionPtr region;
   geometry = {{"type", type}};
   if (type == "disc") {
     const auto components = Components(r, "components", n, {0, 1});
@@ -84,7 +84,7 @@ regions::RegionPtr ReadRegion(YamlReader r, int n, nlohmann::json& geometry) {
       return std::make_shared<const regions::PolygonRegion>(n, std::array<int, 2>{components[0], components[1]}, vertices);
     });
   } else {
-    std::vector<regions::RegionPtr> members;
+    std::vector<regions::ShapedRegionPtr> members;
     geometry["members"] = nlohmann::json::array();
     for (YamlReader& member : r.Children("members")) {
       nlohmann::json member_geometry;
@@ -185,7 +185,7 @@ sim::DisturbanceConfig ReadDisturbance(YamlReader r, int n, double control_perio
   return d;
 }
 
-nlohmann::json RegionJson(const regions::Region& region, const nlohmann::json& geometry) {
+nlohmann::json RegionJson(const regions::ShapedRegion& region, const nlohmann::json& geometry) {
   const regions::Ball ball = region.InscribedBall();
   return {{"description", region.Describe()},
           {"geometry", geometry},
@@ -236,7 +236,8 @@ Scenario ParseScenario(const std::string& text, const std::string& source, const
     initial.RejectUnknownKeys();
   }
   nlohmann::json region_geometry, path_geometry;
-  s.region = ReadRegion(r.Child("region"), n, region_geometry);
+  const regions::ShapedRegionPtr shaped_region = ReadRegion(r.Child("region"), n, region_geometry);  // the planner's view
+  s.region = shaped_region;
   s.path = ReadPath(r.Child("path"), n, path_geometry);
   s.simulation.disturbance = ReadDisturbance(r.Child("disturbance", true), n, T);
   {
@@ -330,14 +331,14 @@ Scenario ParseScenario(const std::string& text, const std::string& source, const
   const std::string clock = planner.Choice("min_dwell_clock", {"physical_entry", "end_of_return"}, std::string("physical_entry"));
   sup.min_dwell_clock = clock == "physical_entry" ? supervisor::MinDwellClock::kPhysicalEntry : supervisor::MinDwellClock::kEndOfReturn;
   sup.feedback_timeout_s = AutoOrNumber(planner, "feedback_timeout_s", "> 0").value_or(1.5 * s.simulation.sensor.period_s);
-  if (o.cushion_depth_m > s.region->MaxCushionDepth()) {
+  if (o.cushion_depth_m > shaped_region->MaxCushionDepth()) {
     planner.Fail("cushion_depth", fmt::format("planner.cushion_depth = {} (auto: {} = {}) exceeds the region's largest cushion {}; "
                                               "set planner.cushion_depth <= {} (the bound then no longer guarantees re-entry)",
                                               o.cushion_depth_m, chapter3 ? "2 sqrt(V_M)" : "e_M", cushion_auto,
-                                              s.region->MaxCushionDepth(), s.region->MaxCushionDepth()));
+                                              shaped_region->MaxCushionDepth(), shaped_region->MaxCushionDepth()));
   }
   sup.trajectory = Within(planner, "weights", [&] {
-    return std::make_shared<const planning::SwitchingTrajectory>(s.region, s.path, o);
+    return std::make_shared<const planning::SwitchingTrajectory>(shaped_region, s.path, o);
   });
   planner.RejectUnknownKeys();
   if (auto error = sup.Validate(); !error.empty()) r.Fail("planner", "supervisor: " + error);
@@ -363,7 +364,7 @@ Scenario ParseScenario(const std::string& text, const std::string& source, const
       {"d_bar", sup.dwell.d_bar},
       {"observer_d_bar", sup.observer_d_bar},
       {"lipschitz", sup.dwell.lipschitz},
-      {"region", RegionJson(*s.region, region_geometry)},
+      {"region", RegionJson(*shaped_region, region_geometry)},
       {"path", {{"description", s.path->Describe()}, {"geometry", path_geometry}}},
       {"planner", {{"weights", weights}, {"blend", blend}, {"cushion_depth", o.cushion_depth_m},
                    {"intermediate_scale", o.intermediate_scale}, {"min_dwell_clock", clock}}},

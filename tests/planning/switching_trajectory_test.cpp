@@ -83,8 +83,8 @@ std::vector<Config> AllConfigs() {
 }
 
 SwitchingTrajectory MakeTrajectory(const Config& c) {
-  regions::RegionPtr region = c.off_centre_region ? Disc(3, 0.2, -0.1, 1.2)
-                                                  : regions::RegionPtr(Section36Region());
+  regions::ShapedRegionPtr region = c.off_centre_region ? Disc(3, 0.2, -0.1, 1.2)
+                                                        : regions::ShapedRegionPtr(Section36Region());
   SwitchingTrajectoryOptions o = Section36Options(c.blend);
   o.intermediate_scale = c.scale;
   if (c.scale < 1.0) o.intermediate_components = {0, 1};
@@ -470,7 +470,7 @@ TEST(SwitchingTrajectory, WorksOnAPolylinePath) {
 // ---- validation -----------------------------------------------------------------------
 
 void ExpectInvalid(const SwitchingTrajectoryOptions& o, const std::string& parameter, const std::string& hint,
-                   regions::RegionPtr region = Section36Region(), PathPtr path = Section36Path()) {
+                   regions::ShapedRegionPtr region = Section36Region(), PathPtr path = Section36Path()) {
   try {
     SwitchingTrajectory tr(std::move(region), std::move(path), o);
     ADD_FAILURE() << "no exception for " << parameter;

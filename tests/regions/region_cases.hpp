@@ -1,7 +1,10 @@
 #pragma once
-// The regions every law in region_laws_test.cpp runs over, each with an
-// independent membership oracle and a dense sampling of its boundary (both in
-// the constrained components), plus small helpers shared by the region tests.
+// The regions the laws in region_laws_test.cpp run over, each with an
+// independent membership oracle and, for shaped regions, a dense sampling of
+// its boundary (both in the constrained components), plus small helpers
+// shared by the region tests. AllShapedCases() are the shaped regions (ball,
+// polygon, union); AllMembershipCases() adds membership-only regions
+// (../support/membership_regions.hpp and unions of them).
 
 #include <Eigen/Core>
 #include <array>
@@ -19,6 +22,7 @@
 #include "dwell/regions/polygon.hpp"
 #include "dwell/regions/region.hpp"
 #include "dwell/regions/union.hpp"
+#include "../support/membership_regions.hpp"
 #include "../support/test_helpers.hpp"
 
 namespace dwell::regions::testing {
@@ -76,7 +80,8 @@ inline std::vector<Point> Directions(int m, int count, std::uint64_t seed = 1) {
 
 struct RegionCase {
   std::string name;
-  RegionPtr region;
+  RegionPtr region;                                 ///< membership
+  ShapedRegionPtr shaped;                           ///< the same region when it is shaped, else null
   std::vector<int> components;                      ///< constrained components (shared by union members)
   std::function<bool(const Point&)> inside;         ///< independent membership oracle
   /// Dense samples of ∂F, built on first use (each test process needs one case); empty: skip the
@@ -105,7 +110,7 @@ inline RegionCase BallCase(std::string name, int dim, std::vector<int> component
   c.name = std::move(name);
   Vec center_vec(center.size());
   for (Eigen::Index i = 0; i < center.size(); ++i) center_vec(i) = center(i);
-  c.region = std::make_shared<BallRegion>(dim, components, center_vec, radius);
+  c.region = c.shaped = std::make_shared<BallRegion>(dim, components, center_vec, radius);
   c.components = components;
   c.inside = [center, radius](const Point& y) { return (y - center).squaredNorm() <= radius * radius; };
   const int m = static_cast<int>(components.size());
@@ -158,7 +163,7 @@ inline RegionCase PolygonCase(std::string name, int dim, std::array<int, 2> comp
                               std::vector<Eigen::Vector2d> vertices) {
   RegionCase c;
   c.name = std::move(name);
-  c.region = std::make_shared<PolygonRegion>(dim, components, vertices);
+  c.region = c.shaped = std::make_shared<PolygonRegion>(dim, components, vertices);
   c.components = {components[0], components[1]};
   c.inside = [vertices](const Point& y) { return InsideConvex(vertices, y); };
   PolygonBoundary(vertices, 1, c.spacing);
@@ -182,9 +187,9 @@ inline RegionCase PolygonCase(std::string name, int dim, std::array<int, 2> comp
 inline RegionCase UnionCase(std::string name, const std::vector<RegionCase>& members, bool overlapping) {
   RegionCase c;
   c.name = std::move(name);
-  std::vector<RegionPtr> regions;
-  for (const auto& m : members) regions.push_back(m.region);
-  c.region = std::make_shared<UnionRegion>(regions);
+  std::vector<ShapedRegionPtr> regions;
+  for (const auto& m : members) regions.push_back(m.shaped);
+  c.region = c.shaped = std::make_shared<UnionRegion>(regions);
   c.components = members[0].components;
   std::vector<std::function<bool(const Point&)>> oracles;
   for (const auto& m : members) oracles.push_back(m.inside);
@@ -240,7 +245,7 @@ inline std::vector<Eigen::Vector2d> RegularPolygon(int sides, double circumradiu
   return v;
 }
 
-inline std::vector<RegionCase> AllCases() {
+inline std::vector<RegionCase> AllShapedCases() {
   std::vector<RegionCase> cases;
   Point c2(2);
   c2 << 0.0, 0.0;
@@ -274,6 +279,88 @@ inline std::vector<RegionCase> AllCases() {
                             {BallCase("a", 3, {0, 1}, a, 1.0, 20000),
                              PolygonCase("b", 3, {0, 1}, {P2(2, -0.5), P2(3, -0.5), P2(3, 0.5), P2(2, 0.5)})},
                             false));
+  return cases;
+}
+
+
+// --- membership-only regions ------------------------------------------------
+
+/// d(θ, θ₀) <= α on the circle, computed independently of HeadingSector: some
+/// representative θ − θ₀ − 2πk lies in [−α, α].
+inline bool InsideSector(double theta, double center, double half_width) {
+  const double turns = std::floor((theta - center) / (2.0 * std::numbers::pi));
+  for (double k = turns - 1.0; k <= turns + 2.0; k += 1.0) {
+    if (std::abs(theta - center - 2.0 * std::numbers::pi * k) <= half_width) return true;
+  }
+  return false;
+}
+
+/// A heading sector on component `heading` of a dim-state, sampled over several turns.
+inline RegionCase SectorCase(std::string name, int dim, int heading, double center, double half_width) {
+  RegionCase c;
+  c.name = std::move(name);
+  c.region = std::make_shared<dwell::testing::HeadingSector>(dim, heading, center, half_width);
+  c.components = {heading};
+  c.inside = [center, half_width](const Point& y) { return InsideSector(y(0), center, half_width); };
+  c.box_center = Point::Constant(1, center);
+  c.box_half_width = 3.0 * std::numbers::pi;  // across the ±π seam several times
+  return c;
+}
+
+/// The chapter 5 joint state [relay x, y, z; explorer x, y, θ] (dim 6), range R on the planar difference.
+inline RegionCase RangeCase(std::string name, double range_m) {
+  RegionCase c;
+  c.name = std::move(name);
+  c.region = std::make_shared<dwell::testing::CommunicationRange>(6, std::array<int, 2>{0, 1},
+                                                                  std::array<int, 2>{3, 4}, range_m);
+  c.components = {0, 1, 3, 4};
+  c.inside = [range_m](const Point& y) {
+    const double dx = y(0) - y(2), dy = y(1) - y(3);
+    return dx * dx + dy * dy <= range_m * range_m;
+  };
+  c.box_center = Point::Zero(4);
+  c.box_half_width = 1.5 * range_m;
+  return c;
+}
+
+/// Two landmarks seen by heading alone, and a disc united with a sector: unions with a
+/// membership-only member are MembershipUnions (MakeUnion).
+inline RegionCase TwoSectorsCase() {
+  RegionCase a = SectorCase("a", 3, 2, 0.0, 0.4), b = SectorCase("b", 3, 2, 3.0, 0.3);
+  RegionCase c;
+  c.name = "MembershipUnionTwoSectors";
+  c.region = MakeUnion({a.region, b.region});
+  c.components = {2};
+  c.inside = [a, b](const Point& y) { return a.inside(y) || b.inside(y); };
+  c.box_center = Point::Constant(1, 1.5);
+  c.box_half_width = 3.0 * std::numbers::pi;
+  return c;
+}
+
+inline RegionCase DiscOrSectorCase() {
+  RegionCase c;
+  c.name = "MembershipUnionDiscOrSector";
+  c.region = MakeUnion({std::make_shared<BallRegion>(3, std::vector<int>{0, 1}, MakeVec({0.5, 0.0}), 1.0),
+                        std::make_shared<dwell::testing::HeadingSector>(3, 2, -1.0, 0.5)});
+  c.components = {0, 1, 2};
+  c.inside = [](const Point& y) {
+    return (y(0) - 0.5) * (y(0) - 0.5) + y(1) * y(1) <= 1.0 || InsideSector(y(2), -1.0, 0.5);
+  };
+  Point center(3);
+  center << 0.5, 0.0, -1.0;
+  c.box_center = center;
+  c.box_half_width = 2.5;
+  return c;
+}
+
+/// Every region: the shaped ones and the membership-only ones.
+inline std::vector<RegionCase> AllMembershipCases() {
+  std::vector<RegionCase> cases = AllShapedCases();
+  cases.push_back(SectorCase("HeadingSector_Pose", 3, 2, 0.5, 0.6));
+  cases.push_back(SectorCase("HeadingSector_AcrossPi", 4, 1, std::numbers::pi, 1.0));
+  cases.push_back(RangeCase("CommunicationRange_Joint6", 1.5));
+  cases.push_back(TwoSectorsCase());
+  cases.push_back(DiscOrSectorCase());
   return cases;
 }
 

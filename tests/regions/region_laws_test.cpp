@@ -1,8 +1,17 @@
-// Laws every feedback region obeys, run over balls (1, 2, 3, 6 components),
-// convex polygons (either orientation, any component pair) and unions, on
-// points from a seeded std::mt19937_64:
-//   * the witness sign agrees with an independent membership oracle, and the
-//     witness is the signed distance to the boundary (brute force);
+// Laws of feedback regions on points from a seeded std::mt19937_64.
+//
+// Membership laws, over every region (AllMembershipCases: balls, polygons,
+// unions, and the membership-only heading sectors, communication range and
+// unions with a membership-only member of ../support/membership_regions.hpp):
+//   * Contains(x) ⇔ w(x) <= 0, and the witness sign agrees with an
+//     independent membership oracle;
+//   * the witness is continuous (|w(x + hδ) − w(x)| <= √h for small h) and
+//     |w(x) − w(y)| <= L ‖x − y‖ with L = WitnessLipschitz() on random pairs,
+//     far apart and close together;
+//   * where the boundary is sampled, the witness is the signed distance to it
+//     (brute force);
+//   * Describe is one non-empty line; Witness and Contains never allocate.
+// Shape laws, over the shaped regions (AllShapedCases):
 //   * x_b (§3.5, §4.4) lies on ∂F and no densely sampled boundary point is
 //     closer (exact outside unions, everywhere for single regions);
 //   * ẋ_b matches central finite differences of x_b along smooth paths x(t),
@@ -12,14 +21,17 @@
 //     differences of the cushion of x_b(t);
 //   * the inscribed ball lies in F and MaxCushionDepth <= its radius;
 //   * components a region does not constrain pass through every map;
-//   * Witness, ProjectToBoundary and Cushion never allocate.
+//   * ProjectToBoundary and Cushion never allocate.
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "../support/allocation_counter.hpp"
 #include "region_cases.hpp"
@@ -30,7 +42,7 @@ namespace {
 using dwell::testing::StartCounting;
 using dwell::testing::StopCounting;
 
-class RegionLaws : public ::testing::TestWithParam<RegionCase> {
+class RegionFixture : public ::testing::TestWithParam<RegionCase> {
  protected:
   const RegionCase& Case() const { return GetParam(); }
   const Region& R() const { return *GetParam().region; }
@@ -70,13 +82,23 @@ class RegionLaws : public ::testing::TestWithParam<RegionCase> {
   }
 };
 
+/// Laws of the membership interface (Region), over every region.
+class MembershipLaws : public RegionFixture {};
+
+/// Laws of the planning geometry (ShapedRegion), over the shaped regions.
+class ShapeLaws : public RegionFixture {
+ protected:
+  const ShapedRegion& S() const { return *GetParam().shaped; }
+  void SetUp() override { ASSERT_NE(GetParam().shaped, nullptr) << "a shape law on a membership-only region"; }
+};
+
 std::uint64_t Seed(const std::string& name) {
   std::uint64_t h = 1469598103934665603ull;  // FNV-1a: a fixed seed per case
   for (char ch : name) h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
   return h;
 }
 
-TEST_P(RegionLaws, WitnessSignAgreesWithMembership) {
+TEST_P(MembershipLaws, WitnessSignAgreesWithMembership) {
   std::mt19937_64 rng(Seed(Case().name));
   int inside = 0, outside = 0;
   for (int k = 0; k < 20000; ++k) {
@@ -92,7 +114,7 @@ TEST_P(RegionLaws, WitnessSignAgreesWithMembership) {
   EXPECT_GT(outside, 200);
 }
 
-TEST_P(RegionLaws, WitnessIsTheSignedDistance) {
+TEST_P(MembershipLaws, WitnessIsTheSignedDistance) {
   if (Case().Boundary().empty()) GTEST_SKIP() << "no boundary sampling in this dimension";
   std::mt19937_64 rng(Seed(Case().name) + 1);
   for (int k = 0; k < 2000; ++k) {
@@ -105,12 +127,45 @@ TEST_P(RegionLaws, WitnessIsTheSignedDistance) {
   }
 }
 
-TEST_P(RegionLaws, ProjectionLandsOnTheNearestBoundaryPoint) {
+TEST_P(MembershipLaws, WitnessIsContinuous) {
+  // Without assuming a Lipschitz constant: a jump of w would break |Δw| <= √h at small h.
+  std::mt19937_64 rng(Seed(Case().name) + 7);
+  for (int k = 0; k < 2000; ++k) {
+    const Vec x = RandomState(rng), direction = RandomVelocity(rng);
+    const double w = R().Witness(x);
+    ASSERT_TRUE(std::isfinite(w));
+    for (double h : {1e-4, 1e-6, 1e-8}) {
+      EXPECT_LE(std::abs(R().Witness(x + h * direction) - w), std::sqrt(h)) << "h = " << h;
+    }
+  }
+}
+
+TEST_P(MembershipLaws, WitnessIsLipschitzWithTheStatedConstant) {
+  const double L = R().WitnessLipschitz();
+  ASSERT_GT(L, 0.0);
+  if (std::isinf(L)) GTEST_SKIP() << "no Lipschitz constant stated (+inf): nothing to check";
+  std::mt19937_64 rng(Seed(Case().name) + 8);
+  std::uniform_real_distribution<double> scale(-8.0, 0.0);
+  double tightest = 0.0;  // largest |Δw| / (L ‖Δx‖) seen
+  for (int k = 0; k < 20000; ++k) {
+    const Vec x = RandomState(rng);
+    // Half the pairs far apart, half close (where the bound is tight for a signed distance).
+    const Vec y = k % 2 == 0 ? RandomState(rng) : Vec(x + std::pow(10.0, scale(rng)) * RandomVelocity(rng));
+    const double distance = (x - y).norm();
+    if (distance == 0.0) continue;
+    const double change = std::abs(R().Witness(x) - R().Witness(y));
+    ASSERT_LE(change, L * distance * (1.0 + 1e-12) + 1e-12) << "‖x − y‖ = " << distance;
+    tightest = std::max(tightest, change / (L * distance));
+  }
+  EXPECT_GT(tightest, 0.5) << "L = " << L << " is far from tight on these samples";
+}
+
+TEST_P(ShapeLaws, ProjectionLandsOnTheNearestBoundaryPoint) {
   std::mt19937_64 rng(Seed(Case().name) + 2);
   Vec x_b, x_b_dot;
   for (int k = 0; k < 2000; ++k) {
     const Vec x = RandomState(rng), v = RandomVelocity(rng);
-    R().ProjectToBoundary(x, v, x_b, x_b_dot);
+    S().ProjectToBoundary(x, v, x_b, x_b_dot);
     ExpectPassThrough(x, x_b, "x_b");
     ExpectPassThrough(v, x_b_dot, "x_b_dot");
     const bool outside = R().Witness(x) > 0.0;
@@ -132,7 +187,7 @@ bool CentralDifference(const G& g, double h, Vec& fd) {
   return (coarse - fd).norm() <= 1e-5 * (1.0 + fd.norm());
 }
 
-TEST_P(RegionLaws, ProjectionDerivativeMatchesFiniteDifferences) {
+TEST_P(ShapeLaws, ProjectionDerivativeMatchesFiniteDifferences) {
   std::mt19937_64 rng(Seed(Case().name) + 3);
   int checked = 0;
   constexpr int kPaths = 2000;
@@ -141,32 +196,32 @@ TEST_P(RegionLaws, ProjectionDerivativeMatchesFiniteDifferences) {
     const auto path = [&](double t) -> Vec { return x0 + t * v + 0.5 * t * t * a; };  // ẋ(0) = v
     const auto x_b_of = [&](double t) {
       Vec x_b, x_b_dot;
-      R().ProjectToBoundary(path(t), v + t * a, x_b, x_b_dot);
+      S().ProjectToBoundary(path(t), v + t * a, x_b, x_b_dot);
       return x_b;
     };
     Vec fd;
     if (!CentralDifference(x_b_of, 1e-4, fd)) continue;  // x_b jumps or kinks near t = 0
     Vec x_b, x_b_dot;
-    R().ProjectToBoundary(x0, v, x_b, x_b_dot);
+    S().ProjectToBoundary(x0, v, x_b, x_b_dot);
     EXPECT_LE((x_b_dot - fd).norm(), 1e-6 * (1.0 + fd.norm())) << "path " << k;
     ++checked;
   }
   EXPECT_GT(checked, kPaths * 8 / 10);
 }
 
-TEST_P(RegionLaws, CushionIsDeepInsideAndItsBallIsInF) {
+TEST_P(ShapeLaws, CushionIsDeepInsideAndItsBallIsInF) {
   std::mt19937_64 rng(Seed(Case().name) + 4);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  const double max_depth = R().MaxCushionDepth();
+  const double max_depth = S().MaxCushionDepth();
   ASSERT_GT(max_depth, 0.0);
   const int m = static_cast<int>(Case().components.size());
   const std::vector<Point> directions = Directions(m, m == 2 ? 90 : 200);
   Vec x_b, x_b_dot, x_eps, x_eps_dot;
   for (int k = 0; k < 1000; ++k) {
     const Vec x = RandomState(rng), v = RandomVelocity(rng);
-    R().ProjectToBoundary(x, v, x_b, x_b_dot);
+    S().ProjectToBoundary(x, v, x_b, x_b_dot);
     const double depth = k % 10 == 0 ? max_depth : max_depth * unit(rng);
-    R().Cushion(x_b, x_b_dot, depth, x_eps, x_eps_dot);
+    S().Cushion(x_b, x_b_dot, depth, x_eps, x_eps_dot);
     ExpectPassThrough(x_b, x_eps, "x_eps");
     ExpectPassThrough(x_b_dot, x_eps_dot, "x_eps_dot");
     // Depth: with a signed-distance witness, w(x_ε) <= −depth means ball(x_ε, depth) ⊆ F.
@@ -182,34 +237,34 @@ TEST_P(RegionLaws, CushionIsDeepInsideAndItsBallIsInF) {
   }
 }
 
-TEST_P(RegionLaws, CushionDerivativeMatchesFiniteDifferences) {
+TEST_P(ShapeLaws, CushionDerivativeMatchesFiniteDifferences) {
   std::mt19937_64 rng(Seed(Case().name) + 5);
   std::uniform_real_distribution<double> unit(0.05, 1.0);
   int checked = 0;
   constexpr int kPaths = 1000;
   for (int k = 0; k < kPaths; ++k) {
     const Vec x0 = RandomState(rng), v = RandomVelocity(rng), a = RandomVelocity(rng);
-    const double depth = R().MaxCushionDepth() * unit(rng);
+    const double depth = S().MaxCushionDepth() * unit(rng);
     const auto path = [&](double t) -> Vec { return x0 + t * v + 0.5 * t * t * a; };
     const auto x_eps_of = [&](double t) {
       Vec x_b, x_b_dot, x_eps, x_eps_dot;
-      R().ProjectToBoundary(path(t), v + t * a, x_b, x_b_dot);
-      R().Cushion(x_b, x_b_dot, depth, x_eps, x_eps_dot);
+      S().ProjectToBoundary(path(t), v + t * a, x_b, x_b_dot);
+      S().Cushion(x_b, x_b_dot, depth, x_eps, x_eps_dot);
       return x_eps;
     };
     Vec fd;
     if (!CentralDifference(x_eps_of, 1e-4, fd)) continue;
     Vec x_b, x_b_dot, x_eps, x_eps_dot;
-    R().ProjectToBoundary(x0, v, x_b, x_b_dot);
-    R().Cushion(x_b, x_b_dot, depth, x_eps, x_eps_dot);
+    S().ProjectToBoundary(x0, v, x_b, x_b_dot);
+    S().Cushion(x_b, x_b_dot, depth, x_eps, x_eps_dot);
     EXPECT_LE((x_eps_dot - fd).norm(), 1e-6 * (1.0 + fd.norm())) << "path " << k << " depth " << depth;
     ++checked;
   }
   EXPECT_GT(checked, kPaths * 7 / 10);
 }
 
-TEST_P(RegionLaws, InscribedBallLiesInF) {
-  const Ball ball = R().InscribedBall();
+TEST_P(ShapeLaws, InscribedBallLiesInF) {
+  const Ball ball = S().InscribedBall();
   ASSERT_EQ(ball.center.size(), n());
   EXPECT_GT(ball.radius, 0.0);
   for (int i = 0; i < n(); ++i) {
@@ -223,16 +278,28 @@ TEST_P(RegionLaws, InscribedBallLiesInF) {
   for (const Point& d : Directions(m, 500)) {
     EXPECT_LE(R().Witness(WithConstrained(ball.center, Case().components, center + ball.radius * d)), 1e-9);
   }
-  EXPECT_LE(R().MaxCushionDepth(), ball.radius + 1e-12);
+  EXPECT_LE(S().MaxCushionDepth(), ball.radius + 1e-12);
 }
 
-TEST_P(RegionLaws, DescribeIsOneNonEmptyLine) {
+TEST_P(MembershipLaws, DescribeIsOneNonEmptyLine) {
   const std::string text = R().Describe();
   EXPECT_FALSE(text.empty());
   EXPECT_EQ(text.find('\n'), std::string::npos);
 }
 
-TEST_P(RegionLaws, RealTimeMapsDoNotAllocate) {
+TEST_P(MembershipLaws, WitnessDoesNotAllocate) {
+  if (!kAllocationCountingAvailable) GTEST_SKIP() << "allocation counting needs glibc without ASan";
+  std::mt19937_64 rng(Seed(Case().name) + 6);
+  std::vector<Vec> xs;
+  for (int k = 0; k < 200; ++k) xs.push_back(RandomState(rng));
+  double sink = 0.0;
+  StartCounting();
+  for (const Vec& x : xs) sink += R().Witness(x) + (R().Contains(x) ? 1.0 : 0.0);
+  EXPECT_EQ(StopCounting(), 0);
+  EXPECT_TRUE(std::isfinite(sink));
+}
+
+TEST_P(ShapeLaws, RealTimeMapsDoNotAllocate) {
   if (!kAllocationCountingAvailable) GTEST_SKIP() << "allocation counting needs glibc without ASan";
   std::mt19937_64 rng(Seed(Case().name) + 6);
   std::vector<Vec> xs, vs;
@@ -242,21 +309,36 @@ TEST_P(RegionLaws, RealTimeMapsDoNotAllocate) {
   }
   Vec x_b, x_b_dot, x_eps, x_eps_dot;
   double sink = 0.0;
-  const double depth = 0.5 * R().MaxCushionDepth();
+  const double depth = 0.5 * S().MaxCushionDepth();
   StartCounting();
   for (std::size_t k = 0; k < xs.size(); ++k) {
-    sink += R().Witness(xs[k]) + (R().Contains(xs[k]) ? 1.0 : 0.0);
-    R().ProjectToBoundary(xs[k], vs[k], x_b, x_b_dot);
-    R().Cushion(x_b, x_b_dot, depth, x_eps, x_eps_dot);
+    sink += S().Witness(xs[k]) + (S().Contains(xs[k]) ? 1.0 : 0.0);
+    S().ProjectToBoundary(xs[k], vs[k], x_b, x_b_dot);
+    S().Cushion(x_b, x_b_dot, depth, x_eps, x_eps_dot);
     sink += x_eps.sum() + x_eps_dot.sum();
-    sink += R().MaxCushionDepth();
+    sink += S().MaxCushionDepth();
   }
   EXPECT_EQ(StopCounting(), 0);
   EXPECT_TRUE(std::isfinite(sink));
 }
 
-INSTANTIATE_TEST_SUITE_P(AllRegions, RegionLaws, ::testing::ValuesIn(AllCases()),
-                         [](const ::testing::TestParamInfo<RegionCase>& param_info) { return param_info.param.name; });
+std::string CaseName(const ::testing::TestParamInfo<RegionCase>& param_info) { return param_info.param.name; }
+
+INSTANTIATE_TEST_SUITE_P(AllRegions, MembershipLaws, ::testing::ValuesIn(AllMembershipCases()), CaseName);
+INSTANTIATE_TEST_SUITE_P(ShapedRegions, ShapeLaws, ::testing::ValuesIn(AllShapedCases()), CaseName);
+
+/// The two lists agree: every shaped case is also a membership case, and the membership-only cases
+/// really are (the laws above would not prove anything about a region without a shape otherwise).
+TEST(RegionCases, MembershipCasesIncludeRegionsWithoutAShape) {
+  int membership_only = 0;
+  for (const RegionCase& c : AllMembershipCases()) {
+    const bool shaped = std::dynamic_pointer_cast<const ShapedRegion>(c.region) != nullptr;
+    EXPECT_EQ(shaped, c.shaped != nullptr) << c.name;
+    if (!shaped) ++membership_only;
+  }
+  EXPECT_GE(membership_only, 3);
+  EXPECT_EQ(AllMembershipCases().size(), AllShapedCases().size() + static_cast<std::size_t>(membership_only));
+}
 
 }  // namespace
 }  // namespace dwell::regions::testing

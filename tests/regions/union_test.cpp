@@ -1,14 +1,19 @@
 // UnionRegion: min-witness membership, projection through the nearest member
 // outside F, the documented limitation inside overlapping members, cushion
 // delegation, inscribed ball and cushion depth, and validation messages.
+// MembershipUnion (members without a shape) and MakeUnion, which is shaped
+// exactly when every member is.
 
 #include "dwell/regions/union.hpp"
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <string>
+#include <vector>
 
 #include "dwell/error.hpp"
 #include "region_cases.hpp"
@@ -112,12 +117,71 @@ TEST(UnionRegion, Describe) {
 TEST(UnionRegion, RejectsBadParameters) {
   EXPECT_EQ(InvalidParameterMessage([] { UnionRegion u({}); }, "members"),
             "UnionRegion: members = [] is invalid; expected at least one region");
-  const RegionPtr disc = std::make_shared<BallRegion>(3, std::vector<int>{0, 1}, MakeVec({0.0, 0.0}), 1.0);
+  const ShapedRegionPtr disc = std::make_shared<BallRegion>(3, std::vector<int>{0, 1}, MakeVec({0.0, 0.0}), 1.0);
   EXPECT_EQ(InvalidParameterMessage([&] { UnionRegion u({disc, nullptr}); }, "members[1]"),
             "UnionRegion: members[1] = null is invalid; expected a region");
-  const RegionPtr flat = std::make_shared<BallRegion>(2, std::vector<int>{0, 1}, MakeVec({0.0, 0.0}), 1.0);
+  const ShapedRegionPtr flat = std::make_shared<BallRegion>(2, std::vector<int>{0, 1}, MakeVec({0.0, 0.0}), 1.0);
   EXPECT_EQ(InvalidParameterMessage([&] { UnionRegion u({disc, flat}); }, "members[1].dim"),
             "UnionRegion: members[1].dim = 2 is invalid; expected 3 (the dim of members[0])");
+}
+
+// --- unions with membership-only members ----------------------------------------
+
+using dwell::testing::HeadingSector;
+
+TEST(MembershipUnion, WitnessIsTheMinimumOverAnyRegions) {
+  // Two landmarks seen by heading alone (x, y, θ): θ within 0.4 of 0, or within 0.3 of 3.
+  const MembershipUnion u({std::make_shared<HeadingSector>(3, 2, 0.0, 0.4), std::make_shared<HeadingSector>(3, 2, 3.0, 0.3)});
+  EXPECT_EQ(u.dim(), 3);
+  EXPECT_DOUBLE_EQ(u.Witness(MakeVec({5.0, -2.0, 0.1})), -0.3);  // inside the first: 0.1 − 0.4
+  EXPECT_DOUBLE_EQ(u.Witness(MakeVec({0.0, 0.0, 2.9})), -0.2);   // inside the second
+  EXPECT_EQ(u.DeepestMember(MakeVec({0.0, 0.0, 2.9})), 1);
+  EXPECT_NEAR(u.Witness(MakeVec({0.0, 0.0, 1.5})), 1.1, 1e-15);  // nearer the first: 1.5 − 0.4
+  EXPECT_TRUE(u.Contains(MakeVec({0.0, 0.0, 3.0 - 2.0 * std::numbers::pi})));  // on the circle
+  EXPECT_EQ(u.WitnessLipschitz(), 1.0);
+  EXPECT_EQ(u.Describe(),
+            "union of {heading sector |theta - 0| <= 0.4 rad on component 2; heading sector |theta - 3| <= 0.3 rad on "
+            "component 2}");
+}
+
+TEST(MembershipUnion, RejectsBadParameters) {
+  EXPECT_EQ(InvalidParameterMessage([] { MembershipUnion u({}); }, "members"),
+            "MembershipUnion: members = [] is invalid; expected at least one region");
+  const RegionPtr sector = std::make_shared<HeadingSector>(3, 2, 0.0, 0.4);
+  EXPECT_EQ(InvalidParameterMessage([&] { MembershipUnion u({sector, nullptr}); }, "members[1]"),
+            "MembershipUnion: members[1] = null is invalid; expected a region");
+  const RegionPtr flat = std::make_shared<HeadingSector>(2, 1, 0.0, 0.4);
+  EXPECT_EQ(InvalidParameterMessage([&] { MembershipUnion u({sector, flat}); }, "members[1].dim"),
+            "MembershipUnion: members[1].dim = 2 is invalid; expected 3 (the dim of members[0])");
+}
+
+TEST(MakeUnion, IsShapedExactlyWhenEveryMemberIs) {
+  const RegionPtr disc = std::make_shared<BallRegion>(3, std::vector<int>{0, 1}, MakeVec({0.0, 0.0}), 1.0);
+  const RegionPtr square = std::make_shared<PolygonRegion>(3, std::array<int, 2>{0, 1},
+                                                           std::vector<Eigen::Vector2d>{P2(2, -0.5), P2(3, -0.5), P2(3, 0.5), P2(2, 0.5)});
+  const RegionPtr sector = std::make_shared<HeadingSector>(3, 2, 0.0, 0.4);
+
+  const RegionPtr shaped = MakeUnion({disc, square});
+  ASSERT_NE(std::dynamic_pointer_cast<const UnionRegion>(shaped), nullptr);
+  EXPECT_EQ(std::dynamic_pointer_cast<const ShapedRegion>(shaped)->MaxCushionDepth(), 0.5);
+  // The same maps as a UnionRegion built directly.
+  const UnionRegion direct({std::dynamic_pointer_cast<const ShapedRegion>(disc), std::dynamic_pointer_cast<const ShapedRegion>(square)});
+  const Vec x = MakeVec({1.6, 0.2, 0.3});
+  EXPECT_EQ(shaped->Witness(x), direct.Witness(x));
+
+  const RegionPtr mixed = MakeUnion({disc, sector});
+  EXPECT_EQ(std::dynamic_pointer_cast<const ShapedRegion>(mixed), nullptr);
+  ASSERT_NE(std::dynamic_pointer_cast<const MembershipUnion>(mixed), nullptr);
+  EXPECT_TRUE(mixed->Contains(MakeVec({5.0, 5.0, 0.2})));   // outside the disc, inside the sector
+  EXPECT_TRUE(mixed->Contains(MakeVec({0.5, 0.0, 2.0})));   // inside the disc only
+  EXPECT_FALSE(mixed->Contains(MakeVec({5.0, 5.0, 2.0})));  // neither
+  EXPECT_DOUBLE_EQ(mixed->Witness(MakeVec({0.5, 0.0, 0.1})), -0.5);  // min(−0.5, −0.3)
+
+  // A union of unions keeps the shape only if it is there all the way down.
+  EXPECT_NE(std::dynamic_pointer_cast<const ShapedRegion>(MakeUnion({shaped, disc})), nullptr);
+  EXPECT_EQ(std::dynamic_pointer_cast<const ShapedRegion>(MakeUnion({shaped, mixed})), nullptr);
+  EXPECT_EQ(InvalidParameterMessage([] { MakeUnion({}); }, "members"),
+            "UnionRegion: members = [] is invalid; expected at least one region");
 }
 
 }  // namespace

@@ -6,7 +6,9 @@
 //  - a tangential graze is not a crossing (the documented, intended reading:
 //    membership is sampled, and F is closed);
 //  - ẋ = a x + u (LinearDrift) ends at x0 e^{aT} + u (e^{aT} − 1)/a;
-//  - CrossingList keeps at most kCapacity crossings and flags the overflow.
+//  - CrossingList keeps at most kCapacity crossings and flags the overflow;
+//  - regions with membership only (a heading sector across ±π, a range over
+//    two agents' joint state) are crossed at their analytic times.
 //
 // Tolerances. Along a straight line the Dormand–Prince interpolant is exact
 // up to rounding (the solution is a degree-1 polynomial and every stage is
@@ -31,6 +33,7 @@
 
 #include "dwell/models/drift.hpp"
 #include "dwell/regions/ball.hpp"
+#include "../support/membership_regions.hpp"
 #include "../support/test_helpers.hpp"
 
 namespace dwell::sim {
@@ -548,6 +551,51 @@ TEST(CrossingList, AdvanceOverflowsOnManyCrossingsInOneInterval) {
   // The state is still integrated to the end: back at (0, 1) after 10 turns
   // (phase error ~4e-9 s × 2π m/s ≈ 3e-8 m; 1e-6 m tolerance).
   EXPECT_NEAR((x - MakeVec({0.0, 1.0})).norm(), 0.0, 1e-6);
+}
+
+// ---------------------------------------------------------------------------
+// Regions with membership only (no x_b, no cushion): the plant needs the witness alone
+
+TEST(PlantMembershipRegion, CrossesAHeadingSectorAcrossTheSeamAtPi) {
+  // A pose (x, y, θ) turning at ω = 1 rad/s from θ = 2 (θ unwrapped, as the models integrate it)
+  // through the sector |θ − π| <= 0.5 on the circle (testing::HeadingSector): in at θ = π ∓ 0.5
+  // and again one turn later, t = θ − 2.
+  const models::ZeroDrift drift(3);
+  const dwell::testing::HeadingSector sector(3, 2, std::numbers::pi, 0.5);
+  const Vec v = MakeVec({0.3, -0.2, 1.0});
+  const std::vector<double> expected = {std::numbers::pi - 2.5, std::numbers::pi - 1.5, 3.0 * std::numbers::pi - 2.5,
+                                        3.0 * std::numbers::pi - 1.5};
+  for (const PlantSettings& settings : {PlantSettings{}, Rk4()}) {
+    SCOPED_TRACE(ToString(settings.method));
+    const Plant plant(drift, sector, settings);
+    Vec x = MakeVec({0.0, 0.0, 2.0});
+    const std::vector<Crossing> crossings = RunTicks(plant, x, 8.0, 0.01, v, Vec::Zero(3));
+    ASSERT_EQ(crossings.size(), expected.size());
+    for (std::size_t i = 0; i < expected.size(); ++i) {
+      EXPECT_EQ(crossings[i].entering, i % 2 == 0) << i;
+      EXPECT_NEAR(crossings[i].time_s, expected[i], kCrossingTimeTol) << i;
+    }
+    EXPECT_NEAR(x(2), 10.0, 1e-12);  // the heading is not wrapped by the plant
+  }
+}
+
+TEST(PlantMembershipRegion, CrossesACommunicationRangeOfTheJointState) {
+  // Joint state [relay x, y; explorer x, y] (dim 4): the relay holds still at the origin, the
+  // explorer drives along y = 0.3 at −1 m/s: in range 1 at the line–circle times of the
+  // difference, whose rate is the explorer's velocity.
+  const models::ZeroDrift drift(4);
+  const dwell::testing::CommunicationRange range(4, {0, 1}, {2, 3}, 1.0);
+  const Plant plant(drift, range);
+  const std::vector<double> expected =
+      LineCircleTimes(MakeVec({3.0, 0.3}), MakeVec({-1.0, 0.0}), MakeVec({0.0, 0.0}), 1.0);
+  ASSERT_EQ(expected.size(), 2u);
+  Vec x = MakeVec({0.0, 0.0, 3.0, 0.3});
+  const std::vector<Crossing> crossings = RunTicks(plant, x, 6.0, 0.01, MakeVec({0.0, 0.0, -1.0, 0.0}), Vec::Zero(4));
+  ASSERT_EQ(crossings.size(), 2u);
+  EXPECT_TRUE(crossings[0].entering);
+  EXPECT_NEAR(crossings[0].time_s, expected[0], kCrossingTimeTol);
+  EXPECT_FALSE(crossings[1].entering);
+  EXPECT_NEAR(crossings[1].time_s, expected[1], kCrossingTimeTol);
 }
 
 // ---------------------------------------------------------------------------

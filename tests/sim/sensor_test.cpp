@@ -23,6 +23,7 @@
 
 #include "dwell/regions/ball.hpp"
 #include "dwell/sim/random.hpp"
+#include "../support/membership_regions.hpp"
 #include "../support/test_helpers.hpp"
 
 namespace dwell::sim {
@@ -75,6 +76,21 @@ TEST(SensorGate, NoisyButGatedOnTheTruthNotOnTheMeasurement) {
   }
   // P(noisy x > 1) ≈ P(N(0, 0.1) > 0.001) ≈ 0.496: about half of 1000.
   EXPECT_GT(measured_outside, 400);
+}
+
+TEST(SensorGate, AMembershipOnlyRegionOverTheJointStateGatesTheSensor) {
+  // The relay's communication range over [relay x, y, z; explorer x, y, θ] (dim 6): a region
+  // without a shape (testing::CommunicationRange); the sensor needs its witness only.
+  const dwell::testing::CommunicationRange range(6, {0, 1}, {3, 4}, 2.5);
+  Sensor sensor(Config(0.0, 0.0), range, 3);
+  const Vec near = MakeVec({1.0, 1.0, 5.0, 2.0, -0.5, 0.3});  // 1.80 m apart (z and θ are not compared)
+  const Vec rim = MakeVec({0.0, 0.0, 0.0, 1.5, 2.0, 0.0});    // exactly 2.5 m: F is closed
+  const Vec far = MakeVec({-1.5, 0.0, 0.0, 1.0, 0.1, 0.0});   // 2.502 m
+  const auto m = sensor.Sample(0.5, near);
+  ASSERT_TRUE(m.has_value());
+  EXPECT_EQ(m->state, near);
+  EXPECT_TRUE(sensor.Sample(0.51, rim).has_value());
+  EXPECT_FALSE(sensor.Sample(0.52, far).has_value());
 }
 
 TEST(SensorNoise, ZeroMeanWithTheConfiguredStdAndIndependentComponents) {

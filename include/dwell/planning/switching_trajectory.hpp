@@ -21,7 +21,7 @@
 /// Readings of the text (docs/FIDELITY.md):
 /// - x_b(t) is the boundary projection of the *path point* g(x_d, t), not of
 ///   x̄_d / x_σ (that would be circular); ẋ_b = (∂x_b/∂x) ġ analytically.
-/// - x_ε(t) = Region::Cushion(x_b(t), depth) = x_b + Φ (4-16), pointing into F;
+/// - x_ε(t) = ShapedRegion::Cushion(x_b(t), depth) = x_b + Φ (4-16), pointing into F;
 ///   ‖Φ‖ = depth where ∂F is smooth (larger at polygon corners).
 /// - Every blend runs in (3-24)'s direction (x_ε → x_b, x_b → g, g → x_ε).
 ///   (4-20) and (4-21) print ρ and 1 − ρ swapped, which taken literally makes
@@ -148,14 +148,16 @@ struct ReferencePoints {
 
 class SwitchingTrajectory {
  public:
+  /// `region` is a ShapedRegion: the trajectory needs x_b, ẋ_b, the cushion
+  /// (4-16) and the inscribed ball, which a membership-only Region lacks.
   /// Throws dwell::InvalidParameter: invalid options, null region or path,
   /// dimensions that differ, intermediate_components out of range,
   /// cushion_depth_m > region->MaxCushionDepth().
-  SwitchingTrajectory(regions::RegionPtr region, PathPtr path, SwitchingTrajectoryOptions options);
+  SwitchingTrajectory(regions::ShapedRegionPtr region, PathPtr path, SwitchingTrajectoryOptions options);
 
   int dim() const { return path_->dim(); }
   const SwitchingTrajectoryOptions& options() const { return options_; }
-  const regions::Region& region() const { return *region_; }
+  const regions::ShapedRegion& region() const { return *region_; }
   const Path& path() const { return *path_; }
   std::string Describe() const;
 
@@ -191,7 +193,7 @@ class SwitchingTrajectory {
   /// g always; x_b when x_int or x_ε is asked for; x_int, x_ε as asked. The others are left as they were.
   void EvaluatePoints(double t, bool with_x_int, bool with_x_eps, ReferencePoints& points) const;
 
-  regions::RegionPtr region_;
+  regions::ShapedRegionPtr region_;
   PathPtr path_;
   SwitchingTrajectoryOptions options_;
   std::array<double, 4> cumulative_weights_{};  ///< Σ_{k<=j} p_k, normalised so the last is 1

@@ -38,7 +38,7 @@
 
 namespace dwell::regions {
 
-class BallRegion final : public Region {
+class BallRegion final : public ShapedRegion {
  public:
   /// @param dim        state dimension n, 1..kMaxStateDim
   /// @param components indices of the constrained components, distinct, in

@@ -63,7 +63,7 @@
 
 namespace dwell::regions {
 
-class PolygonRegion final : public Region {
+class PolygonRegion final : public ShapedRegion {
  public:
   /// Most vertices a polygon may have (the cushion works in fixed stack buffers).
   static constexpr int kMaxVertices = 64;

@@ -1,10 +1,19 @@
 #pragma once
 /// The union of feedback regions F = F_1 ∪ … ∪ F_m (several motion-capture
-/// volumes, an L-shaped room built from two rectangles).
+/// volumes, an L-shaped room built from two rectangles, the fields of view of
+/// several landmarks).
 ///
 /// Use to combine regions over the same state space; members may constrain
 /// different components and may overlap. Not a boolean-geometry engine: the
 /// maps below are exact outside F and conservative inside, as documented.
+///
+/// Two kinds, one mechanism. Any regions may be united: UnionOf<Member>
+/// implements the membership maps once, for Member = Region (a
+/// MembershipUnion of membership-only regions, e.g. cameras' fields of view)
+/// and Member = ShapedRegion (a UnionRegion). The union of Members is itself a
+/// Member: a union is shaped exactly when every member is shaped, and only
+/// then does it add the shape maps (UnionRegion). MakeUnion picks the kind
+/// from the members.
 ///
 /// Maps:
 ///   Witness            min_k w_k(x): continuous, negative exactly on the
@@ -13,6 +22,8 @@
 ///                      (BallRegion, PolygonRegion). Inside it is −(depth in
 ///                      the deepest member), which can be smaller in magnitude
 ///                      than the distance to ∂F where members overlap.
+///   WitnessLipschitz   max_k L_k (a min of L_k-Lipschitz functions).
+/// Shape maps (UnionRegion only):
 ///   ProjectToBoundary  delegates to the member with the smallest witness.
 ///                      Outside F that member holds the nearest point of F, and
 ///                      its x_b is the nearest point of ∂F (exact, given signed
@@ -28,7 +39,9 @@
 ///                      own largest ball may be bigger where members overlap.
 ///   MaxCushionDepth    min over members, so any member may own x_b.
 
+#include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "dwell/math/vector.hpp"
@@ -36,30 +49,67 @@
 
 namespace dwell::regions {
 
-class UnionRegion final : public Region {
+/// The membership maps of a union whose members are Members (Region or
+/// ShapedRegion); derived classes name the kind. Instantiated for those two
+/// in union.cpp.
+template <class Member>
+class UnionOf : public Member {
+ public:
+  using MemberPtr = std::shared_ptr<const Member>;
+
+  int dim() const final { return dim_; }
+  double Witness(const Vec& x) const final;
+  double WitnessLipschitz() const final;
+  /// "union of {<member 1>; <member 2>}".
+  std::string Describe() const final;
+
+  const std::vector<MemberPtr>& members() const { return members_; }
+  /// Index of the member with the smallest witness at x (lowest on ties).
+  int DeepestMember(const Vec& x) const;
+
+ protected:
+  /// @param where   the class named in messages
+  /// @param members at least one non-null region, all of the same dim().
+  /// @throws dwell::InvalidParameter (a std::invalid_argument) naming the parameter.
+  UnionOf(std::string_view where, std::vector<MemberPtr> members);
+
+ private:
+  std::vector<MemberPtr> members_;
+  int dim_;
+};
+
+extern template class UnionOf<Region>;
+extern template class UnionOf<ShapedRegion>;
+
+/// A union of membership-only regions (at least one member is not shaped, or
+/// the caller needs membership only): witness, Lipschitz constant, Describe.
+class MembershipUnion final : public UnionOf<Region> {
  public:
   /// @param members at least one non-null region, all of the same dim().
   /// @throws dwell::InvalidParameter (a std::invalid_argument) naming the parameter.
-  explicit UnionRegion(std::vector<RegionPtr> members);
+  explicit MembershipUnion(std::vector<RegionPtr> members);
+};
 
-  int dim() const override { return dim_; }
-  double Witness(const Vec& x) const override;
-  double WitnessLipschitz() const override;  // max over members: a min of L_k-Lipschitz functions
+/// A union of shaped regions, itself shaped (the maps in the header comment).
+class UnionRegion final : public UnionOf<ShapedRegion> {
+ public:
+  /// @param members at least one non-null shaped region, all of the same dim().
+  /// @throws dwell::InvalidParameter (a std::invalid_argument) naming the parameter.
+  explicit UnionRegion(std::vector<ShapedRegionPtr> members);
+
   void ProjectToBoundary(const Vec& x, const Vec& x_dot, Vec& x_b, Vec& x_b_dot) const override;
   void Cushion(const Vec& x_b, const Vec& x_b_dot, double depth, Vec& x_eps, Vec& x_eps_dot) const override;
   Ball InscribedBall() const override;
   double MaxCushionDepth() const override { return max_cushion_depth_; }
-  /// "union of {<member 1>; <member 2>}".
-  std::string Describe() const override;
-
-  const std::vector<RegionPtr>& members() const { return members_; }
-  /// Index of the member with the smallest witness at x (lowest on ties).
-  int DeepestMember(const Vec& x) const;
 
  private:
-  std::vector<RegionPtr> members_;
-  int dim_;
   double max_cushion_depth_;
 };
+
+/// The union of `members` as the strongest kind they allow: a UnionRegion
+/// (returned as a Region; dynamic_pointer_cast<const ShapedRegion> recovers
+/// the shape) when every member is a ShapedRegion, else a MembershipUnion.
+/// @throws dwell::InvalidParameter as the constructors do.
+RegionPtr MakeUnion(std::vector<RegionPtr> members);
 
 }  // namespace dwell::regions

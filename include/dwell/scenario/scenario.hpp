@@ -33,7 +33,7 @@ struct Scenario {
   int dim = 0;
   std::shared_ptr<const models::Drift> plant;  ///< the true plant
   std::shared_ptr<const models::Drift> model;  ///< what the agent assumes
-  regions::RegionPtr region;
+  regions::RegionPtr region;  ///< feedback region (membership); the planner holds its shaped view (supervisor.trajectory)
   planning::PathPtr path;
   supervisor::SupervisorConfig supervisor;
   sim::SimulationConfig simulation;
