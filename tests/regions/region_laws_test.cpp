@@ -5,7 +5,7 @@
 // unions with a membership-only member of ../support/membership_regions.hpp):
 //   * Contains(x) ⇔ w(x) <= 0, and the witness sign agrees with an
 //     independent membership oracle;
-//   * the witness is continuous (|w(x + hδ) − w(x)| <= √h for small h) and
+//   * the witness is continuous (no jump along random segments) and
 //     |w(x) − w(y)| <= L ‖x − y‖ with L = WitnessLipschitz() on random pairs,
 //     far apart and close together;
 //   * where the boundary is sampled, the witness is the signed distance to it
@@ -128,15 +128,35 @@ TEST_P(MembershipLaws, WitnessIsTheSignedDistance) {
 }
 
 TEST_P(MembershipLaws, WitnessIsContinuous) {
-  // Without assuming a Lipschitz constant: a jump of w would break |Δw| <= √h at small h.
+  // Without assuming a Lipschitz constant. Along a segment between two random states, take the
+  // sub-interval where w changes most and halve it 40 times, keeping the half where w changes
+  // more: a continuous w changes by nothing on the last (~1e-15 of the segment), a jump of w
+  // stays in the kept half and keeps its size (1e-6 leaves room for a Hölder-continuous w).
   std::mt19937_64 rng(Seed(Case().name) + 7);
-  for (int k = 0; k < 2000; ++k) {
-    const Vec x = RandomState(rng), direction = RandomVelocity(rng);
-    const double w = R().Witness(x);
-    ASSERT_TRUE(std::isfinite(w));
-    for (double h : {1e-4, 1e-6, 1e-8}) {
-      EXPECT_LE(std::abs(R().Witness(x + h * direction) - w), std::sqrt(h)) << "h = " << h;
+  constexpr int kSegments = 300, kSamples = 200;
+  for (int k = 0; k < kSegments; ++k) {
+    const Vec a = RandomState(rng), b = RandomState(rng);
+    const auto w = [&](double s) { return R().Witness(a + s * (b - a)); };
+    double lo = 0.0, hi = 1.0 / kSamples, largest = -1.0;
+    for (int j = 0; j < kSamples; ++j) {
+      const double s0 = static_cast<double>(j) / kSamples, s1 = static_cast<double>(j + 1) / kSamples;
+      const double change = std::abs(w(s1) - w(s0));
+      ASSERT_TRUE(std::isfinite(change));
+      if (change > largest) {
+        largest = change;
+        lo = s0;
+        hi = s1;
+      }
     }
+    for (int halving = 0; halving < 40; ++halving) {
+      const double mid = 0.5 * (lo + hi);
+      if (std::abs(w(mid) - w(lo)) >= std::abs(w(hi) - w(mid))) {
+        hi = mid;
+      } else {
+        lo = mid;
+      }
+    }
+    EXPECT_LE(std::abs(w(hi) - w(lo)), 1e-6) << "w jumps near s = " << lo << " on segment " << k;
   }
 }
 
