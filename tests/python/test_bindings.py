@@ -420,6 +420,21 @@ def test_regions_estimator_and_controllers_by_hand():
     both = rg.UnionRegion([disc, square])
     assert both.contains([1.9, 1.9]) and both.deepest_member([1.5, 1.5]) == 1
     assert isinstance(both.members[0], rg.BallRegion)
+    assert both.witness_lipschitz() == 1.0
+
+    # Membership and shape: every region has the witness, shaped ones add the planning geometry.
+    assert all(isinstance(r, rg.ShapedRegion) and isinstance(r, rg.Region) for r in (disc, square, both))
+    membership = rg.MembershipUnion([disc, square])
+    assert isinstance(membership, rg.Region) and not isinstance(membership, rg.ShapedRegion)
+    assert not hasattr(membership, "cushion")
+    assert membership.contains([1.9, 1.9]) and membership.deepest_member([1.5, 1.5]) == 1
+    assert membership.witness([3.0, 1.0]) == pytest.approx(both.witness([3.0, 1.0]))
+    assert isinstance(membership.members[1], rg.PolygonRegion)
+    with pytest.raises(_dwell.InvalidParameter, match=r"UnionRegion: members\[1\] = union of .*shaped region") as error:
+        rg.UnionRegion([disc, membership])
+    assert error.value.parameter == "members[1]"
+    with pytest.raises(TypeError):  # a switching trajectory needs x_b and the cushion
+        _dwell.planning.SwitchingTrajectory(membership, _dwell.planning.CirclePath(_dwell.planning.CirclePathOptions()))
 
     # Observer tick (3-5) with v_r = k2 e_tilde + d_bar sgn(e_tilde) (3-6), against the update law.
     model = m.ZeroDrift(2)
