@@ -48,7 +48,7 @@ void CrossingList::push(Crossing c) {
 }
 
 Plant::Plant(const models::Drift& drift, const regions::Region& region, PlantSettings settings)
-    : drift_(drift), region_(region), settings_(settings) {
+    : drift_(drift), region_(region), settings_(settings), input_dim_(drift.dim()) {
   if (drift.dim() != region.dim()) {
     throw std::invalid_argument(
         fmt::format("plant: drift has dimension {} but the region lives in dimension {}", drift.dim(), region.dim()));
@@ -68,12 +68,36 @@ Plant::Plant(const models::Drift& drift, const regions::Region& region, PlantSet
   bounded_reach_ = drift.TimeInvariant() && std::isfinite(witness_lipschitz_) && std::isfinite(drift_lipschitz_);
 }
 
+Plant::Plant(const models::Dynamics& dynamics, const regions::Region& region, PlantSettings settings)
+    : Plant(dynamics.drift(), region, settings) {
+  if (dynamics.holonomic()) return;  // B = I: the holonomic code, bit for bit
+  dynamics_ = &dynamics;
+  input_dim_ = dynamics.input_dim();
+  // B(x)u is Lipschitz in x with L_B ‖u‖ (0 when B is state-independent); unknown L_B: never skip.
+  bounded_reach_ = bounded_reach_ &&
+                   (dynamics.input_state_independent() || std::isfinite(dynamics.input_map().LipschitzConstant()));
+}
+
 bool Plant::MayCross(double witness0, const Vec& x0, const Vec& dxdt0, double duration) const {
-  if (!bounded_reach_) return true;
-  // c: the Lipschitz constant of f, as in (3-19) / (4-9).
-  // ‖ẋ(s)‖ ≤ ‖ẋ(t0)‖ + c ‖x(s) − x0‖ (f autonomous, v + d held), so by Grönwall
+  // Without the command, c_f bounds the right-hand side only when B(x)u does not depend on x.
+  if (dynamics_ != nullptr && !dynamics_->input_state_independent()) return true;
+  return MayCrossWithin(drift_lipschitz_, witness0, x0, dxdt0, duration);
+}
+
+bool Plant::MayCross(double witness0, const Vec& x0, const Vec& dxdt0, double duration, const Vec& command) const {
+  if (dynamics_ == nullptr) return MayCrossWithin(drift_lipschitz_, witness0, x0, dxdt0, duration);
+  if (command.size() != input_dim_) return true;
+  return MayCrossWithin(dynamics_->LipschitzConstant(command), witness0, x0, dxdt0, duration);
+}
+
+bool Plant::MayCrossWithin(double lipschitz, double witness0, const Vec& x0, const Vec& dxdt0,
+                           double duration) const {
+  if (!bounded_reach_ || !std::isfinite(lipschitz)) return true;
+  // c: the Lipschitz constant of the held right-hand side: of f, as in (3-19) /
+  // (4-9), when B = I; c_f + L_B ‖u‖ with an input map.
+  // ‖ẋ(s)‖ ≤ ‖ẋ(t0)‖ + c ‖x(s) − x0‖ (f autonomous, u and d held), so by Grönwall
   // ‖x(s) − x0‖ ≤ ‖ẋ(t0)‖ (e^{cs} − 1)/c, and (e^{y} − 1)/y ≤ 1 + y for y ≤ 1.
-  const double y = drift_lipschitz_ * duration;
+  const double y = lipschitz * duration;
   const double growth = y <= 1.0 ? duration * (1.0 + y) : duration * std::expm1(y) / y;
   // The numerical solution differs from the exact one by its local error:
   // stay a margin far above it (and above rounding) before trusting the bound.
@@ -120,16 +144,35 @@ void SearchCrossings(const regions::Region& region, const Interpolant& state_at,
 }  // namespace
 
 int Plant::Advance(Vec& x, double t0, double t1, const Vec& v, const Vec& d, CrossingList& crossings) const {
-  Vec u(x.size());  // held over the tick (zero-order hold)
-  ForEachEntry(x.size(), [&](Eigen::Index i) { u[i] = v[i] + d[i]; });
+  if (dynamics_ == nullptr) {
+    Vec u(x.size());  // held over the tick (zero-order hold)
+    ForEachEntry(x.size(), [&](Eigen::Index i) { u[i] = v[i] + d[i]; });
+    const auto rhs = [&](const Vec& state, Vec& dxdt, double t) {
+      drift_.Evaluate(state, t, dxdt);  // (3-1): ẋ = f(x, t) + v + d
+      ForEachEntry(dxdt.size(), [&](Eigen::Index i) { dxdt[i] += u[i]; });
+    };
+    return AdvanceWith(rhs, drift_lipschitz_, x, t0, t1, crossings);
+  }
+  const Eigen::Index n = drift_.dim();
+  if (x.size() != n || v.size() != input_dim_ || d.size() != n) {
+    throw std::invalid_argument(fmt::format(
+        "plant: Advance got x, v, d of dimensions {}, {}, {}; expected {}, {} (input dimension m), {} (state "
+        "dimension n)",
+        x.size(), v.size(), d.size(), n, input_dim_, n));
+  }
   const auto rhs = [&](const Vec& state, Vec& dxdt, double t) {
-    drift_.Evaluate(state, t, dxdt);  // (3-1): ẋ = f(x, t) + v + d
-    ForEachEntry(dxdt.size(), [&](Eigen::Index i) { dxdt[i] += u[i]; });
+    dynamics_->Evaluate(state, t, v, d, dxdt);  // (2-1)/(5-47): ẋ = f(x, t) + (B(x) v + d), v and d held
   };
+  return AdvanceWith(rhs, dynamics_->LipschitzConstant(v), x, t0, t1, crossings);
+}
+
+template <class Rhs>
+int Plant::AdvanceWith(const Rhs& rhs, double lipschitz, Vec& x, double t0, double t1,
+                       CrossingList& crossings) const {
   Vec dxdt(x.size());
   rhs(x, dxdt, t0);
   const double witness0 = region_.Witness(x);
-  const bool search = MayCross(witness0, x, dxdt, t1 - t0);
+  const bool search = MayCrossWithin(lipschitz, witness0, x, dxdt, t1 - t0);
   bool inside = witness0 <= 0.0;
   Vec scratch(x.size());
   int steps = 0;

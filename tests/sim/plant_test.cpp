@@ -22,7 +22,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <initializer_list>
+#include <memory>
 #include <numbers>
 #include <random>
 #include <stdexcept>
@@ -30,6 +32,8 @@
 #include <vector>
 
 #include "dwell/models/drift.hpp"
+#include "dwell/models/dynamics.hpp"
+#include "dwell/models/input_map.hpp"
 #include "dwell/regions/ball.hpp"
 #include "../support/test_helpers.hpp"
 
@@ -548,6 +552,213 @@ TEST(CrossingList, AdvanceOverflowsOnManyCrossingsInOneInterval) {
   // The state is still integrated to the end: back at (0, 1) after 10 turns
   // (phase error ~4e-9 s × 2π m/s ≈ 3e-8 m; 1e-6 m tolerance).
   EXPECT_NEAR((x - MakeVec({0.0, 1.0})).norm(), 0.0, 1e-6);
+}
+
+// ---------------------------------------------------------------------------
+// Input maps: ẋ = f(x, t) + B(x) v + d
+
+/// Pose (x, y, θ) of a unicycle from (0, 0, θ0) at constant (v1, v2), v2 ≠ 0:
+/// θ(t) = θ0 + v2 t, x = (v1/v2)(sin θ − sin θ0), y = −(v1/v2)(cos θ − cos θ0) (2-1)-(2-3).
+Vec UnicyclePose(double theta0, double v1, double v2, double t) {
+  const double theta = theta0 + v2 * t, r = v1 / v2;
+  return MakeVec({r * (std::sin(theta) - std::sin(theta0)), -r * (std::cos(theta) - std::cos(theta0)), theta});
+}
+
+TEST(PlantUnicycle, ConstantInputsTraceTheAnalyticCircleWithAnUnwrappedHeading) {
+  // v = (1, 0.5) from the origin heading along x: a circle of radius 2 about
+  // (0, 2); its distance to the origin is 4 |sin(t/4)|, so the unit disc is
+  // left at t = 4 asin(1/4), re-entered at t = 4 (π − asin(1/4)) and left again
+  // at 4 (π + asin(1/4)). 16 s take the heading to 8 rad, past π and 2π: it
+  // must not be wrapped.
+  const auto zero = std::make_shared<const models::ZeroDrift>(3);
+  const models::Dynamics unicycle(zero, std::make_shared<const models::UnicycleInput>());
+  const regions::BallRegion disc(3, {0, 1}, MakeVec({0.0, 0.0}), 1.0);
+  const Vec v = MakeVec({1.0, 0.5});
+  const double exit_time = 4.0 * std::asin(0.25), entry_time = 4.0 * (std::numbers::pi - std::asin(0.25));
+  const double second_exit_time = 4.0 * (std::numbers::pi + std::asin(0.25));
+  for (const PlantSettings& settings : {PlantSettings{}, Rk4(4)}) {
+    SCOPED_TRACE(ToString(settings.method));
+    const Plant plant(unicycle, disc, settings);
+    EXPECT_EQ(plant.input_dim(), 2);
+    ASSERT_NE(plant.input_map(), nullptr);
+    Vec x = MakeVec({0.0, 0.0, 0.0});
+    std::vector<Crossing> all;
+    CrossingList list;
+    for (int k = 0; k < 1600; ++k) {
+      list.clear();
+      plant.Advance(x, 0.01 * k, 0.01 * (k + 1), v, Vec::Zero(3), list);
+      for (std::size_t i = 0; i < list.size; ++i) all.push_back(list.items[i]);
+      if (k % 100 == 99) {
+        // Dormand–Prince at rtol 1e-8 and RK4 at h = 2.5 ms both stay within 1e-7 m of the circle.
+        EXPECT_NEAR((x - UnicyclePose(0.0, 1.0, 0.5, 0.01 * (k + 1))).norm(), 0.0, 1e-7) << "t = " << 0.01 * (k + 1);
+      }
+    }
+    EXPECT_NEAR(x[2], 8.0, 1e-10);  // θ̇ = v2: θ = 8 rad, unwrapped (rounding over 6400 RK4 steps: ~4e-12)
+    ASSERT_EQ(all.size(), 3u);
+    EXPECT_FALSE(all[0].entering);
+    EXPECT_NEAR(all[0].time_s, exit_time, 1e-7);
+    EXPECT_TRUE(all[1].entering);
+    EXPECT_NEAR(all[1].time_s, entry_time, 1e-7);
+    EXPECT_FALSE(all[2].entering);
+    EXPECT_NEAR(all[2].time_s, second_exit_time, 1e-7);
+  }
+}
+
+TEST(PlantUnicycle, DisturbanceEntersTheStateNotTheInput) {
+  // v1 = 0, v2 = 0: q̇ = d, a straight line whatever the heading.
+  const models::Dynamics unicycle(std::make_shared<const models::ZeroDrift>(3),
+                                  std::make_shared<const models::UnicycleInput>());
+  const regions::BallRegion disc(3, {0, 1}, MakeVec({0.0, 0.0}), 1.0);
+  const Plant plant(unicycle, disc);
+  Vec x = MakeVec({0.0, 0.0, 2.0});
+  CrossingList list;
+  plant.Advance(x, 0.0, 2.0, MakeVec({0.0, 0.0}), MakeVec({0.25, -0.5, 0.1}), list);
+  EXPECT_NEAR((x - MakeVec({0.5, -1.0, 2.2})).norm(), 0.0, 1e-12);
+  ASSERT_EQ(list.size, 1u);  // leaves the unit disc at ‖(0.25, −0.5)‖ t = 1
+  EXPECT_NEAR(list.items[0].time_s, 1.0 / std::hypot(0.25, 0.5), 1e-9);
+}
+
+TEST(PlantUnicycle, SkippingTheSearchLosesNoCrossing) {
+  // Fast random turns in and out of a disc: the plant that may skip the search
+  // (c = L_B ‖v‖ for S(q)) and one that never does (OpaqueDrift: f
+  // time-varying as far as the plant knows) report the same crossings.
+  const models::ZeroDrift zero(3);
+  const auto opaque = std::make_shared<const OpaqueDrift>(zero);
+  const auto S = std::make_shared<const models::UnicycleInput>();
+  const models::Dynamics skipping_dynamics(std::make_shared<const models::ZeroDrift>(3), S);
+  const models::Dynamics searching_dynamics(opaque, S);
+  const regions::BallRegion disc(3, {0, 1}, MakeVec({0.3, 0.0}), 0.8);
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> speed(0.5, 3.0), turn(-6.0, 6.0);
+  for (const PlantSettings& settings : {PlantSettings{}, Rk4()}) {
+    SCOPED_TRACE(ToString(settings.method));
+    const Plant skipping(skipping_dynamics, disc, settings), searching(searching_dynamics, disc, settings);
+    Vec x = MakeVec({0.0, 0.0, 0.0}), y = x;
+    std::vector<Crossing> a, b;
+    CrossingList list;
+    Vec v(2);
+    for (int k = 0; k < 4000; ++k) {
+      const double t = 0.005 * k;
+      if (k % 40 == 0) v << speed(rng), turn(rng);
+      // Steer back towards the disc's centre now and then, so the walk keeps crossing.
+      const double bearing = std::atan2(-x[1], 0.3 - x[0]) - x[2];
+      const Vec command = (k / 40) % 2 == 0 ? v : MakeVec({v[0], 4.0 * std::sin(bearing)});
+      list.clear();
+      skipping.Advance(x, t, t + 0.005, command, Vec::Zero(3), list);
+      a.insert(a.end(), list.items.begin(), list.items.begin() + static_cast<long>(list.size));
+      list.clear();
+      searching.Advance(y, t, t + 0.005, command, Vec::Zero(3), list);
+      b.insert(b.end(), list.items.begin(), list.items.begin() + static_cast<long>(list.size));
+    }
+    ASSERT_GE(a.size(), 6u);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].entering, b[i].entering);
+      EXPECT_NEAR(a[i].time_s, b[i].time_s, 1e-9);
+    }
+    // Searching steps on the dense output, skipping steps plainly: the paths agree to the tolerances.
+    EXPECT_NEAR((x - y).norm(), 0.0, 1e-8);
+  }
+}
+
+TEST(PlantUnicycle, MayCrossUsesTheCommandForAStateDependentInputMap) {
+  const models::Dynamics unicycle(std::make_shared<const models::ZeroDrift>(3),
+                                  std::make_shared<const models::UnicycleInput>());
+  const regions::BallRegion disc(3, {0, 1}, MakeVec({0.0, 0.0}), 1.0);
+  const Plant plant(unicycle, disc);
+  const Vec far = MakeVec({10.0, 0.0, 0.0}), slow = MakeVec({0.1, 0.0, 0.2});
+  // Without the command no bound on S(x)v is known: conservative.
+  EXPECT_TRUE(plant.MayCross(disc.Witness(far), far, slow, 0.01));
+  // With it: c = ‖v‖, and 9 m away a 10 ms tick at 0.1 m/s cannot reach ∂F.
+  EXPECT_FALSE(plant.MayCross(disc.Witness(far), far, slow, 0.01, MakeVec({0.1, 0.2})));
+  EXPECT_TRUE(plant.MayCross(disc.Witness(far), far, slow, 0.01, MakeVec({0.1})));  // wrong size: no bound
+  const Vec near = MakeVec({1.0005, 0.0, 0.0});
+  EXPECT_TRUE(plant.MayCross(disc.Witness(near), near, slow, 0.01, MakeVec({0.1, 0.2})));
+}
+
+/// An input map without a Lipschitz bound: the plant must never skip.
+class UnboundedInput final : public models::InputMap {
+ public:
+  int dim() const override { return 2; }
+  int input_dim() const override { return 1; }
+  void Apply(const Vec& x, const Vec& u, Vec& out) const override {
+    out.resize(2);
+    out << u[0] * x[1], u[0];
+  }
+  void Evaluate(const Vec& x, Mat& B) const override {
+    B.resize(2, 1);
+    B << x[1], 1.0;
+  }
+  void ApplyJacobian(const Vec& /*x*/, const Vec& u, Mat& J) const override {
+    J.resize(2, 2);
+    J << 0.0, u[0], 0.0, 0.0;
+  }
+  std::string Describe() const override { return "unbounded"; }
+};
+
+TEST(PlantInputMap, WithoutALipschitzBoundTheSearchIsNeverSkipped) {
+  const models::Dynamics dynamics(std::make_shared<const models::ZeroDrift>(2), std::make_shared<const UnboundedInput>());
+  const regions::BallRegion disc(2, {0, 1}, MakeVec({0.0, 0.0}), 1.0);
+  const Plant plant(dynamics, disc);
+  const Vec far = MakeVec({10.0, 0.0}), still = MakeVec({0.0, 0.0});
+  EXPECT_TRUE(plant.MayCross(disc.Witness(far), far, still, 1.0, MakeVec({0.0})));
+}
+
+TEST(PlantInputMap, IdentityGivesTheDriftOnlyResultsBitForBit) {
+  // B = I through Dynamics (detected: the holonomic code) and through a
+  // ConstantInput(I) (the input-map code, f + (B v + d)), against the
+  // Drift-only plant: same state bits, same crossings, either integrator.
+  Mat A(2, 2);
+  A << 0.3, -1.1, 0.9, 0.2;
+  const auto drift = std::make_shared<const models::LinearDrift>(A);
+  const models::Dynamics holonomic(drift);
+  const models::Dynamics constant(drift, std::make_shared<const models::ConstantInput>(Mat::Identity(2, 2)));
+  const regions::BallRegion disc(2, {0, 1}, MakeVec({0.3, 0.0}), 0.5);  // the spiral about 0 crosses it
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (const PlantSettings& settings : {PlantSettings{}, Rk4(3)}) {
+    SCOPED_TRACE(ToString(settings.method));
+    const Plant reference(*drift, disc, settings), detected(holonomic, disc, settings), mapped(constant, disc, settings);
+    EXPECT_EQ(detected.input_map(), nullptr);
+    EXPECT_NE(mapped.input_map(), nullptr);
+    Vec x = MakeVec({0.0, 0.5}), y = x, z = x;
+    std::size_t crossings = 0;
+    for (int k = 0; k < 2000; ++k) {
+      const double t = 0.01 * k;
+      const Vec v = MakeVec({u(rng) - 0.3 * x[0], u(rng) - 0.3 * x[1]}), d = MakeVec({0.01 * u(rng), 0.01 * u(rng)});
+      CrossingList a, b, c;
+      reference.Advance(x, t, t + 0.01, v, d, a);
+      detected.Advance(y, t, t + 0.01, v, d, b);
+      mapped.Advance(z, t, t + 0.01, v, d, c);
+      ASSERT_EQ(std::memcmp(x.data(), y.data(), 2 * sizeof(double)), 0) << "tick " << k;
+      ASSERT_EQ(std::memcmp(x.data(), z.data(), 2 * sizeof(double)), 0) << "tick " << k;
+      ASSERT_EQ(a.size, b.size);
+      ASSERT_EQ(a.size, c.size);
+      for (std::size_t i = 0; i < a.size; ++i) {
+        EXPECT_EQ(a.items[i].time_s, b.items[i].time_s);
+        EXPECT_EQ(a.items[i].time_s, c.items[i].time_s);
+      }
+      crossings += a.size;
+    }
+    EXPECT_GE(crossings, 2u);  // the walk does cross ∂F, so the crossing bits were compared
+  }
+}
+
+TEST(PlantInputMap, MismatchedDimensionsThrowOneLine) {
+  const models::Dynamics unicycle(std::make_shared<const models::ZeroDrift>(3),
+                                  std::make_shared<const models::UnicycleInput>());
+  const regions::BallRegion disc2(2, {0, 1}, MakeVec({0.0, 0.0}), 1.0);
+  EXPECT_EQ(dwell::testing::MessageOf<std::invalid_argument>([&] { Plant(unicycle, disc2); }).second,
+            "plant: drift has dimension 3 but the region lives in dimension 2");
+  const regions::BallRegion disc3(3, {0, 1}, MakeVec({0.0, 0.0}), 1.0);
+  const Plant plant(unicycle, disc3);
+  Vec x = MakeVec({0.0, 0.0, 0.0});
+  CrossingList list;
+  EXPECT_EQ(dwell::testing::MessageOf<std::invalid_argument>([&] {
+              plant.Advance(x, 0.0, 0.1, MakeVec({1.0, 0.0, 0.0}), Vec::Zero(3), list);
+            }).second,
+            "plant: Advance got x, v, d of dimensions 3, 3, 3; expected 3, 2 (input dimension m), 3 (state dimension n)");
+  EXPECT_EQ(x, MakeVec({0.0, 0.0, 0.0}));
 }
 
 // ---------------------------------------------------------------------------

@@ -1,7 +1,14 @@
 #pragma once
-/// The true plant ẋ = f(x, t) + v + d (3-1), integrated between control ticks
-/// with v and d held (zero-order hold) by Boost.Odeint, and the localisation
+/// The true plant ẋ = f(x, t) + B(x) u + d, integrated between control ticks
+/// with u and d held (zero-order hold) by Boost.Odeint, and the localisation
 /// of every crossing of the feedback region's boundary inside a tick.
+///
+/// Dynamics: a Drift alone is the holonomic plant ẋ = f(x, t) + v + d (3-1)
+/// (B = I, v ∈ R^n), computed as f + (v + d); a models::Dynamics adds an input
+/// map, e.g. the unicycle q̇ = S(q) v + d of (2-1)/(5-47) with v ∈ R^2,
+/// computed as f + (B(x) v + d). A Dynamics whose B is the identity is
+/// detected at construction and runs the holonomic code (same bits).
+/// The command has the input dimension m, the disturbance the state dimension n.
 ///
 /// Integrators (PlantSettings::method):
 ///  - Dormand–Prince 5(4), adaptive, with Odeint's dense output (default);
@@ -23,8 +30,11 @@
 /// time-invariant with Lipschitz constant c and w is L-Lipschitz (a signed
 /// distance: L = 1), the exact solution satisfies ‖x(s) − x0‖ ≤ ‖ẋ(t0)‖
 /// (e^{cs} − 1)/c (Grönwall), so |w(x0)| > L · that + a margin far above the
-/// integrator's local error means no crossing on [t0, t1]. Most ticks of a run
-/// are such ticks; their cost is the step alone.
+/// integrator's local error means no crossing on [t0, t1]. With an input map,
+/// c is the Lipschitz constant of the whole held right-hand side,
+/// c_f + L_B ‖u‖ (models::Dynamics::LipschitzConstant; L_B = 0 for a
+/// state-independent B, 1 for S(q)); a map without a bound (L_B = ∞) never
+/// skips. Most ticks of a run are such ticks; their cost is the step alone.
 
 #include <array>
 #include <cstddef>
@@ -32,6 +42,7 @@
 
 #include "dwell/math/vector.hpp"
 #include "dwell/models/drift.hpp"
+#include "dwell/models/dynamics.hpp"
 #include "dwell/regions/region.hpp"
 
 namespace dwell::sim {
@@ -67,28 +78,52 @@ struct PlantSettings {
 
 class Plant {
  public:
-  /// `drift` and `region` must outlive the plant. Throws std::invalid_argument
-  /// on mismatched dimensions or bad settings.
+  /// The holonomic plant ẋ = f(x, t) + v + d (3-1). `drift` and `region` must
+  /// outlive the plant. Throws std::invalid_argument on mismatched dimensions
+  /// or bad settings.
   Plant(const models::Drift& drift, const regions::Region& region, PlantSettings settings = {});
+  /// ẋ = f(x, t) + B(x) u + d; `dynamics` and `region` must outlive the plant.
+  /// B = I runs exactly the holonomic code above. Throws std::invalid_argument
+  /// on mismatched dimensions or bad settings.
+  Plant(const models::Dynamics& dynamics, const regions::Region& region, PlantSettings settings = {});
 
-  /// Integrates x from t0 to t1 (> t0) with v, d constant; appends the region
-  /// crossings in (t0, t1] to `crossings`. Returns the number of steps taken.
+  /// Integrates x (dim n) from t0 to t1 (> t0) with v (dim m) and d (dim n)
+  /// constant; appends the region crossings in (t0, t1] to `crossings`.
+  /// Returns the number of steps taken. With a non-identity input map, wrong
+  /// sizes of x, v or d throw std::invalid_argument (one integer comparison
+  /// each; the holonomic path checks nothing, as before).
   int Advance(Vec& x, double t0, double t1, const Vec& v, const Vec& d, CrossingList& crossings) const;
 
   /// False when no solution from x0 (witness w(x0) = witness0) with ẋ(t0) =
   /// dxdt0 can reach ∂F within `duration` (see the header comment); true when
-  /// it may, or when f or w give no bound.
+  /// it may, or when f or w give no bound. Without the command this bound
+  /// holds for B = I or a state-independent B only; with a state-dependent B
+  /// it returns true (use the overload with the command).
   bool MayCross(double witness0, const Vec& x0, const Vec& dxdt0, double duration) const;
+  /// As above for the held command u (dim m): c = c_f + L_B ‖u‖.
+  bool MayCross(double witness0, const Vec& x0, const Vec& dxdt0, double duration, const Vec& command) const;
 
   const models::Drift& drift() const { return drift_; }
+  /// The input map; null when B = I (the holonomic code path).
+  const models::InputMap* input_map() const { return dynamics_ != nullptr ? &dynamics_->input_map() : nullptr; }
+  /// Input dimension m (= n when B = I).
+  int input_dim() const { return input_dim_; }
   const regions::Region& region() const { return region_; }
 
  private:
+  /// The Grönwall test of MayCross with the right-hand side's Lipschitz constant c.
+  bool MayCrossWithin(double lipschitz, double witness0, const Vec& x0, const Vec& dxdt0, double duration) const;
+  /// One Advance for a right-hand side rhs(x, dxdt, t) whose Lipschitz constant is `lipschitz`.
+  template <class Rhs>
+  int AdvanceWith(const Rhs& rhs, double lipschitz, Vec& x, double t0, double t1, CrossingList& crossings) const;
+
   const models::Drift& drift_;
+  const models::Dynamics* dynamics_ = nullptr;  ///< null: B = I, the holonomic code
   const regions::Region& region_;
   PlantSettings settings_;
+  int input_dim_ = 0;
   double witness_lipschitz_ = 0.0, drift_lipschitz_ = 0.0;
-  bool bounded_reach_ = false;  ///< f time-invariant and w Lipschitz: MayCross can say no
+  bool bounded_reach_ = false;  ///< f time-invariant, w Lipschitz and B(x)u Lipschitz: MayCross can say no
 };
 
 }  // namespace dwell::sim
