@@ -12,6 +12,12 @@ namespace {
 
 constexpr std::string_view kWhere = "estimator";
 
+std::shared_ptr<const models::Drift> RequireModel(std::shared_ptr<const models::Drift> model) {
+  if (!model) detail::Fail(kWhere, "model", "null", "a drift model");
+  detail::RequireDimension(kWhere, "model.dim", model->dim());  // before IdentityInput checks it under its own name
+  return model;
+}
+
 }  // namespace
 
 std::string_view ToString(FeedbackMode mode) {
@@ -65,8 +71,16 @@ EstimatorStatus& EstimatorStatus::operator|=(const EstimatorStatus& other) {
 
 Estimator::Estimator(std::shared_ptr<const models::Drift> model, EstimatorConfig config,
                      std::optional<RobustifyingTerm> robustifying_term)
-    : model_(std::move(model)), config_(config), robustifying_term_(std::move(robustifying_term)), dim_(0) {
-  if (!model_) detail::Fail(kWhere, "model", "null", "a drift model");
+    : Estimator(models::Dynamics(RequireModel(std::move(model))), config, std::move(robustifying_term)) {}
+
+Estimator::Estimator(models::Dynamics dynamics, EstimatorConfig config, std::optional<RobustifyingTerm> robustifying_term)
+    : dynamics_(std::move(dynamics)),
+      model_(dynamics_.drift_ptr()),
+      config_(config),
+      robustifying_term_(std::move(robustifying_term)),
+      dim_(0),
+      input_dim_(dynamics_.input_dim()),
+      holonomic_(dynamics_.holonomic()) {
   dim_ = model_->dim();
   detail::RequireDimension(kWhere, "model.dim", dim_);
   if (std::string error; !config_.IsValid(&error)) {
@@ -155,11 +169,24 @@ EstimatorStatus Estimator::Propagate(EstimatorState& state, double dt_s, const V
 EstimatorStatus Estimator::PropagateWith(EstimatorState& state, double dt_s, const Vec& command,
                                          const Vec* odometry_velocity, const Vec* drift_at_start) const {
   EstimatorStatus status;
-  if (!(std::isfinite(dt_s) && dt_s > 0.0) || !Usable(command) || state.x_hat.rows() != dim_) {
+  if (!(std::isfinite(dt_s) && dt_s > 0.0) || !UsableCommand(command) || state.x_hat.rows() != dim_) {
     status.invalid_input = true;
     return status;
   }
   const bool observing = state.mode == FeedbackMode::kAvailable && config_.correction == CorrectionMode::kObserver;
+  if (!holonomic_) {
+    const bool odometry = !observing && odometry_velocity != nullptr && Usable(*odometry_velocity);
+    if (!observing && odometry_velocity != nullptr && !odometry) status.odometry_rejected = true;
+    if (odometry) {
+      PredictorUpdateWithOdometry(dt_s, *odometry_velocity, state.x_hat);  // §3.7: x̂' = ẋ measured
+    } else {
+      // (2-7) p = a: x̂' = f(x̂, t) + (B(x̂) v + v_r); (2-8)/(5-49) p = u: x̂' = f(x̂, t) + B(x̂) v
+      PropagateThroughDynamics(dynamics_, state.time_s, dt_s, command, observing ? &state.v_r : nullptr,
+                               config_.substeps, state.x_hat, drift_at_start);
+    }
+    state.time_s += dt_s;
+    return status;
+  }
   if (observing) {
     Vec input(dim_);  // (3-5)/(4-18) p = a: x̂' = f(x̂, t) + v + v_r
     ForEachEntry(dim_, [&](Eigen::Index i) { input[i] = command[i] + state.v_r[i]; });
@@ -182,7 +209,7 @@ EstimatorStatus Estimator::Step(EstimatorState& state, double t_s, double dt_s,
                                 const std::optional<Vec>& measured_state,
                                 const std::optional<Vec>& odometry_velocity, const Vec& command) const {
   // Check the tick's own inputs before touching the state, so a refused tick changes nothing.
-  if (!(std::isfinite(dt_s) && dt_s > 0.0) || !Usable(command) || !std::isfinite(t_s)) {
+  if (!(std::isfinite(dt_s) && dt_s > 0.0) || !UsableCommand(command) || !std::isfinite(t_s)) {
     EstimatorStatus status;
     status.invalid_input = true;
     return status;

@@ -28,6 +28,22 @@ struct HeldInputSystem {
   }
 };
 
+/// x̂' = f(x̂, t) + (B(x̂) v + s) with v (dim m) and s (dim n, or none) held;
+/// (2-7) with s = R, (2-8)/(5-49) without. B = I gives f + (v + s), the order
+/// of HeldInputSystem with input v + s.
+struct HeldCommandSystem {
+  const models::Dynamics& dynamics;
+  const Vec& command;
+  const Vec* state_input;
+  void operator()(const Vec& x, Vec& dxdt, double t) const {
+    Vec input;
+    dynamics.input_map().Apply(x, command, input);
+    if (state_input != nullptr) ForEachEntry(input.size(), [&](Eigen::Index i) { input[i] += (*state_input)[i]; });
+    dynamics.drift().Evaluate(x, t, dxdt);
+    ForEachEntry(dxdt.size(), [&](Eigen::Index i) { dxdt[i] += input[i]; });
+  }
+};
+
 }  // namespace
 
 void PropagateThroughModel(const models::Drift& model, double t_s, double dt_s, const Vec& input, int substeps,
@@ -50,6 +66,36 @@ void PropagateThroughModel(const models::Drift& model, double t_s, double dt_s, 
     step = 1;
   }
   // As odeint::integrate_n_steps does it: t_k = t_s + k h, not accumulated.
+  for (; step < n; ++step) stepper.do_step(system, x_hat, t_s + static_cast<double>(step) * h, h);
+}
+
+void PropagateThroughDynamics(const models::Dynamics& dynamics, double t_s, double dt_s, const Vec& command,
+                              const Vec* state_input, int substeps, Vec& x_hat, const Vec* drift_at_start) {
+  if (dynamics.holonomic()) {
+    if (state_input == nullptr) {
+      PropagateThroughModel(dynamics.drift(), t_s, dt_s, command, substeps, x_hat, drift_at_start);
+      return;
+    }
+    Vec input(command.size());  // (3-5)/(4-18): v + v_r
+    ForEachEntry(command.size(), [&](Eigen::Index i) { input[i] = command[i] + (*state_input)[i]; });
+    PropagateThroughModel(dynamics.drift(), t_s, dt_s, input, substeps, x_hat, drift_at_start);
+    return;
+  }
+  if (dt_s == 0.0) return;
+  const int n = std::max(1, substeps);
+  const double h = dt_s / n;
+  const HeldCommandSystem system{dynamics, command, state_input};
+  Stepper stepper;
+  int step = 0;
+  if (drift_at_start != nullptr) {
+    Vec input;  // (2-7)/(2-8): x̂'(t_s) = f(x̂, t_s) + (B(x̂) v + R), the first stage of the first step
+    dynamics.input_map().Apply(x_hat, command, input);
+    if (state_input != nullptr) ForEachEntry(input.size(), [&](Eigen::Index i) { input[i] += (*state_input)[i]; });
+    Vec dxdt(input.size());
+    ForEachEntry(input.size(), [&](Eigen::Index i) { dxdt[i] = (*drift_at_start)[i] + input[i]; });
+    stepper.do_step(system, x_hat, dxdt, t_s, h);
+    step = 1;
+  }
   for (; step < n; ++step) stepper.do_step(system, x_hat, t_s + static_cast<double>(step) * h, h);
 }
 

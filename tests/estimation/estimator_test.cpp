@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <ostream>
 #include <limits>
@@ -16,6 +17,9 @@
 #include <vector>
 
 #include "dwell/error.hpp"
+#include "dwell/estimation/update_laws.hpp"
+#include "dwell/models/dynamics.hpp"
+#include "dwell/models/input_map.hpp"
 #include "dwell/theory/dwell_time.hpp"
 #include "test_support.hpp"
 #include "../support/test_helpers.hpp"
@@ -453,6 +457,119 @@ TEST(EstimatorConfiguration, EnumsRoundTripThroughStrings) {
   EXPECT_EQ(untouched, CorrectionMode::kResetMap);
   EXPECT_EQ(ToString(FeedbackMode::kAvailable), "a");
   EXPECT_EQ(ToString(FeedbackMode::kDenied), "u");
+}
+
+// ---------------------------------------------------------------------------
+// Input maps: x̂' = f(x̂, t) + B(x̂) v (models::Dynamics)
+// ---------------------------------------------------------------------------
+
+bool SameBits(const Vec& a, const Vec& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), static_cast<std::size_t>(a.size()) * sizeof(double)) == 0;
+}
+
+TEST(EstimatorInputMap, IdentityGivesTheDriftOnlyResultsBitForBit) {
+  // The same ticks (measured, dropped, odometry, the caller's f(x̂, t)) through
+  // the Drift-only estimator, a Dynamics with B = I (detected: the holonomic
+  // code) and a ConstantInput(I) (the input-map code, f + (B v + v_r)): same bits.
+  for (const CorrectionMode mode : {CorrectionMode::kObserver, CorrectionMode::kResetMap}) {
+    SCOPED_TRACE(ToString(mode));
+    const auto drift = std::make_shared<const SineDrift>(3, 0.4);
+    const EstimatorConfig config{mode, 4};
+    const auto term = RobustifyingTerm::SlidingMode(3, kGain, kDBar);
+    const Estimator reference(drift, config, term);
+    const Estimator detected(models::Dynamics(drift), config, term);
+    const Estimator mapped(
+        models::Dynamics(drift, std::make_shared<const models::ConstantInput>(Mat::Identity(3, 3))), config, term);
+    EXPECT_EQ(detected.input_dim(), 3);
+    std::vector<EstimatorState> states = {reference.MakeState(0.0, Vec3(0.3, -0.2, 0.1)),
+                                          detected.MakeState(0.0, Vec3(0.3, -0.2, 0.1)),
+                                          mapped.MakeState(0.0, Vec3(0.3, -0.2, 0.1))};
+    const std::vector<const Estimator*> estimators = {&reference, &detected, &mapped};
+    for (int k = 0; k < 300; ++k) {
+      const double t = k * kPeriod;
+      const Vec x = Vec3(std::cos(0.7 * t), std::sin(0.5 * t), 0.2 * t);
+      const bool measured = k % 50 < 20;
+      const Vec odometry = Vec3(0.1, -0.2, 0.05);
+      for (std::size_t e = 0; e < 3; ++e) {
+        const Estimator& est = *estimators[e];
+        EstimatorState& state = states[e];
+        ASSERT_TRUE(est.CorrectWith(state, t, measured ? &x : nullptr).clean());
+        Vec f;
+        est.model().Evaluate(state.x_hat, state.time_s, f);
+        const Vec* odometry_given = (k % 7 == 0) ? &odometry : nullptr;
+        ASSERT_TRUE(est.PropagateWith(state, kPeriod, Command(t), odometry_given, k % 3 == 0 ? &f : nullptr).ok());
+      }
+      ASSERT_TRUE(SameBits(states[0].x_hat, states[1].x_hat)) << "tick " << k;
+      ASSERT_TRUE(SameBits(states[0].x_hat, states[2].x_hat)) << "tick " << k;
+    }
+  }
+}
+
+TEST(EstimatorInputMap, UnicyclePredictorFollowsTheAnalyticCircle) {
+  // (2-8) without proj: q̂' = S(q̂) v at constant v = (1, 0.5) from (0, 0, 0):
+  // θ = 0.5 t, x = 2 sin θ, y = 2 − 2 cos θ. RK4 at h = 2.5 ms: ~1e-11 per step.
+  const models::Dynamics unicycle(std::make_shared<const models::ZeroDrift>(3),
+                                  std::make_shared<const models::UnicycleInput>());
+  const Estimator estimator(unicycle, {CorrectionMode::kResetMap, 4});
+  EXPECT_EQ(estimator.input_dim(), 2);
+  EstimatorState state = estimator.MakeState(0.0, Vec3(0.0, 0.0, 0.0));
+  const Vec v = testing::MakeVec({1.0, 0.5});
+  for (int k = 0; k < 1600; ++k) {
+    ASSERT_TRUE(estimator.CorrectWith(state, k * kPeriod, nullptr).clean());
+    ASSERT_TRUE(estimator.PropagateWith(state, kPeriod, v, nullptr, nullptr).clean());
+  }
+  const double theta = 8.0;  // past π and 2π: unwrapped
+  EXPECT_NEAR(state.x_hat[2], theta, 1e-10);
+  EXPECT_NEAR(state.x_hat[0], 2.0 * std::sin(theta), 1e-8);
+  EXPECT_NEAR(state.x_hat[1], 2.0 - 2.0 * std::cos(theta), 1e-8);
+}
+
+TEST(EstimatorInputMap, UnicycleObserverAddsTheStateSpaceTermOf2_7) {
+  // (2-7): q̂' = S(q̂) v + R with R = v_r ∈ R^3 held over the tick. Against the
+  // same RK4 over a drift that carries S(q) v + v_r itself.
+  const auto S = std::make_shared<const models::UnicycleInput>();
+  const models::Dynamics unicycle(std::make_shared<const models::ZeroDrift>(3), S);
+  const auto term = RobustifyingTerm::SlidingMode(3, kGain, kDBar);
+  const Estimator estimator(unicycle, {CorrectionMode::kObserver, 4}, term);
+  EstimatorState state = estimator.MakeState(0.0, Vec3(0.0, 0.0, 0.3));
+  const Vec measured = Vec3(0.05, -0.02, 0.35), v = testing::MakeVec({0.8, -0.4});
+  ASSERT_TRUE(estimator.CorrectWith(state, 0.0, &measured).clean());
+  ASSERT_EQ(state.mode, FeedbackMode::kAvailable);
+  const Vec v_r = state.v_r;
+  EXPECT_GT(v_r.norm(), 0.0);
+  const Vec start = state.x_hat;
+  ASSERT_TRUE(estimator.PropagateWith(state, kPeriod, v, nullptr, nullptr).clean());
+  const models::FunctionDrift composed(
+      3,
+      [&](const Vec& x, double /*t*/, Vec& f) {
+        Vec b;
+        S->Apply(x, v, b);
+        f = b + v_r;
+      },
+      0.0, "S(q) v + v_r");
+  Vec expected = start;
+  PropagateThroughModel(composed, 0.0, kPeriod, Vec::Zero(3), 4, expected);
+  EXPECT_NEAR((state.x_hat - expected).norm(), 0.0, 1e-15);
+}
+
+TEST(EstimatorInputMap, CommandHasTheInputDimension) {
+  const models::Dynamics unicycle(std::make_shared<const models::ZeroDrift>(3),
+                                  std::make_shared<const models::UnicycleInput>());
+  const Estimator estimator(unicycle, {CorrectionMode::kResetMap, 1});
+  EstimatorState state = estimator.MakeState(0.0, Vec3(0.0, 0.0, 0.0));
+  const EstimatorState before = state;
+  EXPECT_TRUE(estimator.Propagate(state, kPeriod, Vec3(1.0, 0.0, 0.0), std::nullopt).invalid_input);  // n, not m
+  EXPECT_EQ(state.x_hat, before.x_hat);
+  EXPECT_EQ(state.time_s, before.time_s);
+  EXPECT_TRUE(estimator.Step(state, 0.0, kPeriod, std::nullopt, std::nullopt, Vec3(1.0, 0.0, 0.0)).invalid_input);
+  EXPECT_TRUE(estimator.Propagate(state, kPeriod, testing::MakeVec({1.0, 0.0}), std::nullopt).clean());
+  EXPECT_NEAR(state.x_hat[0], kPeriod, 1e-15);
+  // Measurements, odometry and the robustifying term stay in R^n.
+  const Vec wrong = testing::MakeVec({0.0, 0.0});
+  EXPECT_TRUE(estimator.Correct(state, kPeriod, wrong).measurement_rejected);
+  EXPECT_TRUE(estimator.Propagate(state, kPeriod, testing::MakeVec({1.0, 0.0}), wrong).odometry_rejected);
+  EXPECT_EQ(MessageOf([&] { Estimator(unicycle, {}, RobustifyingTerm::SlidingMode(2, 3.0, 0.1)); }).second,
+            "estimator: robustifying_term.dim = 2 is invalid; expected 3 (the model's dimension)");
 }
 
 }  // namespace

@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
+
+#include "dwell/models/dynamics.hpp"
+#include "dwell/models/input_map.hpp"
 
 #include "test_support.hpp"
 
@@ -113,6 +117,33 @@ TEST(ApplyResetMap, LandsTheEstimateExactlyOnTheMeasurement) {
   ApplyResetMap(x, x_hat);  // §4.3
   for (int i = 0; i < 3; ++i) EXPECT_EQ(std::signbit(x_hat[i]), std::signbit(x[i]));
   EXPECT_EQ(x_hat, x);
+}
+
+TEST(PropagateThroughDynamics, TheCallersDriftAtTheStartChangesNoBit) {
+  // f(x̂, t_s) handed in by the caller is the first RK4 stage's f: the same
+  // result with one model call fewer, with B = S(q) (2-3) and with B = I.
+  const auto drift = std::make_shared<const SineDrift>(3, 0.7);
+  const models::Dynamics unicycle(drift, std::make_shared<const models::UnicycleInput>());
+  const models::Dynamics holonomic(drift);
+  const Vec x0 = Vec3(0.4, -0.3, 2.9), v_r = Vec3(0.01, -0.02, 0.03);
+  for (const models::Dynamics* dynamics : {&unicycle, &holonomic}) {
+    SCOPED_TRACE(dynamics->Describe());
+    const Vec command = dynamics->holonomic() ? Vec3(0.2, 0.1, -0.3) : Vec(Vec3(0.2, 0.1, 0.0).head(2));
+    for (const Vec* state_input : {static_cast<const Vec*>(nullptr), &v_r}) {
+      Vec f;
+      drift->Evaluate(x0, 0.25, f);
+      Vec a = x0, b = x0;
+      PropagateThroughDynamics(*dynamics, 0.25, 0.01, command, state_input, 4, a, nullptr);
+      PropagateThroughDynamics(*dynamics, 0.25, 0.01, command, state_input, 4, b, &f);
+      EXPECT_EQ(a, b);
+      EXPECT_NE(a, x0);
+    }
+  }
+  // B = I: the holonomic law with input v (+ v_r), bit for bit.
+  Vec a = x0, b = x0;
+  PropagateThroughDynamics(holonomic, 0.25, 0.01, Vec3(0.2, 0.1, -0.3), &v_r, 4, a, nullptr);
+  PropagateThroughModel(*drift, 0.25, 0.01, Vec(Vec3(0.2, 0.1, -0.3) + v_r), 4, b);
+  EXPECT_EQ(a, b);
 }
 
 }  // namespace

@@ -18,6 +18,13 @@
 /// ```
 /// or `Step` for both when v does not depend on v_r (e.g. (4-17)).
 ///
+/// The model is control-affine, x̂' = f(x̂, t) + B(x̂) v (models::Dynamics): a
+/// Drift alone is the holonomic B = I of chapters 3 and 4 (v ∈ R^n); a
+/// unicycle S(q) of (2-3) takes v ∈ R^2 and the observer is (2-7),
+/// x̂' = S(x̂) v + R with R = v_r ∈ R^n, the predictor (2-8) without its proj
+/// (apply math/projection.hpp around it where a design needs it). B = I is
+/// detected at construction and runs the holonomic arithmetic unchanged.
+///
 /// Not for: the state of agents other than this one, delayed measurements
 /// (a measurement is taken to be of x(t) at the tick's t), noise filtering.
 
@@ -29,6 +36,7 @@
 #include "dwell/estimation/robustifying_term.hpp"
 #include "dwell/math/vector.hpp"
 #include "dwell/models/drift.hpp"
+#include "dwell/models/dynamics.hpp"
 
 namespace dwell::estimation {
 
@@ -60,7 +68,7 @@ struct EstimatorConfig {
 /// Flags of one per-tick call. Several may be set.
 struct EstimatorStatus {
   /// dt <= 0 or non-finite, or the command is non-finite or of the wrong
-  /// dimension: the call changed nothing.
+  /// dimension (the input dimension m): the call changed nothing.
   bool invalid_input = false;
   /// A measurement was given but had the wrong dimension or a non-finite entry:
   /// it was dropped and the tick treated as p = u.
@@ -110,9 +118,21 @@ class Estimator {
   /// any violation.
   Estimator(std::shared_ptr<const models::Drift> model, EstimatorConfig config,
             std::optional<RobustifyingTerm> robustifying_term = std::nullopt);
+  /// x̂' = f(x̂, t) + B(x̂) v with any input map; the rules above apply to f
+  /// (the Lipschitz check is on c of f alone: with a state-dependent B the
+  /// observer error also sees (B(x) − B(x̂)) v, whose bound L_B ‖v‖ depends on
+  /// the command and belongs to the design's analysis, e.g. chapter 2's).
+  /// The robustifying term, v_r, ẽ, measurements and odometry are in R^n; the
+  /// command in R^m.
+  Estimator(models::Dynamics dynamics, EstimatorConfig config,
+            std::optional<RobustifyingTerm> robustifying_term = std::nullopt);
 
+  /// State dimension n.
   int dim() const { return dim_; }
+  /// Input (command) dimension m; n when B = I.
+  int input_dim() const { return input_dim_; }
   const models::Drift& model() const { return *model_; }
+  const models::Dynamics& dynamics() const { return dynamics_; }
   const EstimatorConfig& config() const { return config_; }
   /// The observer's term; nullptr if none was given.
   const RobustifyingTerm* robustifying_term() const { return robustifying_term_ ? &*robustifying_term_ : nullptr; }
@@ -125,7 +145,7 @@ class Estimator {
   /// reset map). Without one, p = u and v_r = 0. Sets time_s = t_s.
   EstimatorStatus Correct(EstimatorState& state, double t_s, const std::optional<Vec>& measured_state) const;
 
-  /// Rest of the tick: x̂ from time_s to time_s + dt_s with `command` v held;
+  /// Rest of the tick: x̂ from time_s to time_s + dt_s with `command` v (dim m) held;
   /// observer (3-5)/(4-18) p = a with the v_r from Correct, otherwise the
   /// predictor (3-7)/(4-18) p = u, replaced by x̂' = v_measured when valid
   /// odometry is given (§3.7). Odometry is ignored while the observer runs.
@@ -147,11 +167,15 @@ class Estimator {
 
  private:
   bool Usable(const Vec& v) const { return v.rows() == dim_ && AllFiniteEntries(v); }
+  bool UsableCommand(const Vec& v) const { return v.rows() == input_dim_ && AllFiniteEntries(v); }
 
+  models::Dynamics dynamics_;
   std::shared_ptr<const models::Drift> model_;
   EstimatorConfig config_;
   std::optional<RobustifyingTerm> robustifying_term_;
   int dim_;
+  int input_dim_;
+  bool holonomic_;  ///< B = I: the holonomic arithmetic of (3-5)/(3-7)/(4-18)
 };
 
 }  // namespace dwell::estimation

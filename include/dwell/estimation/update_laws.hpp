@@ -12,6 +12,12 @@
 ///   is measured (§3.7, §4.6), x̂' = v_measured in place of the model;
 /// - reset map x̂ ← x (§4.3).
 ///
+/// With an input map B (models::Dynamics, e.g. the unicycle S(q) of (2-3)) the
+/// command v ∈ R^m enters through B(x̂) and the state-space terms (v_r, the R
+/// of (2-7)) stay in R^n: observer x̂' = f(x̂, t) + (B(x̂) v + v_r) (2-7),
+/// predictor x̂' = f(x̂, t) + B(x̂) v (2-8) before its proj (math/projection.hpp),
+/// (5-49). B = I gives the holonomic results above bit for bit.
+///
 /// x̂' is integrated with Boost.Odeint's classic Runge–Kutta 4 (runge_kutta4_classic,
 /// fixed step, over the fixed-capacity Vec with an entry-by-entry algebra):
 /// `substeps` steps of T/substeps.
@@ -23,6 +29,7 @@
 #include "dwell/estimation/robustifying_term.hpp"
 #include "dwell/math/vector.hpp"
 #include "dwell/models/drift.hpp"
+#include "dwell/models/dynamics.hpp"
 
 namespace dwell::estimation {
 
@@ -38,6 +45,14 @@ void PropagateThroughModel(const models::Drift& model, double t_s, double dt_s, 
 /// with one model call fewer. Null: the model is called, as above.
 void PropagateThroughModel(const models::Drift& model, double t_s, double dt_s, const Vec& input, int substeps,
                            Vec& x_hat, const Vec* drift_at_start);
+
+/// Integrates x̂' = f(x̂, s) + (B(x̂) command + state_input) over [t_s, t_s + dt_s]
+/// (state_input null: x̂' = f(x̂, s) + B(x̂) command), command (dim m) and
+/// state_input (dim n) held, by `substeps` RK4 steps. `drift_at_start` as
+/// above. With dynamics.holonomic() this is PropagateThroughModel with input
+/// command + state_input (or command), the same bits. (2-7), (2-8), (3-5), (3-7), (5-49).
+void PropagateThroughDynamics(const models::Dynamics& dynamics, double t_s, double dt_s, const Vec& command,
+                              const Vec* state_input, int substeps, Vec& x_hat, const Vec* drift_at_start);
 
 /// Observer update over one tick; (3-5)/(4-18) p = a. Computes ẽ = x − x̂ (3-4)/(4-3)
 /// from the measured state at t_s, v_r(ẽ) (3-6)/(4-19) or its high-gain form,
