@@ -129,7 +129,9 @@ TEST(InputMap, LipschitzBoundHolds) {
     SCOPED_TRACE(map->Describe());
     const double l_b = map->LipschitzConstant();
     ASSERT_TRUE(std::isfinite(l_b));
-    if (map->StateIndependent()) EXPECT_EQ(l_b, 0.0);
+    if (map->StateIndependent()) {
+      EXPECT_EQ(l_b, 0.0);
+    }
     for (int trial = 0; trial < 500; ++trial) {
       const Vec x = RandomVec(rng, map->dim(), 4.0), y = RandomVec(rng, map->dim(), 4.0);
       const Vec u = RandomVec(rng, map->input_dim(), 3.0);
