@@ -25,22 +25,22 @@ struct RunOptions {
 };
 
 void PrintSummary(std::ostream& out, const scenario::Scenario& s, const sim::Metrics& m, const std::string& dir) {
-  const bool chapter3 = s.metadata.at("bounded_quantity") == "V";
+  // What the condition bounds, from the condition registry (theory/online_condition.hpp).
+  const supervisor::DwellPolicy policy(s.supervisor.dwell);
+  const theory::OnlineForm& form = policy.form();
   out << fmt::format("{} (seed {}, {:.0f} s simulated, condition {})\n", s.name, s.simulation.seed, m.simulated_s,
-                     s.metadata.at("condition").get<std::string>());
+                     policy.condition().name);
   out << fmt::format("  cycles completed            {}\n", m.cycles);
   out << fmt::format("  mean max dwell (planned)    {:.3f} s\n", m.mean_max_dwell_s);
   out << fmt::format("  mean min dwell (planned)    {:.3f} s\n", m.mean_min_dwell_s);
   out << fmt::format("  mean time outside / inside  {:.3f} s / {:.3f} s (ratio {:.2f})\n", m.mean_outside_s,
                      m.mean_inside_s, m.time_outside_inside_ratio);
   out << fmt::format("  share of max dwell on path  {:.1f} %\n", 100.0 * m.path_share_of_max_dwell);
-  if (chapter3) {
-    out << fmt::format("  peak V outside F            {:.4g} (V_M = {:.4g}, {:.1f} % of it)\n", m.peak_bounded_value,
-                       m.upper_bound, 100.0 * m.peak_over_bound);
-  } else {
-    out << fmt::format("  peak |e| outside F          {:.4g} m (e_M = {:.4g} m, {:.1f} % of it)\n", m.peak_bounded_value,
-                       m.upper_bound, 100.0 * m.peak_over_bound);
-  }
+  const bool lyapunov = form.bounded == theory::BoundedQuantity::kLyapunovValue;
+  const char* unit = lyapunov ? "" : " m";  // V_σ in m², printed bare as the text does; ‖e‖ in m
+  out << fmt::format("  peak {:<23}{:.4g}{} ({} = {:.4g}{}, {:.1f} % of it)\n",
+                     fmt::format("{} outside F", lyapunov ? "V" : "|e|"), m.peak_bounded_value, unit,
+                     form.upper_bound_name, m.upper_bound, unit, 100.0 * m.peak_over_bound);
   out << fmt::format("  peak / RMS |e|              {:.4g} / {:.4g} m\n", m.peak_e, m.rms_e);
   out << fmt::format("  violations                  {} (bound {}, threshold {}, late re-entry {})\n", m.violations(),
                      m.bound_violation_cycles, m.threshold_violations, m.late_reentries);

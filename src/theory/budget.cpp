@@ -213,26 +213,26 @@ std::vector<BudgetCondition> MakeConditions() {
        ComputeThm21},
       {"thm3.1", "holonomic agent, sliding-mode observer and predictor", "Theorem 3.1, (3-16) and (3-17)",
        {kK1, kK2, kC, kDBar, kVM, kVT, kVEntry, kVExit},
-       ComputeThm31},
+       ComputeThm31, &OnlineFormOf(DwellCondition::kThm31)},
       {"rem3.1", "as thm3.1 with a single-integrator model (linear error growth)", "Theorem 3.1 (3-16), Remark 3.1",
        {kK1, kK2, kC, kDBar, kVM, kVT, kVEntry, kVExit,
         DefaultsByRule("e2_exit", "||e2(t_i^u)|| at exit", "sqrt(2 V_exit), its largest value given V_exit")},
-       ComputeRem31},
+       ComputeRem31, &OnlineFormOf(DwellCondition::kRem31)},
       {"thm4.1", "generalised framework, observer in F", "Theorem 4.1, (4-10) and (4-11)",
        {kLambdaS, kLambdaEtilde, kLambdaU, kDelta, kEM, kEhatT, kEEntry, kEtildeEntry, kEhatExit, kEtildeExit},
-       ComputeThm41},
+       ComputeThm41, &OnlineFormOf(DwellCondition::kThm41)},
       {"rem4.1", "as thm4.1, conservative closed form", "Theorem 4.1 (4-10), Remark 4.1",
        {kLambdaS, kLambdaEtilde, kLambdaU, kDelta, kEM, kEhatT, kEEntry, kEtildeEntry, kEhatExit, kEtildeExit},
-       ComputeRem41},
+       ComputeRem41, &OnlineFormOf(DwellCondition::kRem41)},
       {"rem4.2", "as thm4.1 with a single-integrator model (linear error growth)", "Theorem 4.1 (4-10), Remark 4.2",
        {kLambdaS, kLambdaEtilde, kDBar, kEM, kEhatT, kEEntry, kEtildeEntry, kEhatExit, kEtildeExit},
-       ComputeRem42},
+       ComputeRem42, &OnlineFormOf(DwellCondition::kRem42)},
       {"thm4.1-reset", "generalised framework, reset map x_hat <- x on entry", "Theorem 4.1, reset-map form (Section 4.3)",
        {kLambdaU, kDelta, kEM, DefaultsTo("etilde_exit", "||e_tilde(t_i^u)|| at exit (0 after a reset)", 0.0)},
-       ComputeThm41Reset},
+       ComputeThm41Reset, &OnlineFormOf(DwellCondition::kThm41Reset)},
       {"rem4.2-reset", "reset map with a single-integrator model", "Remark 4.2 with reset maps (Section 4.3)",
        {kDBar, kEM, DefaultsTo("etilde_exit", "||e_tilde(t_i^u)|| at exit (0 after a reset)", 0.0)},
-       ComputeRem42Reset},
+       ComputeRem42Reset, &OnlineFormOf(DwellCondition::kRem42Reset)},
       {"thm5.1", "relay agent, reset on entry into F", "Theorem 5.1, (5-15)",
        {Required("lambda_r_u", "lambda_r^u, growth rate of V_r_tilde outside F (5-13)"),
         Required("delta_r_u", "delta_r^u, constant term of (5-13)"),
@@ -271,6 +271,30 @@ const BudgetCondition& FindBudgetCondition(const std::string& name) {
   std::string known;
   for (const auto& c : BudgetConditions()) known += (known.empty() ? "" : ", ") + c.name;
   throw std::invalid_argument(fmt::format("unknown condition '{}'; expected one of: {}", name, known));
+}
+
+std::vector<const BudgetCondition*> OnlineConditions() {
+  std::vector<const BudgetCondition*> out;
+  for (const auto& c : BudgetConditions()) {
+    if (c.online) out.push_back(&c);
+  }
+  return out;
+}
+
+const BudgetCondition& ConditionOf(DwellCondition id) {
+  for (const auto& c : BudgetConditions()) {
+    if (c.online && c.online->id == id) return c;
+  }
+  throw std::logic_error("no registry entry for an online condition id");
+}
+
+const BudgetCondition& FindOnlineCondition(const std::string& name) {
+  for (const BudgetCondition* c : OnlineConditions()) {
+    if (c->name == name) return *c;
+  }
+  std::string names;
+  for (const BudgetCondition* c : OnlineConditions()) names += (names.empty() ? "" : ", ") + c->name;
+  throw std::invalid_argument(fmt::format("dwell condition '{}' is unknown; expected one of: {}", name, names));
 }
 
 Budget ComputeBudget(const BudgetCondition& condition, const ParameterValues& given) {

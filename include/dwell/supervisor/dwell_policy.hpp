@@ -12,26 +12,23 @@
 
 #include <string>
 
-#include "dwell/theory/dwell_time.hpp"
+#include "dwell/theory/budget.hpp"
+#include "dwell/theory/online_condition.hpp"
 
 namespace dwell::supervisor {
 
-/// "thm3.1", "rem3.1", "thm4.1", "rem4.1", "rem4.2", "thm4.1-reset", "rem4.2-reset".
-enum class DwellCondition { kThm31, kRem31, kThm41, kRem41, kRem42, kThm41Reset, kRem42Reset };
-DwellCondition ParseDwellCondition(const std::string& name);  ///< std::invalid_argument listing the names
+/// The online conditions, their names and properties come from the one
+/// registry of conditions (theory/budget.hpp, theory/online_condition.hpp).
+using theory::DwellCondition;
+using theory::ErrorNorms;
+/// "thm3.1", "rem3.1", "thm4.1", "rem4.1", "rem4.2", "thm4.1-reset", "rem4.2-reset":
+/// std::invalid_argument listing the names otherwise.
+DwellCondition ParseDwellCondition(const std::string& name);
 std::string ToString(DwellCondition condition);
 /// True for the chapter-4 reset-map conditions (x̂ <- x on entry, no minimum dwell).
 bool UsesResetMap(DwellCondition condition);
 /// True for the chapter-3 conditions (bounds on V_σ rather than on ‖e‖).
 bool BoundsLyapunovValue(DwellCondition condition);
-
-struct ErrorNorms {
-  double e = 0.0;       ///< ‖x − x_σ‖
-  double e_hat = 0.0;   ///< ‖x̂ − x_σ‖
-  double e_tilde = 0.0; ///< ‖x − x̂‖
-  /// V_σ = ½‖ê‖² + ½‖ẽ‖² (3-13)-(3-15).
-  double LyapunovValue() const { return 0.5 * (e_hat * e_hat + e_tilde * e_tilde); }
-};
 
 struct DwellPolicyConfig {
   DwellCondition condition = DwellCondition::kThm31;
@@ -65,18 +62,22 @@ class DwellPolicy {
   /// (4-14)-(4-15), Remark 4.2.
   double WorstCaseBound(const ErrorNorms& at_exit, double elapsed_s) const;
   /// The quantity WorstCaseBound bounds, evaluated on actual errors.
-  double BoundedValue(const ErrorNorms& errors) const {
-    return BoundsLyapunovValue(config_.condition) ? errors.LyapunovValue() : errors.e;
-  }
+  double BoundedValue(const ErrorNorms& errors) const { return form_->BoundedValue(errors); }
+  /// The quantity that must reach the threshold before leaving F (V_σ or ‖ê‖).
+  double ThresholdValue(const ErrorNorms& errors) const { return form_->ThresholdValue(errors); }
   /// The bound it must respect (V_M or e_M) and the threshold at exit (V_T or ê_T).
-  double UpperBound() const;
-  double Threshold() const;
+  double UpperBound() const { return constants_.upper_bound; }
+  double Threshold() const { return constants_.threshold; }
   /// Rates used (λ_s, λ_u for ch. 3; λ_s, λ_ẽ, λ_u, δ for ch. 4), for reports.
-  const theory::Thm41Rates& rates() const { return rates_; }
+  const theory::Thm41Rates& rates() const { return constants_.rates; }
+  /// The condition's online form and its registry entry (name, theorem, equations).
+  const theory::OnlineForm& form() const { return *form_; }
+  const theory::BudgetCondition& condition() const { return theory::ConditionOf(config_.condition); }
 
  private:
   DwellPolicyConfig config_;
-  theory::Thm41Rates rates_{};  ///< ch. 3 stores λ_s, λ_u and ½d̄² in lambda_s, lambda_u, delta
+  const theory::OnlineForm* form_;
+  theory::OnlineConstants constants_;  ///< ch. 3 stores λ_s, λ_u and ½d̄² in lambda_s, lambda_u, delta
 };
 
 }  // namespace dwell::supervisor

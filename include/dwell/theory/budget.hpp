@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "dwell/theory/online_condition.hpp"
+
 namespace dwell::theory {
 
 struct BudgetParameter {
@@ -68,6 +70,9 @@ struct BudgetCondition {
   std::string citation;
   std::vector<BudgetParameter> parameters;
   Budget (*compute)(BudgetInputs& inputs);
+  /// How a supervisor evaluates it online; null for conditions no holonomic
+  /// supervisor runs (thm2.1 and chapter 5 come with their own designs, thm5.4 is a gain rule).
+  const OnlineForm* online = nullptr;
 };
 
 /// All conditions, in the dissertation's order.
@@ -75,6 +80,13 @@ const std::vector<BudgetCondition>& BudgetConditions();
 
 /// The condition called `name`; std::invalid_argument listing the known names otherwise.
 const BudgetCondition& FindBudgetCondition(const std::string& name);
+
+/// The conditions with an online form, in the registry's order.
+std::vector<const BudgetCondition*> OnlineConditions();
+/// The registry entry of an online condition.
+const BudgetCondition& ConditionOf(DwellCondition id);
+/// The online condition called `name`; std::invalid_argument listing the online names otherwise.
+const BudgetCondition& FindOnlineCondition(const std::string& name);
 
 /// Fills defaults, rejects unknown or missing parameters, evaluates.
 /// std::invalid_argument with a one-line message on any bad input.
