@@ -151,8 +151,24 @@ void InitSupervisor(py::module_& m) {
       .def_readonly("x_hat", &Status::x_hat)
       .def_readonly("x_sigma", &Status::x_sigma)
       .def_readonly("x_sigma_dot", &Status::x_sigma_dot)
-      .def_readonly("command", &Status::command);
+      .def_readonly("command", &Status::command)
+      .def_readonly("budget_kind", &Status::budget_kind, "which budget budget_left_s is")
+      .def_readonly("late", &Status::late, "the excursion under way has overrun its maximum dwell")
+      .def_property_readonly(
+          "design_values", [](const Status& s) { return std::vector<double>(s.design_values.begin(), s.design_values.end()); },
+          "the design's monitor values, named by Supervisor.design_value_names")
+      .def_readonly("rejected_measurements", &Status::rejected_measurements, "present but unusable, since reset")
+      .def_readonly("rejected_odometry", &Status::rejected_odometry, "present but unusable, since reset")
+      .def_readonly("invalid_ticks", &Status::invalid_ticks, "ticks whose inputs the estimator refused");
   DefFieldRepr(status, {"mode", "phase", "cycle", "budget_left_s", "command"});
+
+  py::enum_<BudgetKind> budget_kind(m, "BudgetKind", "Which budget Status.budget_left_s is.");
+  budget_kind.value("min_dwell_left", BudgetKind::kMinDwellLeft).value("max_dwell_left", BudgetKind::kMaxDwellLeft);
+  DefEnumText(budget_kind, {{"min_dwell_left", BudgetKind::kMinDwellLeft}, {"max_dwell_left", BudgetKind::kMaxDwellLeft}});
+
+  py::class_<SupervisorState>(m, "SupervisorState",
+                              "The whole per-tick state of a Supervisor (a checkpoint): Supervisor.state, .restore().")
+      .def("copy", [](const SupervisorState& s) { return SupervisorState(s); });
 
   py::class_<Supervisor>(m, "Supervisor",
                          "The per-tick chain: measurement? -> estimator -> dwell budget -> planner -> controller.\n"
@@ -186,7 +202,13 @@ void InitSupervisor(py::module_& m) {
           "(time-stamped t), or None; odometry: measured velocity or None. Returns a copy of the Status;\n"
           "the command v is status.command.")
       .def_property_readonly("status", [](const Supervisor& s) { return Status(s.status()); })
-      .def_property_readonly("config", &Supervisor::config)
+      .def_property_readonly("config", &Supervisor::config, "the SupervisorConfig it was made from")
+      .def_property_readonly("design_name", [](const Supervisor& s) { return s.design().info().name; })
+      .def_property_readonly("design_value_names", [](const Supervisor& s) { return s.design().info().value_names; },
+                             "names of Status.design_values")
+      .def_property_readonly("state", [](const Supervisor& s) { return SupervisorState(s.state()); },
+                             "a copy of the whole per-tick state (a checkpoint)")
+      .def("restore", &Supervisor::Restore, "state"_a, "Go back to a state taken with .state.")
       .def_property_readonly("policy", [](const Supervisor& s) { return DwellPolicy(s.policy()); })
       .def_property_readonly("dim", &Supervisor::dim);
 }

@@ -16,6 +16,7 @@
 #include "dwell/regions/union.hpp"
 #include "dwell/scenario/yaml_reader.hpp"
 #include "dwell/sim/disturbance.hpp"
+#include "dwell/sim/run_output.hpp"
 
 namespace dwell::scenario {
 namespace {
@@ -264,8 +265,9 @@ Scenario ParseScenario(const std::string& text, const std::string& source, const
   auto& sup = s.supervisor;
   sup.model = s.model;
   YamlReader dwell = r.Child("dwell");
-  const std::string condition = dwell.Choice(
-      "condition", {"thm3.1", "rem3.1", "thm4.1", "rem4.1", "rem4.2", "thm4.1-reset", "rem4.2-reset"});
+  std::vector<std::string> online_conditions;  // the registry's (theory/budget.hpp)
+  for (const theory::BudgetCondition* c : theory::OnlineConditions()) online_conditions.push_back(c->name);
+  const std::string condition = dwell.Choice("condition", online_conditions);
   sup.dwell.condition = supervisor::ParseDwellCondition(condition);
   const bool chapter3 = supervisor::BoundsLyapunovValue(sup.dwell.condition);
   const bool reset = supervisor::UsesResetMap(sup.dwell.condition);
@@ -355,11 +357,6 @@ Scenario ParseScenario(const std::string& text, const std::string& source, const
       {"source", s.source},
       {"seed", s.simulation.seed},
       {"state_dim", n},
-      {"design", chapter3 ? "chapter3" : (reset ? "chapter4-reset" : "chapter4-observer")},
-      {"condition", condition},
-      {"bounded_quantity", chapter3 ? "V" : "e"},
-      {"upper_bound", chapter3 ? sup.dwell.V_M : sup.dwell.e_M},
-      {"threshold", chapter3 ? sup.dwell.V_T : sup.dwell.ehat_T},
       {"bound_mapping", mapping},
       {"d_bar", sup.dwell.d_bar},
       {"observer_d_bar", sup.observer_d_bar},
@@ -374,6 +371,9 @@ Scenario ParseScenario(const std::string& text, const std::string& source, const
       {"duration_s", s.simulation.duration_s},
       {"record_every", s.simulation.record_every},
   };
+  // The design's identity, its condition, bounds, phases and budget kinds, as the design states them.
+  const nlohmann::json design = sim::DesignMetadata(supervisor::Supervisor(sup));
+  for (const auto& [key, value] : design.items()) s.metadata[key] = value;
   return s;
 }
 

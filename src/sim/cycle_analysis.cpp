@@ -101,11 +101,12 @@ CycleReport CycleAnalysis::Finish() const {
     const double since = i == 0 ? 0.0 : cycles[i - 1].entry_s;
     cycles[i].inside_start_s = since;
     if (cycles[i].exit_s >= 0.0 && since >= 0.0) cycles[i].actual_inside_s = cycles[i].exit_s - since;
+    cycles[i].min_dwell_shortfall = cycles[i].exit_s >= 0.0 && cycles[i].actual_inside_s < cycles[i].planned_min_dwell_s;
   }
   double sum_max = 0, sum_min = 0, sum_out = 0, sum_in = 0, total_on_path = 0, sum_max_completed = 0;
   for (const Cycle& c : cycles) {
     m.late_reentries += c.late ? 1 : 0;
-    m.min_dwell_shortfalls += c.exit_s >= 0.0 && c.actual_inside_s < c.planned_min_dwell_s ? 1 : 0;
+    m.min_dwell_shortfalls += c.min_dwell_shortfall ? 1 : 0;
     m.threshold_violations += c.threshold_violated ? 1 : 0;
     m.bound_violation_cycles += c.bound_violated ? 1 : 0;
     sum_max += c.planned_max_dwell_s;

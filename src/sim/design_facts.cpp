@@ -4,14 +4,13 @@ namespace dwell::sim {
 
 DesignFacts ReadDesignFacts(const supervisor::Supervisor& supervisor) {
   const supervisor::DwellPolicy& policy = supervisor.policy();
-  const supervisor::DwellCondition condition = policy.config().condition;
+  const theory::OnlineForm& form = policy.form();  // the condition registry's entry
   DesignFacts facts;
-  facts.bounded = supervisor::BoundsLyapunovValue(condition) ? BoundedQuantity::kLyapunovValue
-                                                             : BoundedQuantity::kTrackingError;
-  facts.check_threshold = !supervisor::UsesResetMap(condition);
+  facts.bounded = form.bounded;
+  facts.check_threshold = form.threshold_quantity != theory::ThresholdQuantity::kNone;
   facts.upper_bound = policy.UpperBound();
   facts.threshold = policy.Threshold();
-  facts.feedback_timeout_s = supervisor.config().feedback_timeout_s;
+  facts.feedback_timeout_s = supervisor.monitor().timeout_s();
   return facts;
 }
 

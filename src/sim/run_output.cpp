@@ -9,6 +9,39 @@
 
 namespace dwell::sim {
 
+nlohmann::json DesignMetadata(const supervisor::Supervisor& supervisor) {
+  const supervisor::Design& design = supervisor.design();
+  const supervisor::DwellPolicy& policy = supervisor.policy();
+  const theory::OnlineForm& form = policy.form();
+  const bool lyapunov = form.bounded == theory::BoundedQuantity::kLyapunovValue;
+  const char* threshold_quantity = form.threshold_quantity == theory::ThresholdQuantity::kLyapunovValue ? "V"
+                                   : form.threshold_quantity == theory::ThresholdQuantity::kEstimatedTrackingError
+                                       ? "e_hat"
+                                       : "none";
+  nlohmann::json phases = nlohmann::json::array();
+  for (int p = 0; p <= static_cast<int>(planning::SwitchingPhase::kAtCushion); ++p) {
+    phases.push_back(std::string(planning::ToString(static_cast<planning::SwitchingPhase>(p))));
+  }
+  nlohmann::json kinds = nlohmann::json::array();
+  for (int k = 0; k < supervisor::kBudgetKindCount; ++k) {
+    kinds.push_back(std::string(supervisor::ToString(static_cast<supervisor::BudgetKind>(k))));
+  }
+  return {
+      {"design", design.info().name},
+      {"design_description", design.info().description},
+      {"condition", policy.condition().name},
+      {"theorem", policy.condition().citation},
+      {"bounded_quantity", lyapunov ? "V" : "e"},
+      {"threshold_quantity", threshold_quantity},
+      {"upper_bound", policy.UpperBound()},
+      {"threshold", policy.Threshold()},
+      {"bound_names", {{"upper", std::string(form.upper_bound_name)}, {"threshold", std::string(form.threshold_name)}}},
+      {"phases", phases},
+      {"budget_kinds", kinds},
+      {"design_values", design.info().value_names},
+  };
+}
+
 nlohmann::json MetricsToJson(const Metrics& m) {
   return {
       {"cycles", m.cycles},
@@ -41,6 +74,9 @@ nlohmann::json MetricsToJson(const Metrics& m) {
       {"ticks", m.ticks},
       {"simulated_s", m.simulated_s},
       {"crossing_overflow", m.crossing_overflow},
+      {"rejected_measurements", m.rejected_measurements},
+      {"rejected_odometry", m.rejected_odometry},
+      {"invalid_ticks", m.invalid_ticks},
   };
 }
 
@@ -80,12 +116,12 @@ std::string TableToCsv(const Table& table) {
 std::string CyclesToCsv(const std::vector<Cycle>& cycles) {
   std::string out =
       "cycle,inside_start_s,planned_min_dwell_s,actual_inside_s,excursion_start_s,planned_max_dwell_s,exit_s,entry_s,"
-      "actual_outside_s,value_at_exit,peak_outside,time_on_path_s,late,threshold_violated,bound_violated\n";
+      "actual_outside_s,value_at_exit,peak_outside,time_on_path_s,late,threshold_violated,bound_violated,min_dwell_shortfall\n";
   for (const Cycle& c : cycles) {
-    fmt::format_to(std::back_inserter(out), "{},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{},{},{}\n",
+    fmt::format_to(std::back_inserter(out), "{},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{},{},{},{}\n",
                    c.index, c.inside_start_s, c.planned_min_dwell_s, c.actual_inside_s, c.excursion_start_s,
                    c.planned_max_dwell_s, c.exit_s, c.entry_s, c.actual_outside_s, c.value_at_exit, c.peak_outside,
-                   c.time_on_path_s, int(c.late), int(c.threshold_violated), int(c.bound_violated));
+                   c.time_on_path_s, int(c.late), int(c.threshold_violated), int(c.bound_violated), int(c.min_dwell_shortfall));
   }
   return out;
 }

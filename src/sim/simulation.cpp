@@ -117,6 +117,10 @@ SimulationResult Simulate(const SimulationConfig& config, const models::Drift& p
   result.series = recorder.TakeTable();
   result.cycles = std::move(report.cycles);
   result.metrics = report.metrics;
+  const supervisor::Status& last = supervisor.status();
+  result.metrics.rejected_measurements = last.rejected_measurements;
+  result.metrics.rejected_odometry = last.rejected_odometry;
+  result.metrics.invalid_ticks = last.invalid_ticks;
   return result;
 }
 

@@ -22,11 +22,12 @@ namespace {
 
 using testing::MakeVec;
 
-/// The columns of timeseries.csv for n = 2, as every run since the first has written them.
+/// The columns of timeseries.csv for n = 2: those every run since the first
+/// has written, then budget_kind (which budget budget_left is).
 const std::vector<std::string> kSingleAgentColumns2 = {
     "t",     "x_0",    "x_1",     "x_hat_0", "x_hat_1", "x_sigma_0", "x_sigma_1", "v_0",   "v_1",
     "mode",  "inside", "phase",   "cycle",   "e",       "e_hat",     "e_tilde",   "z",     "V",
-    "bounded", "bound", "budget_left"};
+    "bounded", "bound", "budget_left", "budget_kind"};
 
 /// A status with every recorded field distinct.
 supervisor::Status MakeStatus() {
@@ -36,6 +37,7 @@ supervisor::Status MakeStatus() {
   s.cycle = 7;
   s.worst_case_bound = 0.25;
   s.budget_left_s = 3.5;
+  s.budget_kind = supervisor::BudgetKind::kMaxDwellLeft;
   s.x_hat = MakeVec({1.5, 2.5});
   s.x_sigma = MakeVec({3.5, 4.5});
   return s;
@@ -62,7 +64,7 @@ TEST(Recorder, GivenABuiltInScenario_WhenSimulated_ThenTheSeriesHasTheRecordersC
   const std::vector<std::string> columns3 = {
       "t",    "x_0",   "x_1",     "x_2",   "x_hat_0", "x_hat_1", "x_hat_2", "x_sigma_0", "x_sigma_1", "x_sigma_2",
       "v_0",  "v_1",   "v_2",     "mode",  "inside",  "phase",   "cycle",   "e",         "e_hat",     "e_tilde",
-      "z",    "V",     "bounded", "bound", "budget_left"};
+      "z",    "V",     "bounded", "bound", "budget_left", "budget_kind"};
   EXPECT_EQ(result.series.columns, columns3);
   EXPECT_EQ(result.series.rows(), static_cast<std::size_t>(result.metrics.ticks));
 }
@@ -83,7 +85,7 @@ TEST(Recorder, GivenAPrefix_ThenEveryAgentColumnIsPrefixedAndTimeIsNot) {
   ASSERT_EQ(explorer.columns().size(), kSingleAgentColumns2.size() - 1);
   EXPECT_EQ(explorer.columns()[0], "e1.x_0");
   EXPECT_EQ(explorer.columns()[2], "e1.x_hat_0");
-  EXPECT_EQ(explorer.columns().back(), "e1.budget_left");
+  EXPECT_EQ(explorer.columns().back(), "e1.budget_kind");
 }
 
 TEST(Recorder, GivenATick_WhenRecorded_ThenTheRowHoldsItsValuesInColumnOrder) {
@@ -96,7 +98,7 @@ TEST(Recorder, GivenATick_WhenRecorded_ThenTheRowHoldsItsValuesInColumnOrder) {
   ASSERT_EQ(table.rows(), 1u);
   const std::vector<double> expected = {1.25, 0.5,  0.75, 1.5,  2.5,  3.5,  4.5,  -1.0, -2.0, 1.0,  0.0,
                                         static_cast<double>(planning::SwitchingPhase::kU2),
-                                        7.0,  0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.25, 3.5};
+                                        7.0,  0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.25, 3.5, 1.0};
   EXPECT_EQ(table.values, expected);
 }
 

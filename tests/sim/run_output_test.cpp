@@ -191,13 +191,13 @@ TEST(CyclesToCsv, HasAHeaderAndFifteenFieldsPerCycle) {
   std::string line;
   int n = 0;
   while (std::getline(lines, line)) {
-    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 14) << line;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 15) << line;
     if (n == 0) {
-      EXPECT_TRUE(line.ends_with(",late,threshold_violated,bound_violated")) << line;
+      EXPECT_TRUE(line.ends_with(",late,threshold_violated,bound_violated,min_dwell_shortfall")) << line;
     } else {
       EXPECT_EQ(line.rfind("2,", 0), 0u) << line;
       EXPECT_NE(line.find(",16.25,"), std::string::npos) << line;
-      EXPECT_TRUE(line.ends_with(",1,0,0")) << line;  // the last columns: late, threshold_violated, bound_violated
+      EXPECT_TRUE(line.ends_with(",1,0,0,0")) << line;  // late, threshold_violated, bound_violated, min_dwell_shortfall
     }
     ++n;
   }

@@ -5,3 +5,6 @@
 # configurations through the scenario layer (tests may use any layer).
 dwell_add_test(supervisor_dwell_policy_test SOURCES dwell_policy_test.cpp DEPENDS dwell::supervisor dwell::theory)
 dwell_add_test(supervisor_test SOURCES supervisor_test.cpp DEPENDS dwell::supervisor dwell::scenario)
+dwell_add_test(supervisor_parts_test SOURCES supervisor_parts_test.cpp DEPENDS dwell::supervisor dwell::scenario)
+dwell_add_test(supervisor_test_design_test SOURCES test_design_test.cpp DEPENDS dwell::supervisor dwell::scenario dwell::sim)
+target_compile_definitions(supervisor_test_design_test PRIVATE DWELL_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")

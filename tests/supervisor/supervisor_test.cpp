@@ -221,7 +221,7 @@ TEST_P(MeasurementsStop, GivenAnExcursion_WhenMeasurementsStop_ThenModeUAndTheBu
   ASSERT_EQ(robot.status().mode, Mode::kFeedback);
   ASSERT_TRUE(robot.last_tick_measured());
   const double last_measurement_s = robot.last_measurement().time_s;
-  const double timeout = robot.supervisor().config().feedback_timeout_s;
+  const double timeout = robot.supervisor().monitor().timeout_s();
   const double T = robot.period_s();
 
   // WHEN the sensor goes silent
@@ -549,6 +549,7 @@ TEST(SupervisorInputs, GivenAWrongSizeOrNonFiniteMeasurement_ThenStepDoesNotThro
     Vec x = s.x0, f = Vec::Zero(s.dim), command_a = Vec::Zero(s.dim), command_b = Vec::Zero(s.dim);
     const std::vector<Vec> bad = {MakeVec({nan, 0.0, 0.0}), MakeVec({0.0, inf, 0.0}), MakeVec({0.1, 0.2}),
                                   MakeVec({0.1, 0.2, 0.0, 0.0, 0.0, 0.0}), Vec()};
+    std::int64_t bad_given = 0;
     for (int k = 0; k < 400; ++k) {
       const double t = k * T;
       // Ticks 0-9 bad (before any good one), 10-99 good, 100-199 bad, then good.
@@ -557,6 +558,7 @@ TEST(SupervisorInputs, GivenAWrongSizeOrNonFiniteMeasurement_ThenStepDoesNotThro
       if (bad_tick) m.state = bad[static_cast<std::size_t>(k) % bad.size()];
       const Measurement* for_a = s.region->Contains(x) ? &m : nullptr;
       const Measurement* for_b = bad_tick ? nullptr : for_a;
+      bad_given += bad_tick && for_a != nullptr ? 1 : 0;
       ASSERT_NO_THROW(a.Step(t, for_a, nullptr, command_a));
       ASSERT_NO_THROW(b.Step(t, for_b, nullptr, command_b));
       ExpectSameStatus(a.status(), b.status(), k);
@@ -574,6 +576,10 @@ TEST(SupervisorInputs, GivenAWrongSizeOrNonFiniteMeasurement_ThenStepDoesNotThro
       s.plant->Evaluate(x, t, f);
       x += T * (f + command_a);
     }
+    // Never silent: every refused measurement is counted, and only those.
+    EXPECT_GT(bad_given, 0);
+    EXPECT_EQ(a.status().rejected_measurements, bad_given);
+    EXPECT_EQ(b.status().rejected_measurements, 0);
   }
 }
 

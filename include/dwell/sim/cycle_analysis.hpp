@@ -43,6 +43,8 @@ struct Cycle {
   bool late = false;               ///< re-entered after excursion_start + Δt_u (or never)
   bool threshold_violated = false; ///< value_at_exit > threshold
   bool bound_violated = false;     ///< peak_outside > upper bound
+  /// Left F before the planned minimum dwell was served (counted by Metrics::min_dwell_shortfalls).
+  bool min_dwell_shortfall = false;
 };
 
 struct Metrics {
@@ -73,6 +75,10 @@ struct Metrics {
   std::int64_t ticks = 0;
   double simulated_s = 0.0;
   bool crossing_overflow = false;
+  // Inputs the supervisor refused during the run (Status): never silent.
+  std::int64_t rejected_measurements = 0;
+  std::int64_t rejected_odometry = 0;
+  std::int64_t invalid_ticks = 0;
 };
 
 /// What Finish() returns.

@@ -21,10 +21,9 @@
 namespace dwell::sim {
 
 /// The quantity a design's dwell condition bounds outside F.
-enum class BoundedQuantity {
-  kLyapunovValue,  ///< V_σ = ½‖z‖² (chapter 3, (3-13)-(3-15)); threshold V_T on V_σ at exit
-  kTrackingError,  ///< ‖e‖ = ‖x − x_σ‖ (chapter 4, (4-1)); threshold ê_T on ‖ê‖ at exit
-};
+/// V_σ = ½‖z‖² (chapter 3, (3-13)-(3-15); threshold V_T on V_σ at exit) or
+/// ‖e‖ = ‖x − x_σ‖ (chapter 4, (4-1); threshold ê_T on ‖ê‖ at exit), from the condition registry.
+using theory::BoundedQuantity;
 
 /// The facts of a design that the recorder and the cycle analysis need.
 struct DesignFacts {

@@ -67,6 +67,8 @@ void ListAgentColumns(Columns& columns) {
   columns.Scalar("bounded", [](const AgentTick& a) { return a.errors.bounded; });
   columns.Scalar("bound", [](const AgentTick& a) { return a.status.worst_case_bound; });
   columns.Scalar("budget_left", [](const AgentTick& a) { return a.status.budget_left_s; });
+  // Which budget budget_left is (summary.json's "budget_kinds" names each value).
+  columns.Scalar("budget_kind", [](const AgentTick& a) { return static_cast<double>(a.status.budget_kind); });
 }
 
 class Recorder {

@@ -16,6 +16,16 @@
 
 namespace dwell::sim {
 
+/// What the run metadata says about a supervisor's design, read from the
+/// design and the condition registry (never re-derived by a reader):
+/// "design", "design_description", "condition", "theorem" (the citation with
+/// equation numbers), "bounded_quantity" ("V" or "e"), "threshold_quantity"
+/// ("V", "e_hat" or "none"), "upper_bound" and "threshold" with their names in
+/// "bound_names", "phases" (the planner phase of each `phase` value),
+/// "budget_kinds" (the meaning of each `budget_kind` value) and
+/// "design_values" (the names of the design's monitor values).
+nlohmann::json DesignMetadata(const supervisor::Supervisor& supervisor);
+
 /// Metrics as JSON (the "metrics" object of summary.json).
 nlohmann::json MetricsToJson(const Metrics& metrics);
 

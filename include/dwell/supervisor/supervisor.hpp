@@ -10,15 +10,22 @@
 /// plan) but learns that feedback is available only from measurements
 /// arriving (mode a while the newest is at most `feedback_timeout_s` old).
 ///
-/// Designs (chosen by the dwell condition):
-/// - chapter 3 (thm3.1, rem3.1): observer (3-5)-(3-6) in F, predictor (3-7)
-///   outside, controller (3-10) on the estimate, switching trajectory (3-24);
-///   budget on V_σ = ½‖e1‖² + ½‖e2‖².
-/// - chapter 4 with an observer (thm4.1, rem4.1, rem4.2): (4-17) whose input
-///   x_p is the measurement in F and x̂ outside, observer (4-18)-(4-19),
-///   auxiliary trajectory (4-20); budget on ‖e‖.
-/// - chapter 4 with reset maps (thm4.1-reset, rem4.2-reset): x̂ ← x on entry
-///   (§4.3), auxiliary trajectory (4-21) restarted from x(t_a), no minimum dwell.
+/// A supervisor is three pieces (docs/ARCHITECTURE.md):
+/// - a feedback monitor (feedback_monitor.hpp): measurements → mode a/u,
+///   entry t_a, exit t_u, timeout, rejected measurements;
+/// - a budget clock (budget_clock.hpp): minimum / maximum dwell left, which of
+///   the two, lateness, the worst-case bound while denied;
+/// - a design (design.hpp): estimator, planner and controller of one chapter.
+///   The holonomic designs of chapters 3 and 4 (designs/holonomic_design.hpp)
+///   are chosen by the dwell condition:
+///   - chapter 3 (thm3.1, rem3.1): observer (3-5)-(3-6) in F, predictor (3-7)
+///     outside, controller (3-10) on the estimate, switching trajectory (3-24);
+///     budget on V_σ = ½‖e1‖² + ½‖e2‖².
+///   - chapter 4 with an observer (thm4.1, rem4.1, rem4.2): (4-17) whose input
+///     x_p is the measurement in F and x̂ outside, observer (4-18)-(4-19),
+///     auxiliary trajectory (4-20); budget on ‖e‖.
+///   - chapter 4 with reset maps (thm4.1-reset, rem4.2-reset): x̂ ← x on entry
+///     (§4.3), auxiliary trajectory (4-21) restarted from x(t_a), no minimum dwell.
 ///
 /// The cycle (docs/FIDELITY.md): entry t_a = first measurement after a
 /// denied spell; the minimum dwell Δt_a (3-16)/(4-10) is computed then and
@@ -29,47 +36,36 @@
 /// errors at that instant. While denied, the worst-case bound is propagated
 /// from those errors and the budget left counts down.
 ///
+/// The per-tick state is one copyable value (SupervisorState): copy it to
+/// checkpoint, Restore it to go back; copying a Supervisor copies it too.
 /// Step() never allocates and never throws; configuration errors are thrown
 /// once, by the constructor.
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
 
-#include "dwell/control/generalized_tracking.hpp"
-#include "dwell/control/holonomic_tracking.hpp"
-#include "dwell/estimation/estimator.hpp"
+#include "dwell/estimation/measurement.hpp"
 #include "dwell/math/vector.hpp"
-#include "dwell/models/drift.hpp"
 #include "dwell/planning/switching_trajectory.hpp"
+#include "dwell/supervisor/budget_clock.hpp"
+#include "dwell/supervisor/design.hpp"
+#include "dwell/supervisor/designs/holonomic_design.hpp"
 #include "dwell/supervisor/dwell_policy.hpp"
+#include "dwell/supervisor/feedback_monitor.hpp"
 
 namespace dwell::supervisor {
 
-enum class Mode : std::uint8_t { kFeedback = 0 /* p = a */, kDenied = 1 /* p = u */ };
 std::string ToString(Mode mode);  ///< "a" | "u"
 
-/// A measurement of the full state, time-stamped by the sensor.
-struct Measurement {
-  double time_s = 0.0;
-  Vec state;
-};
+using estimation::Measurement;
 
-/// When the minimum dwell's clock starts (docs/FIDELITY.md).
-enum class MinDwellClock { kPhysicalEntry, kEndOfReturn };
-
-struct SupervisorConfig {
-  std::shared_ptr<const models::Drift> model;  ///< the agent's model f of (3-1)
-  std::shared_ptr<const planning::SwitchingTrajectory> trajectory;
-  DwellPolicyConfig dwell;
-  estimation::RobustifyingForm observer_form = estimation::RobustifyingForm::kSlidingMode;
-  double observer_d_bar = 0.0;   ///< d̄ of the sgn / high-gain term: per-component bound on d
-  double observer_epsilon = 0.1; ///< ε of the high-gain term (footnote 1, ch. 3)
-  double controller_epsilon = 0.02;  ///< ε of (4-17); its d̄ is dwell.d_bar
-  int estimator_substeps = 1;    ///< RK4 steps per tick for x̂
+/// A holonomic design (chapters 3, 4) and the feedback timeout: what a
+/// scenario gives a supervisor.
+struct SupervisorConfig : HolonomicDesignConfig {
   double feedback_timeout_s = 0.0;  ///< mode a while the newest measurement is at most this old (> 0)
-  MinDwellClock min_dwell_clock = MinDwellClock::kPhysicalEntry;
   /// Empty when valid, else a one-line reason naming the field.
   std::string Validate() const;
 };
@@ -87,19 +83,49 @@ struct Status {
   double excursion_start_s = 0.0; ///< when the budget clock of the current / last excursion started
   double min_dwell_s = 0.0;       ///< Δt_a of the current cycle
   double max_dwell_s = 0.0;       ///< Δt_u of the current / last excursion
-  /// Maximum dwell left while an excursion is under way (from its start until the
-  /// return partition has reached the cushion; < 0: late), else minimum dwell left.
+  /// Which budget budget_left_s is: the maximum dwell left while an excursion
+  /// is under way (from its start until the return partition has reached the
+  /// cushion; < 0: late), else the minimum dwell left.
+  BudgetKind budget_kind = BudgetKind::kMinDwellLeft;
   double budget_left_s = 0.0;
+  bool late = false;              ///< the excursion under way has overrun its maximum dwell
   double bounded_value = 0.0;     ///< V_σ or ‖e‖ as estimated (in F, from the measurement)
   double worst_case_bound = 0.0;  ///< outside: bound propagated from the excursion start; in F: bounded_value
   double upper_bound = 0.0;       ///< V_M or e_M
   double threshold = 0.0;         ///< V_T or ê_T
   ErrorNorms errors;              ///< estimated norms (ẽ, e known only in F)
+  /// The design's own monitor values, named by design().info().value_names.
+  std::array<double, kMaxDesignValues> design_values{};
+  // Inputs refused since Reset, never silent (the summary counts them too).
+  std::int64_t rejected_measurements = 0;  ///< present but unusable (size, a missing or non-finite component)
+  std::int64_t rejected_odometry = 0;      ///< present but unusable: the model was used instead
+  std::int64_t invalid_ticks = 0;          ///< ticks whose inputs the estimator refused (non-finite command or time)
   Vec x_hat, x_sigma, x_sigma_dot, command;
+};
+
+/// Everything that changes from tick to tick (Drake's Context), as one value.
+struct SupervisorState {
+  SupervisorState() = default;
+  SupervisorState(const SupervisorState& other);
+  SupervisorState& operator=(const SupervisorState& other);
+  SupervisorState(SupervisorState&&) noexcept = default;
+  SupervisorState& operator=(SupervisorState&&) noexcept = default;
+
+  bool started = false;
+  FeedbackMonitorState monitor;
+  BudgetClockState clock;
+  std::unique_ptr<DesignState> design;  ///< deep-copied with the rest
+  std::optional<Vec> odometry_prev;     ///< the odometry of the last tick, fed to the next prediction
+  // The command held over the last period is status.command.
+  Status status;
 };
 
 class Supervisor {
  public:
+  /// The general form: a design and the feedback timeout (> 0, finite).
+  /// Throws std::invalid_argument on a null design or a bad timeout.
+  Supervisor(DesignPtr design, double feedback_timeout_s);
+  /// The holonomic design of the config's condition (MakeHolonomicDesign).
   /// Throws std::invalid_argument when config.Validate() is not empty.
   explicit Supervisor(SupervisorConfig config);
 
@@ -109,48 +135,31 @@ class Supervisor {
 
   /// One control tick at time t (non-decreasing). `measurement`: the state
   /// measurement that arrived this tick, or null; `odometry`: measured
-  /// velocity ẋ (dim n) or null. Writes the command v into `command` and
-  /// returns the status. Never throws, never allocates.
+  /// velocity ẋ (dim n) or null. Writes the command into `command` (dim m)
+  /// and returns the status. Never throws, never allocates.
   const Status& Step(double t, const Measurement* measurement, const Vec* odometry, Vec& command);
 
-  const Status& status() const { return status_; }
-  const SupervisorConfig& config() const { return config_; }
-  const DwellPolicy& policy() const { return policy_; }
-  int dim() const { return dim_; }
+  const Status& status() const { return state_.status; }
+  const Design& design() const { return *design_; }
+  const DesignPtr& design_ptr() const { return design_; }
+  const DwellPolicy& policy() const { return design_->policy(); }
+  const FeedbackMonitor& monitor() const { return monitor_; }
+  /// The holonomic configuration this supervisor was made from (empty for the general form).
+  const std::optional<SupervisorConfig>& config() const { return config_; }
+  int dim() const { return design_->dim(); }
+  int input_dim() const { return design_->input_dim(); }
+
+  /// The whole per-tick state: copy it to checkpoint.
+  const SupervisorState& state() const { return state_; }
+  /// Goes back to a state taken from this supervisor (or a copy of it).
+  void Restore(const SupervisorState& state) { state_ = state; }
 
  private:
-  // Each returns true when it changed the trajectory's schedule.
-  bool OnEntry(double t, const Vec& y);
-  bool BeginExcursion(double t, const ErrorNorms& errors, double already_elapsed_s);
-  bool UpdatePlanner(double t, planning::SwitchingPhase phase, bool feedback, bool fresh);
-  ErrorNorms EstimatedErrors(bool fresh) const;
-
-  SupervisorConfig config_;
-  DwellPolicy policy_;
-  int dim_;
-  bool chapter3_;
-  bool reset_design_;
-  estimation::Estimator estimator_;
-  std::optional<control::HolonomicTrackingController> controller3_;
-  std::optional<control::GeneralizedTrackingController> controller4_;
-
-  // Context (Drake-style: everything that changes from tick to tick).
-  estimation::EstimatorState estimate_;
-  planning::SwitchingSchedule schedule_;
-  Status status_;
-  bool started_ = false;
-  bool have_measurement_ = false;
-  double last_measurement_s_ = 0.0;
-  bool inside_pending_ = false;   ///< entry seen; inside phase waits for the return partition to end
-  ErrorNorms last_measured_errors_;  ///< at the newest measured tick
-  ErrorNorms exit_errors_;        ///< when the current excursion began
-  double excursion_start_s_ = 0.0;
-  Vec y_;                         ///< newest measurement
-  std::optional<Vec> odometry_prev_;
-  // The command held over the last period is status_.command.
-  Vec drift_;                     ///< f at the controller's input, last evaluated at drift_time_s_
-  double drift_time_s_ = 0.0;
-  bool have_drift_ = false;       ///< drift_ = f(x̂, drift_time_s_) for the current x̂
+  DesignPtr design_;
+  std::optional<SupervisorConfig> config_;
+  FeedbackMonitor monitor_;
+  BudgetClock clock_;
+  SupervisorState state_;
 };
 
 }  // namespace dwell::supervisor

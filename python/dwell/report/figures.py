@@ -424,18 +424,10 @@ def bounded_figure(run: Run) -> Figure:
 
 
 def _phase_table(run: Run) -> Dict[int, Dict[str, str]]:
-    table = {k: dict(v) for k, v in style.PHASES.items()}
+    """Label and colour of each value of the "phase" column, from summary.json's "phases"."""
     listed = run.summary.get("phases")
-    if isinstance(listed, dict):
-        for k, name in listed.items():
-            try:
-                table.setdefault(int(k), {"color": "#cccccc"})["name"] = str(name)
-            except ValueError:
-                pass
-    elif isinstance(listed, list):
-        for k, name in enumerate(listed):
-            table.setdefault(k, {"color": "#cccccc"})["name"] = str(name)
-    return table
+    names = listed if isinstance(listed, list) else []
+    return {k: dict(style.PHASES.get(str(name), {"name": str(name), "color": "#cccccc"})) for k, name in enumerate(names)}
 
 
 @register_figure("budget", "Dwell budget", order=40, columns=("t", "budget_left"),
@@ -460,26 +452,24 @@ def budget_figure(run: Run) -> Figure:
     shade_modes(ax, t, mode)
     handles: List[Any] = []
     idx = minmax_indices(budget, DEFAULT_POINTS)
-    # What the budget counts: the maximum dwell left during an excursion (which may end
-    # inside F), else the minimum dwell left (supervisor.cpp, Status::budget_left_s).
-    if phase is not None:
-        counting = np.isin(phase, style.EXCURSION_PHASES).astype(float)
-        if mode is not None:
-            counting[(phase == 7) & (mode == 0)] = 0.0  # back at the cushion with feedback
-    else:
-        counting = mode
-    if counting is not None:
+    # What the budget counts, as the supervisor says it: the "budget_kind" column,
+    # each value named by summary.json's "budget_kinds" (Status::budget_kind).
+    counting = series.get("budget_kind")
+    kinds = run.summary.get("budget_kinds")
+    if counting is not None and isinstance(kinds, list):
+        looks = {"min_dwell_left": (style.FEEDBACK, "minimum dwell left"),
+                 "max_dwell_left": (style.DENIED, "maximum dwell left (excursion)")}
+        look = {k: looks.get(str(name), ("#777777", str(name))) for k, name in enumerate(kinds)}
         changes = change_indices(counting)
         keep = np.unique(np.concatenate((idx, changes, np.maximum(changes - 1, 0))))
         pts = np.column_stack((t[keep], budget[keep]))
         pieces = runs_by_value(pts, counting[keep])
-        ax.add_collection(LineCollection([p for p, _ in pieces], colors=[style.MODE_COLORS.get(int(m), "#777") for _, m in pieces],
+        ax.add_collection(LineCollection([p for p, _ in pieces],
+                                         colors=[look.get(int(k), ("#777777", ""))[0] for _, k in pieces],
                                          linewidths=1.2, zorder=3))
-        present = {int(v) for _, v in pieces}
-        if 0 in present:
-            handles.append(Line2D([], [], color=style.FEEDBACK, linewidth=1.2, label="minimum dwell left"))
-        if 1 in present:
-            handles.append(Line2D([], [], color=style.DENIED, linewidth=1.2, label="maximum dwell left (excursion)"))
+        for k in sorted({int(v) for _, v in pieces}):
+            color, label = look.get(k, ("#777777", f"budget kind {k}"))
+            handles.append(Line2D([], [], color=color, linewidth=1.2, label=label))
     else:
         handles += ax.plot(t[idx], budget[idx], color="#333333", linewidth=1.2, label="budget left")
     if draw_crossings(ax, run):

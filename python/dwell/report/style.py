@@ -31,18 +31,18 @@ SIGNALS: Dict[str, Dict[str, str]] = {
     "V":       {"color": "#222222", "label": r"$V_\sigma$",      "name": "Lyapunov-like function  V_σ = ½‖z‖²"},
 }
 
-# Planner phases (timeseries.csv column "phase"); summary.json may override with "phases".
-PHASES: Dict[int, Dict[str, str]] = {
-    0: {"name": "idle", "color": "#f0f0f0"},
-    1: {"name": r"inside $\mathcal{F}$", "color": "#a1d99b"},
-    2: {"name": "awaiting exit", "color": "#fee391"},
-    3: {"name": "u0: hold", "color": "#d9d9d9"},
-    4: {"name": "u1: to the path", "color": "#9ecae1"},
-    5: {"name": "u2: on the path", "color": "#3182bd"},
-    6: {"name": "u3: to the cushion", "color": "#bcbddc"},
-    7: {"name": "at the cushion", "color": "#bf9b7a"},
+# Planner phases by name: summary.json's "phases" lists the name of each value of
+# timeseries.csv's "phase" column (the supervisor's planning::SwitchingPhase).
+PHASES: Dict[str, Dict[str, str]] = {
+    "idle": {"name": "idle", "color": "#f0f0f0"},
+    "inside": {"name": r"inside $\mathcal{F}$", "color": "#a1d99b"},
+    "awaiting_exit": {"name": "awaiting exit", "color": "#fee391"},
+    "u0": {"name": "u0: hold", "color": "#d9d9d9"},
+    "u1": {"name": "u1: to the path", "color": "#9ecae1"},
+    "u2": {"name": "u2: on the path", "color": "#3182bd"},
+    "u3": {"name": "u3: to the cushion", "color": "#bcbddc"},
+    "at_cushion": {"name": "at the cushion", "color": "#bf9b7a"},
 }
-EXCURSION_PHASES = (3, 4, 5, 6, 7)  # the budget counts the maximum dwell left in these
 
 LINE = {
     "bound": {"color": BOUND, "linestyle": (0, (6, 3)), "linewidth": 1.2},

@@ -173,8 +173,7 @@ def dwell_table(run: Run) -> Optional[TableData]:
             flags.append("threshold")
         if has["bound_violated"] and c["bound_violated"][i] > 0:
             flags.append("bound")
-        exit_time = c["exit_s"][i]
-        if exit_time >= 0 and c["actual_inside_s"][i] < c["planned_min_dwell_s"][i]:  # as min_dwell_shortfalls
+        if "min_dwell_shortfall" in c and c["min_dwell_shortfall"][i] > 0:  # counted by min_dwell_shortfalls
             flags.append("left before min. dwell")
         if ongoing:
             flags.append("ongoing at end")

@@ -1,0 +1,110 @@
+#pragma once
+/// A design: the estimator, controller and planner of one chapter, with their
+/// per-tick state. The supervisor (supervisor.hpp) is a feedback monitor, a
+/// budget clock and one design; it calls the design twice per tick:
+///
+///   Estimate: x̂ from the last tick to t with the command held over the period
+///             (and the odometry of the last tick, if any), then this tick's
+///             measurement (observer correction or reset map);
+///   Act:      the planner (what an entry, a lost feedback or a met threshold
+///             means; it starts the clock's budgets), then the controller's
+///             command, then the design's part of the Status.
+///
+/// To add a design (docs/ARCHITECTURE.md): derive from Design and from
+/// DesignState, make Estimate and Act allocation-free and non-throwing, report
+/// the generic Status fields and name the design's own monitor values in
+/// DesignInfo::value_names. The design never sees the true state.
+///
+/// Description vs. values (Drake): a Design is immutable and shared; all it
+/// changes lives in the DesignState it made. A state is copyable through
+/// Clone, so a supervisor can be checkpointed and restored.
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dwell/estimation/measurement.hpp"
+#include "dwell/math/vector.hpp"
+#include "dwell/planning/switching_trajectory.hpp"
+#include "dwell/supervisor/budget_clock.hpp"
+#include "dwell/supervisor/dwell_policy.hpp"
+#include "dwell/supervisor/feedback_monitor.hpp"
+
+namespace dwell::supervisor {
+
+/// Most design-named monitor values a Status carries.
+inline constexpr int kMaxDesignValues = 8;
+
+/// What a design says about itself: for the status, the recorder and the run metadata.
+struct DesignInfo {
+  std::string name;         ///< e.g. "chapter3", "chapter4-observer", "chapter4-reset"
+  std::string description;  ///< one line: estimator, controller, trajectory, with equation numbers
+  std::vector<std::string> value_names;  ///< Status::design_values[i] is value_names[i] (<= kMaxDesignValues)
+};
+
+/// The per-tick values of a design. Made by Design::MakeState.
+class DesignState {
+ public:
+  virtual ~DesignState() = default;
+  virtual std::unique_ptr<DesignState> Clone() const = 0;
+};
+
+/// What Act may read of this tick.
+struct TickEvents {
+  double t = 0.0;
+  bool feedback = false;  ///< mode a this tick
+  const FeedbackMonitorState* monitor = nullptr;  ///< entered, fresh, newest, last_entry_s, ...
+};
+
+/// Counters of inputs a design refused (the supervisor adds them up in Status).
+struct DesignFaults {
+  int rejected_odometry = 0;  ///< odometry given but unusable: the model was used instead
+  int invalid_ticks = 0;      ///< the estimator refused a tick's inputs (a non-finite command or time)
+};
+
+/// The design's part of the Status, written by Act.
+struct DesignReport {
+  planning::SwitchingPhase phase = planning::SwitchingPhase::kIdle;
+  bool excursion_under_way = false;  ///< the budget left counts the maximum dwell (BudgetClock::Update)
+  ErrorNorms errors;                 ///< as estimated (ẽ, e known only in F)
+  std::array<double, kMaxDesignValues> values{};  ///< named by DesignInfo::value_names
+  /// x̂, x_σ and ẋ_σ (dim n each), pointing into the design's state until the next call.
+  const Vec* x_hat = nullptr;
+  const Vec* x_sigma = nullptr;
+  const Vec* x_sigma_dot = nullptr;
+};
+
+class Design {
+ public:
+  virtual ~Design() = default;
+
+  virtual int dim() const = 0;        ///< state dimension n
+  virtual int input_dim() const = 0;  ///< command dimension m
+  /// The components a measurement must carry to be used.
+  virtual estimation::ComponentMask required_measurement() const { return estimation::ComponentMask::FirstN(dim()); }
+  virtual const DesignInfo& info() const = 0;
+  /// The dwell condition the design's budgets come from.
+  virtual const DwellPolicy& policy() const = 0;
+
+  virtual std::unique_ptr<DesignState> MakeState() const = 0;
+  /// Starts at t0 with estimate x_hat0 (dim n).
+  virtual void Reset(double t0, const Vec& x_hat0, DesignState& state) const = 0;
+
+  /// Step 1-2 of a tick at t (see the header comment). `held_command`: the
+  /// command applied since the last tick (dim m); `odometry`: the measured
+  /// velocity of the last tick or null; `measurement`: this tick's usable
+  /// measurement or null. Never allocates, never throws.
+  virtual void Estimate(double t, const Vec& held_command, const Vec* odometry, const Vec* measurement,
+                        DesignState& state, DesignFaults& faults) const = 0;
+
+  /// Step 3-5 of the tick: planner, controller (`command`, dim m), report.
+  /// Starts budgets on `clock_state` through `clock`. Never allocates, never throws.
+  virtual void Act(const TickEvents& tick, const BudgetClock& clock, BudgetClockState& clock_state,
+                   DesignState& state, Vec& command, DesignReport& report) const = 0;
+
+};
+
+using DesignPtr = std::shared_ptr<const Design>;
+
+}  // namespace dwell::supervisor

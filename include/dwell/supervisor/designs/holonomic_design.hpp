@@ -1,0 +1,217 @@
+#pragma once
+/// The parts every holonomic design of chapters 3 and 4 shares, and the
+/// designs themselves:
+///  - HolonomicEstimation: x̂ by the observer (3-5)-(3-6) / (4-18)-(4-19) in F,
+///    the predictor (3-7) / (4-18) outside, or the reset map x̂ ← x (§4.3);
+///    with the reference x_σ evaluated on the switching trajectory after the
+///    correction, and the errors (3-3), (3-4), (4-1) measured then;
+///  - the cycle of the observer design (an entry computes Δt_a (3-16)/(4-10);
+///    the inside phase starts when the return partition reached the cushion
+///    with feedback; the excursion starts once Δt_a is over and the threshold
+///    (2-34) holds, with Δt_u (3-17)/(4-11) from the errors then) and of the
+///    reset design (an entry restarts the excursion from x(t_a), (4-21));
+///  - HolonomicDesign<Derived>: a Design from those parts and the derived
+///    design's controller (a CRTP hook, so the per-tick call is direct).
+/// Chapter3Design ((3-10)) and Chapter4Design ((4-17)) are the two designs.
+///
+/// The cycle, its readings of the text and the budget's meaning are in
+/// docs/FIDELITY.md; supervisor.hpp says when Step calls what.
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "dwell/control/generalized_tracking.hpp"
+#include "dwell/control/holonomic_tracking.hpp"
+#include "dwell/estimation/estimator.hpp"
+#include "dwell/models/drift.hpp"
+#include "dwell/planning/switching_trajectory.hpp"
+#include "dwell/supervisor/design.hpp"
+#include "dwell/supervisor/dwell_policy.hpp"
+
+namespace dwell::supervisor {
+
+/// When the minimum dwell's clock starts (docs/FIDELITY.md).
+enum class MinDwellClock { kPhysicalEntry, kEndOfReturn };
+
+/// What a chapter 3 or 4 design is made of.
+struct HolonomicDesignConfig {
+  std::shared_ptr<const models::Drift> model;  ///< the agent's model f of (3-1)
+  std::shared_ptr<const planning::SwitchingTrajectory> trajectory;
+  DwellPolicyConfig dwell;
+  estimation::RobustifyingForm observer_form = estimation::RobustifyingForm::kSlidingMode;
+  double observer_d_bar = 0.0;   ///< d̄ of the sgn / high-gain term: per-component bound on d
+  double observer_epsilon = 0.1; ///< ε of the high-gain term (footnote 1, ch. 3)
+  double controller_epsilon = 0.02;  ///< ε of (4-17); its d̄ is dwell.d_bar
+  int estimator_substeps = 1;    ///< RK4 steps per tick for x̂
+  MinDwellClock min_dwell_clock = MinDwellClock::kPhysicalEntry;
+  /// Empty when valid, else a one-line reason naming the field.
+  std::string Validate() const;
+};
+
+/// The per-tick values of a holonomic design.
+struct HolonomicState final : DesignState {
+  estimation::EstimatorState estimate;
+  planning::SwitchingSchedule schedule;
+  planning::SwitchingSample sample;
+  planning::SwitchingPhase phase = planning::SwitchingPhase::kIdle;  ///< as reported at the end of the last tick
+  Vec x_sigma, x_sigma_dot;
+  bool inside_pending = false;       ///< entry seen; the inside phase waits for the return partition to end
+  ErrorNorms last_measured_errors;   ///< at the newest measured tick
+  Vec drift;                         ///< f at the controller's input, last evaluated at drift_time_s
+  double drift_time_s = 0.0;
+  bool have_drift = false;           ///< drift = f(x̂, drift_time_s) for the current x̂
+  std::unique_ptr<DesignState> Clone() const override { return std::make_unique<HolonomicState>(*this); }
+};
+
+/// Throws std::invalid_argument ("supervisor: " + the reason) when `config` is invalid.
+void CheckHolonomicDesignConfig(const HolonomicDesignConfig& config);
+
+/// x̂ and the reference x_σ of a holonomic design (see the header comment).
+class HolonomicEstimation {
+ public:
+  /// Throws std::invalid_argument when the config is invalid.
+  explicit HolonomicEstimation(const HolonomicDesignConfig& config);
+
+  int dim() const { return estimator_.dim(); }
+  const estimation::Estimator& estimator() const { return estimator_; }
+  const planning::SwitchingTrajectory& trajectory() const { return *trajectory_; }
+
+  void Reset(double t0, const Vec& x_hat0, HolonomicState& s) const;
+  /// x̂ to t with `held_command` (reusing f(x̂) the controller evaluated at the
+  /// same x̂ and time), this tick's correction, x_σ(t), and the errors when measured.
+  void Estimate(double t, const Vec& held_command, const Vec* odometry, const Vec* measurement, HolonomicState& s,
+                DesignFaults& faults) const;
+  /// ‖ê‖ (3-3)/(4-2); with a measurement y this tick ‖ẽ‖ (3-4)/(4-3) before
+  /// its correction and ‖e‖ (4-1), else the last measured ‖ẽ‖ and ‖e‖ := ‖ê‖.
+  ErrorNorms EstimatedErrors(const HolonomicState& s, const Vec* measurement) const;
+
+ private:
+  std::shared_ptr<const planning::SwitchingTrajectory> trajectory_;
+  estimation::Estimator estimator_;
+};
+
+/// The planner's cycle of a holonomic design. Each returns true when it
+/// changed the trajectory's schedule.
+class HolonomicCycle {
+ public:
+  HolonomicCycle(std::shared_ptr<const planning::SwitchingTrajectory> trajectory, bool reset_map,
+                 MinDwellClock min_dwell_clock)
+      : trajectory_(std::move(trajectory)), reset_map_(reset_map), min_dwell_clock_(min_dwell_clock) {}
+
+  /// Feedback regained at t with the measurement y: Δt_a (observer design) or
+  /// the reset-map excursion restarted from y (4-21).
+  bool OnEntry(double t, const Vec& y, HolonomicState& s, const BudgetClock& clock, BudgetClockState& cs) const;
+  /// The inside phase, the excursion, or an excursion forced by lost feedback.
+  bool Update(const TickEvents& tick, HolonomicState& s, const BudgetClock& clock, BudgetClockState& cs) const;
+  /// Entry, then Update, then x_σ again if the schedule changed. Returns whether it did.
+  bool Plan(const TickEvents& tick, HolonomicState& s, const BudgetClock& clock, BudgetClockState& cs) const;
+  /// The design's report after the controller ran (errors, phase, budget counting).
+  void Report(const TickEvents& tick, const HolonomicEstimation& estimation, bool replanned, HolonomicState& s,
+              DesignReport& report) const;
+
+  bool reset_map() const { return reset_map_; }
+
+ private:
+  bool BeginExcursion(double t, const ErrorNorms& errors, double already_elapsed_s, HolonomicState& s,
+                      const BudgetClock& clock, BudgetClockState& cs) const;
+
+  std::shared_ptr<const planning::SwitchingTrajectory> trajectory_;
+  bool reset_map_;
+  MinDwellClock min_dwell_clock_;
+};
+
+/// A Design from HolonomicEstimation, HolonomicCycle and the controller of
+/// `Derived`, which implements
+///   void Control(double t, const Vec* measurement, HolonomicState& s, Vec& command) const;
+/// and may fill report.values in
+///   void FillValues(const HolonomicState& s, const ErrorNorms& errors, DesignReport& report) const;
+template <class Derived>
+class HolonomicDesign : public Design {
+ public:
+  int dim() const final { return estimation_.dim(); }
+  int input_dim() const final { return estimation_.dim(); }  // B = I: v ∈ Rⁿ (3-1)
+  const DesignInfo& info() const final { return info_; }
+  const DwellPolicy& policy() const final { return policy_; }
+  const HolonomicDesignConfig& config() const { return config_; }
+  const HolonomicEstimation& estimation() const { return estimation_; }
+
+  std::unique_ptr<DesignState> MakeState() const final {
+    auto s = std::make_unique<HolonomicState>();
+    estimation_.Reset(0.0, Vec::Zero(dim()), *s);
+    return s;
+  }
+  void Reset(double t0, const Vec& x_hat0, DesignState& state) const final {
+    estimation_.Reset(t0, x_hat0, static_cast<HolonomicState&>(state));
+  }
+  void Estimate(double t, const Vec& held_command, const Vec* odometry, const Vec* measurement, DesignState& state,
+                DesignFaults& faults) const final {
+    estimation_.Estimate(t, held_command, odometry, measurement, static_cast<HolonomicState&>(state), faults);
+  }
+  void Act(const TickEvents& tick, const BudgetClock& clock, BudgetClockState& cs, DesignState& state, Vec& command,
+           DesignReport& report) const final {
+    auto& s = static_cast<HolonomicState&>(state);
+    const bool replanned = cycle_.Plan(tick, s, clock, cs);
+    const Vec* measurement = tick.monitor->fresh ? &tick.monitor->newest : nullptr;
+    static_cast<const Derived*>(this)->Control(tick.t, measurement, s, command);
+    s.drift_time_s = tick.t;
+    cycle_.Report(tick, estimation_, replanned, s, report);
+    static_cast<const Derived*>(this)->FillValues(s, report.errors, report);
+  }
+
+  /// No named values unless the derived design has some.
+  void FillValues(const HolonomicState&, const ErrorNorms&, DesignReport&) const {}
+
+ protected:
+  /// Throws std::invalid_argument ("supervisor: ...") when config.Validate() is not empty.
+  HolonomicDesign(const HolonomicDesignConfig& config, DesignInfo info)
+      : config_(Checked(config)),
+        policy_(config.dwell),
+        estimation_(config),
+        cycle_(config.trajectory, UsesResetMap(config.dwell.condition), config.min_dwell_clock),
+        info_(std::move(info)) {}
+
+  static const HolonomicDesignConfig& Checked(const HolonomicDesignConfig& config) {
+    CheckHolonomicDesignConfig(config);
+    return config;
+  }
+
+  HolonomicDesignConfig config_;
+  DwellPolicy policy_;
+  HolonomicEstimation estimation_;
+  HolonomicCycle cycle_;
+  DesignInfo info_;
+};
+
+/// Chapter 3: observer (3-5)-(3-6) in F, predictor (3-7) outside, controller
+/// (3-10) on x̂, switching trajectory (3-24); budgets on V_σ (thm3.1, rem3.1).
+/// Reports V1 = ½‖ê‖² (3-13) and V2 = ½‖ẽ‖² (3-14).
+class Chapter3Design final : public HolonomicDesign<Chapter3Design> {
+ public:
+  explicit Chapter3Design(const HolonomicDesignConfig& config);
+  void Control(double t, const Vec* measurement, HolonomicState& s, Vec& command) const;
+  void FillValues(const HolonomicState& s, const ErrorNorms& errors, DesignReport& report) const;
+
+ private:
+  control::HolonomicTrackingController controller_;
+};
+
+/// Chapter 4: controller (4-17) whose input x_p is the measurement in F and x̂
+/// outside; observer (4-18)-(4-19) with the auxiliary trajectory (4-20)
+/// (thm4.1, rem4.1, rem4.2), or the reset map x̂ ← x on entry with (4-21)
+/// (thm4.1-reset, rem4.2-reset); budgets on ‖e‖. Reports V_etilde = ½‖ẽ‖² (4-9).
+class Chapter4Design final : public HolonomicDesign<Chapter4Design> {
+ public:
+  explicit Chapter4Design(const HolonomicDesignConfig& config);
+  void Control(double t, const Vec* measurement, HolonomicState& s, Vec& command) const;
+  void FillValues(const HolonomicState& s, const ErrorNorms& errors, DesignReport& report) const;
+
+ private:
+  control::GeneralizedTrackingController controller_;
+};
+
+/// The design of the config's condition: Chapter3Design or Chapter4Design.
+/// Throws std::invalid_argument when the config is invalid.
+DesignPtr MakeHolonomicDesign(const HolonomicDesignConfig& config);
+
+}  // namespace dwell::supervisor

@@ -1,0 +1,252 @@
+#include "dwell/supervisor/designs/holonomic_design.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace dwell::supervisor {
+namespace {
+
+using planning::SwitchingPhase;
+
+estimation::EstimatorConfig MakeEstimatorConfig(const HolonomicDesignConfig& c) {
+  estimation::EstimatorConfig e;
+  e.correction = UsesResetMap(c.dwell.condition) ? estimation::CorrectionMode::kResetMap
+                                                 : estimation::CorrectionMode::kObserver;
+  e.substeps = c.estimator_substeps;
+  return e;
+}
+
+std::optional<estimation::RobustifyingTerm> MakeRobustifyingTerm(const HolonomicDesignConfig& c) {
+  if (UsesResetMap(c.dwell.condition) || !c.model) return std::nullopt;
+  const int n = c.model->dim();
+  if (c.observer_form == estimation::RobustifyingForm::kHighGain) {
+    return estimation::RobustifyingTerm::HighGain(n, c.dwell.observer_gain, c.observer_d_bar, c.observer_epsilon);
+  }
+  return estimation::RobustifyingTerm::SlidingMode(n, c.dwell.observer_gain, c.observer_d_bar);
+}
+
+}  // namespace
+
+std::string HolonomicDesignConfig::Validate() const {
+  if (!model) return "model is missing";
+  if (!trajectory) return "trajectory is missing";
+  if (trajectory->dim() != model->dim()) {
+    return fmt::format("trajectory dimension {} differs from the model's {}", trajectory->dim(), model->dim());
+  }
+  if (auto e = dwell.Validate(); !e.empty()) return "dwell." + e;
+  if (!(observer_d_bar >= 0.0)) return fmt::format("observer_d_bar = {}; expected >= 0", observer_d_bar);
+  if (!(observer_epsilon > 0.0)) return fmt::format("observer_epsilon = {}; expected > 0", observer_epsilon);
+  if (!(controller_epsilon > 0.0)) return fmt::format("controller_epsilon = {}; expected > 0", controller_epsilon);
+  if (estimator_substeps < 1) return fmt::format("estimator_substeps = {}; expected >= 1", estimator_substeps);
+  return {};
+}
+
+void CheckHolonomicDesignConfig(const HolonomicDesignConfig& config) {
+  if (auto error = config.Validate(); !error.empty()) throw std::invalid_argument("supervisor: " + error);
+}
+
+// ---- HolonomicEstimation -------------------------------------------------------------
+
+HolonomicEstimation::HolonomicEstimation(const HolonomicDesignConfig& config)
+    : trajectory_(config.trajectory),
+      estimator_(config.model, MakeEstimatorConfig(config), MakeRobustifyingTerm(config)) {}
+
+void HolonomicEstimation::Reset(double t0, const Vec& x_hat0, HolonomicState& s) const {
+  const int n = dim();
+  s.estimate = estimator_.MakeState(t0, x_hat0);
+  s.schedule = trajectory_->MakeSchedule();
+  s.sample = {};
+  s.phase = SwitchingPhase::kIdle;
+  s.x_sigma = Vec::Zero(n);
+  s.x_sigma_dot = Vec::Zero(n);
+  s.inside_pending = false;
+  s.last_measured_errors = {};
+  s.drift = Vec::Zero(n);
+  s.drift_time_s = 0.0;
+  s.have_drift = false;
+}
+
+void HolonomicEstimation::Estimate(double t, const Vec& held_command, const Vec* odometry, const Vec* measurement,
+                                   HolonomicState& s, DesignFaults& faults) const {
+  // x̂ over the last period with the command held (3-5)/(3-7)/(4-18); the
+  // first RK4 stage reuses f(x̂, t) if the controller evaluated it at this x̂, t.
+  if (t > s.estimate.time_s) {
+    const bool drift_current = s.have_drift && s.drift_time_s == s.estimate.time_s;
+    const estimation::EstimatorStatus status = estimator_.PropagateWith(
+        s.estimate, t - s.estimate.time_s, held_command, odometry, drift_current ? &s.drift : nullptr);
+    faults.rejected_odometry += status.odometry_rejected ? 1 : 0;
+    faults.invalid_ticks += status.invalid_input ? 1 : 0;
+  }
+  s.have_drift = false;
+  // This tick's measurement: observer correction (3-6)/(4-19) or reset map (§4.3).
+  faults.invalid_ticks += estimator_.CorrectWith(s.estimate, t, measurement).invalid_input ? 1 : 0;
+  s.sample = trajectory_->Evaluate(t, s.schedule, s.x_sigma, s.x_sigma_dot);
+  if (measurement != nullptr) s.last_measured_errors = EstimatedErrors(s, measurement);
+}
+
+ErrorNorms HolonomicEstimation::EstimatedErrors(const HolonomicState& s, const Vec* measurement) const {
+  ErrorNorms errors;
+  errors.e_hat = Distance(s.estimate.x_hat, s.x_sigma);  // (3-3), (4-2)
+  if (measurement != nullptr) {
+    errors.e_tilde = s.estimate.e_tilde_norm;  // (3-4), (4-3), before this tick's correction
+    errors.e = Distance(*measurement, s.x_sigma);  // (4-1)
+  } else {
+    errors.e_tilde = s.last_measured_errors.e_tilde;
+    errors.e = errors.e_hat;
+  }
+  return errors;
+}
+
+// ---- HolonomicCycle ---------------------------------------------------------------------
+
+bool HolonomicCycle::OnEntry(double t, const Vec& y, HolonomicState& s, const BudgetClock& clock,
+                             BudgetClockState& cs) const {
+  const DwellPolicy& policy = clock.policy();
+  if (reset_map_) {
+    // A re-entry while the excursion is still outbound (a graze of the boundary
+    // just after leaving) resets x̂ (the estimator did) but keeps the plan: its
+    // budget, counted from the earlier reset, is the more conservative one.
+    if (s.phase == SwitchingPhase::kU0 || s.phase == SwitchingPhase::kU1) return false;
+    // §4.3: x̂ <- x (done by the estimator) and x_σ restarts at x(t_a); e = ê = ẽ = 0.
+    const ErrorNorms zero{};
+    const double budget = policy.MaxDwell(zero);
+    if (trajectory_->BeginReset(t, y, budget, s.schedule) == planning::ScheduleStatus::kOk) {
+      clock.StartMinDwell(0.0, cs);
+      clock.StartExcursion(t, budget, zero, cs);
+      return true;
+    }
+    return false;
+  }
+  // Observer design: Δt_a from this entry; the inside phase waits for the return
+  // partition to reach x_ε with feedback (Update), so an outbound graze
+  // changes nothing and a later real entry computes Δt_a again. Ignoring the
+  // graze instead would strand an agent that comes back during u0/u1 and stays.
+  clock.StartMinDwell(policy.MinDwell(s.last_measured_errors), cs);  // (3-16) / (4-10)
+  s.inside_pending = true;
+  return false;
+}
+
+bool HolonomicCycle::BeginExcursion(double t, const ErrorNorms& errors, double already_elapsed_s, HolonomicState& s,
+                                    const BudgetClock& clock, BudgetClockState& cs) const {
+  const double budget = clock.policy().MaxDwell(errors) - already_elapsed_s;  // (3-17) / (4-11) / ...
+  if (trajectory_->BeginExcursion(t, std::max(budget, 1e-6), s.schedule) != planning::ScheduleStatus::kOk) {
+    return false;
+  }
+  clock.StartExcursion(t - already_elapsed_s, budget, errors, cs);
+  return true;
+}
+
+bool HolonomicCycle::Update(const TickEvents& tick, HolonomicState& s, const BudgetClock& clock,
+                            BudgetClockState& cs) const {
+  if (reset_map_) return false;  // the reset design's cycle is driven by entries alone
+  const double t = tick.t;
+  const SwitchingPhase phase = s.sample.phase;
+  const FeedbackMonitorState& monitor = *tick.monitor;
+  if (s.inside_pending && tick.feedback && (phase == SwitchingPhase::kAtCushion || phase == SwitchingPhase::kIdle)) {
+    // The return partition has reached x_ε: the inside phase begins, for what
+    // is left of Δt_a counted from the physical entry (or all of it).
+    const double elapsed = min_dwell_clock_ == MinDwellClock::kPhysicalEntry ? t - monitor.last_entry_s : 0.0;
+    if (trajectory_->BeginInside(t, std::max(0.0, cs.min_dwell_s - elapsed), s.schedule) ==
+        planning::ScheduleStatus::kOk) {
+      s.inside_pending = false;
+      return true;
+    }
+    return false;
+  }
+  if (phase == SwitchingPhase::kAwaitingExit && tick.feedback && monitor.fresh) {
+    // Leave once the threshold holds (2-34); otherwise stay at x_int longer (Remark 3.3).
+    const ErrorNorms& errors = s.last_measured_errors;
+    const DwellPolicy& policy = clock.policy();
+    return policy.ThresholdValue(errors) <= policy.Threshold() && BeginExcursion(t, errors, 0.0, s, clock, cs);
+  }
+  if (!tick.feedback && (phase == SwitchingPhase::kInside || phase == SwitchingPhase::kAwaitingExit)) {
+    // Feedback lost before the planner left: the excursion began at the last measurement.
+    s.inside_pending = false;
+    return BeginExcursion(t, s.last_measured_errors, t - monitor.last_measurement_s, s, clock, cs);
+  }
+  return false;
+}
+
+bool HolonomicCycle::Plan(const TickEvents& tick, HolonomicState& s, const BudgetClock& clock,
+                          BudgetClockState& cs) const {
+  bool replanned = tick.monitor->entered && OnEntry(tick.t, tick.monitor->newest, s, clock, cs);
+  replanned = Update(tick, s, clock, cs) || replanned;
+  // x_σ, ẋ_σ again only if the schedule changed this tick.
+  if (replanned) s.sample = trajectory_->Evaluate(tick.t, s.schedule, s.x_sigma, s.x_sigma_dot);
+  s.phase = s.sample.phase;
+  return replanned;
+}
+
+void HolonomicCycle::Report(const TickEvents& tick, const HolonomicEstimation& estimation, bool replanned,
+                            HolonomicState& s, DesignReport& report) const {
+  const bool fresh = tick.monitor->fresh;
+  // The errors of Estimate unless x_σ was evaluated again.
+  report.errors = fresh && !replanned ? s.last_measured_errors
+                                      : estimation.EstimatedErrors(s, fresh ? &tick.monitor->newest : nullptr);
+  report.phase = s.phase;
+  const bool in_excursion = s.schedule.mode == planning::ScheduleMode::kExcursion ||
+                            s.schedule.mode == planning::ScheduleMode::kResetExcursion;
+  // The maximum dwell counts from the excursion's start until the return
+  // partition has reached the cushion with feedback.
+  report.excursion_under_way = in_excursion && !(tick.feedback && s.phase == SwitchingPhase::kAtCushion);
+  report.x_hat = &s.estimate.x_hat;
+  report.x_sigma = &s.x_sigma;
+  report.x_sigma_dot = &s.x_sigma_dot;
+}
+
+// ---- the two designs --------------------------------------------------------------------
+
+Chapter3Design::Chapter3Design(const HolonomicDesignConfig& config)
+    : HolonomicDesign(config, {"chapter3",
+                               "observer (3-5)-(3-6) in F, predictor (3-7) outside, controller (3-10), "
+                               "switching trajectory (3-24)",
+                               {"V1", "V2"}}),
+      controller_(config_.model, config_.dwell.tracking_gain) {}
+
+void Chapter3Design::Control(double t, const Vec*, HolonomicState& s, Vec& command) const {
+  // f evaluated once: it is f(x̂, t), so the next tick's RK4 starts from it.
+  const bool observer_on = s.estimate.mode == estimation::FeedbackMode::kAvailable;
+  config_.model->Evaluate(s.estimate.x_hat, t, s.drift);
+  controller_.ComputeWithDrift(s.drift, s.estimate.x_hat, s.x_sigma, s.x_sigma_dot,
+                               observer_on ? &s.estimate.v_r : nullptr, command);  // (3-10)
+  s.have_drift = true;
+}
+
+void Chapter3Design::FillValues(const HolonomicState&, const ErrorNorms& errors, DesignReport& report) const {
+  report.values[0] = 0.5 * errors.e_hat * errors.e_hat;      // V1 = ½‖e1‖² (3-13)
+  report.values[1] = 0.5 * errors.e_tilde * errors.e_tilde;  // V2 = ½‖e2‖² (3-14)
+}
+
+Chapter4Design::Chapter4Design(const HolonomicDesignConfig& config)
+    : HolonomicDesign(config, {UsesResetMap(config.dwell.condition) ? "chapter4-reset" : "chapter4-observer",
+                               UsesResetMap(config.dwell.condition)
+                                   ? "reset map x_hat <- x in F (Section 4.3), predictor (4-18) outside, controller "
+                                     "(4-17), auxiliary trajectory (4-21)"
+                                   : "observer (4-18)-(4-19) in F, predictor (4-18) outside, controller (4-17), "
+                                     "auxiliary trajectory (4-20)",
+                               {"V_etilde"}}),
+      controller_(config_.model, config_.dwell.tracking_gain, config_.dwell.d_bar, config_.controller_epsilon) {}
+
+void Chapter4Design::Control(double t, const Vec* measurement, HolonomicState& s, Vec& command) const {
+  // x_p of (4-17): the measurement in F, x̂ outside; f evaluated once, and when
+  // it is f(x̂, t) (after x̂ ← x, x̂ and the measurement are equal) the next
+  // tick's RK4 starts from it.
+  const Vec& x_p = measurement != nullptr ? *measurement : s.estimate.x_hat;
+  config_.model->Evaluate(x_p, t, s.drift);
+  controller_.ComputeWithDrift(s.drift, x_p, s.x_sigma, s.x_sigma_dot, command);  // (4-17)
+  s.have_drift = &x_p == &s.estimate.x_hat || s.estimate.reset_applied;
+}
+
+void Chapter4Design::FillValues(const HolonomicState&, const ErrorNorms& errors, DesignReport& report) const {
+  report.values[0] = 0.5 * errors.e_tilde * errors.e_tilde;  // V_ẽ = ½‖ẽ‖² (4-9)
+}
+
+DesignPtr MakeHolonomicDesign(const HolonomicDesignConfig& config) {
+  CheckHolonomicDesignConfig(config);
+  if (BoundsLyapunovValue(config.dwell.condition)) return std::make_shared<const Chapter3Design>(config);
+  return std::make_shared<const Chapter4Design>(config);
+}
+
+}  // namespace dwell::supervisor
