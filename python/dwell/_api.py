@@ -228,6 +228,7 @@ EVENT_COLUMNS = (
     ("late", "late", np.bool_),
     ("threshold_violated", "threshold_violated", np.bool_),
     ("bound_violated", "bound_violated", np.bool_),
+    ("min_dwell_shortfall", "min_dwell_shortfall", np.bool_),
 )
 
 

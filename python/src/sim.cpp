@@ -116,7 +116,8 @@ void InitSim(py::module_& m) {
       .def_readonly("time_on_path_s", &Cycle::time_on_path_s)
       .def_readonly("late", &Cycle::late)
       .def_readonly("threshold_violated", &Cycle::threshold_violated)
-      .def_readonly("bound_violated", &Cycle::bound_violated);
+      .def_readonly("bound_violated", &Cycle::bound_violated)
+      .def_readonly("min_dwell_shortfall", &Cycle::min_dwell_shortfall, "left F before the planned minimum dwell");
   DefFieldRepr(cycle, {"index", "excursion_start_s", "planned_max_dwell_s", "exit_s", "entry_s", "late"});
 
   py::class_<Metrics>(m, "Metrics", "The metrics the dissertation reports (summary.json's \"metrics\").")
@@ -132,6 +133,9 @@ void InitSim(py::module_& m) {
       .def_readonly("threshold", &Metrics::threshold)
       .def_readonly("ticks", &Metrics::ticks)
       .def_readonly("simulated_s", &Metrics::simulated_s)
+      .def_readonly("rejected_measurements", &Metrics::rejected_measurements, "measurements the supervisor refused")
+      .def_readonly("rejected_odometry", &Metrics::rejected_odometry, "odometry the supervisor refused")
+      .def_readonly("invalid_ticks", &Metrics::invalid_ticks, "ticks whose inputs the estimator refused")
       .def("violations", &Metrics::violations)
       .def(
           "to_dict", [](const Metrics& metrics) { return JsonToPython(MetricsToJson(metrics)); },

@@ -139,8 +139,8 @@ def test_to_pandas_has_the_timeseries_columns(ch3_result):
     header = ch3_result.timeseries_csv().split("\n", 1)[0].split(",")
     assert list(frame.columns) == header == ch3_result.columns
     assert header[:5] == ["t", "x_0", "x_1", "x_2", "x_hat_0"]
-    assert header[-12:] == ["mode", "inside", "phase", "cycle", "e", "e_hat", "e_tilde", "z", "V", "bounded",
-                            "bound", "budget_left"]
+    assert header[-13:] == ["mode", "inside", "phase", "cycle", "e", "e_hat", "e_tilde", "z", "V", "bounded",
+                            "bound", "budget_left", "budget_kind"]
     assert frame.shape == (5001, len(header))
     np.testing.assert_array_equal(frame["x_2"].to_numpy(), ch3_result.x[2])
 
