@@ -47,7 +47,10 @@ SupervisorState::SupervisorState(const SupervisorState& other)
       clock(other.clock),
       design(other.design ? other.design->Clone() : nullptr),
       odometry_prev(other.odometry_prev),
-      status(other.status) {}
+      report(other.report),
+      status(other.status) {
+  report.x_hat = report.x_sigma = report.x_sigma_dot = nullptr;  // they pointed into other's design state
+}
 
 SupervisorState& SupervisorState::operator=(const SupervisorState& other) {
   if (this != &other) *this = SupervisorState(other);
@@ -102,7 +105,7 @@ const Status& Supervisor::Step(double t, const Measurement* measurement, const V
   const bool feedback = monitor_.Update(t, s.monitor);
 
   // 4-5. Planner, controller and the design's report.
-  DesignReport report;
+  DesignReport& report = s.report;
   design_->Act({t, feedback, &s.monitor}, clock_, s.clock, *s.design, command, report);
   if (odometry != nullptr && odometry->size() == dim()) {
     if (!s.odometry_prev) s.odometry_prev.emplace();
@@ -114,7 +117,7 @@ const Status& Supervisor::Step(double t, const Measurement* measurement, const V
 
   // 6. Budget and status.
   status.errors = report.errors;
-  status.bounded_value = policy().BoundedValue(report.errors);
+  status.bounded_value = clock_.policy().BoundedValue(report.errors);
   clock_.Update(t, feedback, report.excursion_under_way, status.bounded_value, s.monitor.last_entry_s, s.clock);
   status.mode = s.monitor.mode;
   status.phase = report.phase;

@@ -116,6 +116,7 @@ struct SupervisorState {
   BudgetClockState clock;
   std::unique_ptr<DesignState> design;  ///< deep-copied with the rest
   std::optional<Vec> odometry_prev;     ///< the odometry of the last tick, fed to the next prediction
+  DesignReport report;                  ///< the design's part of the last tick (rewritten by every Act)
   // The command held over the last period is status.command.
   Status status;
 };

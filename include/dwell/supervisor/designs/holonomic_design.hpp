@@ -210,6 +210,66 @@ class Chapter4Design final : public HolonomicDesign<Chapter4Design> {
   control::GeneralizedTrackingController controller_;
 };
 
+// ---- per-tick members, inline so that a design's Estimate and Act compile into one call each ----
+
+inline void HolonomicEstimation::Estimate(double t, const Vec& held_command, const Vec* odometry, const Vec* measurement,
+                                   HolonomicState& s, DesignFaults& faults) const {
+  // x̂ over the last period with the command held (3-5)/(3-7)/(4-18); the
+  // first RK4 stage reuses f(x̂, t) if the controller evaluated it at this x̂, t.
+  if (t > s.estimate.time_s) {
+    const bool drift_current = s.have_drift && s.drift_time_s == s.estimate.time_s;
+    const estimation::EstimatorStatus status = estimator_.PropagateWith(
+        s.estimate, t - s.estimate.time_s, held_command, odometry, drift_current ? &s.drift : nullptr);
+    faults.rejected_odometry += status.odometry_rejected ? 1 : 0;
+    faults.invalid_ticks += status.invalid_input ? 1 : 0;
+  }
+  s.have_drift = false;
+  // This tick's measurement: observer correction (3-6)/(4-19) or reset map (§4.3).
+  faults.invalid_ticks += estimator_.CorrectWith(s.estimate, t, measurement).invalid_input ? 1 : 0;
+  s.sample = trajectory_->Evaluate(t, s.schedule, s.x_sigma, s.x_sigma_dot);
+  if (measurement != nullptr) s.last_measured_errors = EstimatedErrors(s, measurement);
+}
+
+inline ErrorNorms HolonomicEstimation::EstimatedErrors(const HolonomicState& s, const Vec* measurement) const {
+  ErrorNorms errors;
+  errors.e_hat = Distance(s.estimate.x_hat, s.x_sigma);  // (3-3), (4-2)
+  if (measurement != nullptr) {
+    errors.e_tilde = s.estimate.e_tilde_norm;  // (3-4), (4-3), before this tick's correction
+    errors.e = Distance(*measurement, s.x_sigma);  // (4-1)
+  } else {
+    errors.e_tilde = s.last_measured_errors.e_tilde;
+    errors.e = errors.e_hat;
+  }
+  return errors;
+}
+
+inline bool HolonomicCycle::Plan(const TickEvents& tick, HolonomicState& s, const BudgetClock& clock,
+                          BudgetClockState& cs) const {
+  bool replanned = tick.monitor->entered && OnEntry(tick.t, tick.monitor->newest, s, clock, cs);
+  replanned = Update(tick, s, clock, cs) || replanned;
+  // x_σ, ẋ_σ again only if the schedule changed this tick.
+  if (replanned) s.sample = trajectory_->Evaluate(tick.t, s.schedule, s.x_sigma, s.x_sigma_dot);
+  s.phase = s.sample.phase;
+  return replanned;
+}
+
+inline void HolonomicCycle::Report(const TickEvents& tick, const HolonomicEstimation& estimation, bool replanned,
+                            HolonomicState& s, DesignReport& report) const {
+  const bool fresh = tick.monitor->fresh;
+  // The errors of Estimate unless x_σ was evaluated again.
+  report.errors = fresh && !replanned ? s.last_measured_errors
+                                      : estimation.EstimatedErrors(s, fresh ? &tick.monitor->newest : nullptr);
+  report.phase = s.phase;
+  const bool in_excursion = s.schedule.mode == planning::ScheduleMode::kExcursion ||
+                            s.schedule.mode == planning::ScheduleMode::kResetExcursion;
+  // The maximum dwell counts from the excursion's start until the return
+  // partition has reached the cushion with feedback.
+  report.excursion_under_way = in_excursion && !(tick.feedback && s.phase == planning::SwitchingPhase::kAtCushion);
+  report.x_hat = &s.estimate.x_hat;
+  report.x_sigma = &s.x_sigma;
+  report.x_sigma_dot = &s.x_sigma_dot;
+}
+
 /// The design of the config's condition: Chapter3Design or Chapter4Design.
 /// Throws std::invalid_argument when the config is invalid.
 DesignPtr MakeHolonomicDesign(const HolonomicDesignConfig& config);
