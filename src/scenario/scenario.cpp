@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -186,6 +187,16 @@ sim::DisturbanceConfig ReadDisturbance(YamlReader r, int n, double control_perio
   return d;
 }
 
+/// The designs the registry's online conditions belong to, in the registry's order.
+std::vector<std::string> DesignNames() {
+  std::vector<std::string> names;
+  for (const theory::BudgetCondition* c : theory::OnlineConditions()) {
+    const std::string design(c->online->design);
+    if (std::find(names.begin(), names.end(), design) == names.end()) names.push_back(design);
+  }
+  return names;
+}
+
 nlohmann::json RegionJson(const regions::ShapedRegion& region, const nlohmann::json& geometry) {
   const regions::Ball ball = region.InscribedBall();
   return {{"description", region.Describe()},
@@ -269,6 +280,13 @@ Scenario ParseScenario(const std::string& text, const std::string& source, const
   for (const theory::BudgetCondition* c : theory::OnlineConditions()) online_conditions.push_back(c->name);
   const std::string condition = dwell.Choice("condition", online_conditions);
   sup.dwell.condition = supervisor::ParseDwellCondition(condition);
+  // design: one of the registry's designs; absent, the condition's (every file before the key loads unchanged).
+  const std::string_view condition_design = theory::OnlineFormOf(sup.dwell.condition).design;
+  const std::string design_name = r.Choice("design", DesignNames(), std::string(condition_design));
+  if (design_name != condition_design) {
+    r.Fail("design", fmt::format("design = {}; dwell.condition {} belongs to design {}", design_name, condition,
+                                 condition_design));
+  }
   const bool chapter3 = supervisor::BoundsLyapunovValue(sup.dwell.condition);
   const bool reset = supervisor::UsesResetMap(sup.dwell.condition);
   // (3-1): ‖d‖ <= d̄ (Euclidean) drives the growth of the estimation error (3-19), (4-9).

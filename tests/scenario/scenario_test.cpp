@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 #include "dwell/error.hpp"
 
@@ -54,6 +55,38 @@ TEST(Scenario, Ch3SimReadsTheSection36Values) {
   EXPECT_DOUBLE_EQ(s.supervisor.trajectory->options().cushion_depth_m, 0.9);
 }
 
+TEST(Scenario, DesignIsInferredFromTheConditionWhenAbsent) {
+  const std::map<std::string, std::string> expected = {{"ch3-quadcopter", "chapter3"},
+                                                       {"ch3-sim", "chapter3"},
+                                                       {"ch4-observer", "chapter4-observer"},
+                                                       {"ch4-reset", "chapter4-reset"}};
+  for (const auto& [name, design] : expected) {
+    SCOPED_TRACE(name);
+    const std::string text = Builtin(name);
+    ASSERT_EQ(text.find("\ndesign:"), std::string::npos) << "the built-ins rely on the inference";
+    const Scenario inferred = ParseScenario(text, name + ".yaml");
+    EXPECT_EQ(inferred.metadata.at("design"), design);
+    // Stating the same design changes nothing but the saved text.
+    const Scenario stated = ParseScenario("design: " + design + "\n" + text, name + ".yaml");
+    nlohmann::json a = inferred.metadata, b = stated.metadata;
+    EXPECT_EQ(a, b);
+    EXPECT_EQ(stated.supervisor.dwell.condition, inferred.supervisor.dwell.condition);
+  }
+}
+
+TEST(Scenario, DesignInconsistentWithTheConditionIsOneLineAtTheDesignKey) {
+  const std::string text = "# mine\n\ndesign: chapter3\n" + Builtin("ch4-reset");
+  EXPECT_EQ(ErrorWith({}, text), "ch3.yaml:3: design = chapter3; dwell.condition rem4.2-reset belongs to design chapter4-reset");
+  const std::string observer = ErrorWith({"design=chapter4-observer"});
+  EXPECT_NE(observer.find("design = chapter4-observer; dwell.condition thm3.1 belongs to design chapter3"), std::string::npos)
+      << observer;
+  const std::string unknown = ErrorWith({"design=chapter9"});
+  EXPECT_NE(unknown.find("design = chapter9; expected one of: chapter3, chapter4-observer, chapter4-reset"),
+            std::string::npos)
+      << unknown;
+  EXPECT_EQ(ErrorWith({"design=chapter3"}), "(loaded)");
+}
+
 TEST(Scenario, BoundMappingReadsNormBoundsIntoV) {
   const Scenario e = LoadScenario("ch3-quadcopter");  // bound_mapping: e, V = (b/2)²
   EXPECT_DOUBLE_EQ(e.supervisor.dwell.V_M, 0.2025);
@@ -74,7 +107,7 @@ TEST(Scenario, UnknownKeysAreErrorsWithTheirLine) {
   const std::string text = Builtin("ch3-sim");
   EXPECT_EQ(ErrorWith({}, text + "colour: red\n"),
             "ch3.yaml:" + std::to_string(std::count(text.begin(), text.end(), '\n') + 1) +
-                ": unknown key colour; expected one of: controller, description, disturbance, duration_s, dwell, "
+                ": unknown key colour; expected one of: controller, description, design, disturbance, duration_s, dwell, "
                 "estimator, initial, name, odometry, output, path, planner, plant, region, seed, sensor, state_dim, "
                 "timing");
   const std::string nested = ErrorWith({"planner.wieghts=[0, 0.3, 0.4, 0.3]"});
