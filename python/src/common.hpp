@@ -19,6 +19,7 @@
 #include <initializer_list>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -116,9 +117,9 @@ inline py::object JsonToPython(const nlohmann::json& j) {
 /// `CirclePathOptions(radius_m=1.5)` works like C++'s designated fields. An
 /// unknown name is a TypeError listing the fields.
 template <class T, class... Options>
-void DefKeywordInit(py::class_<T, Options...>& cls, std::initializer_list<const char*> fields) {
+void DefKeywordInit(py::class_<T, Options...>& cls, const std::vector<std::string>& fields) {
   std::string names;
-  for (const char* f : fields) names += (names.empty() ? "" : ", ") + std::string(f);
+  for (const std::string& f : fields) names += (names.empty() ? "" : ", ") + f;
   const std::string type_name = py::str(cls.attr("__name__"));
   cls.def(py::init([names, type_name](const py::kwargs& kwargs) {
             py::object self = py::cast(T{});
@@ -137,8 +138,8 @@ void DefKeywordInit(py::class_<T, Options...>& cls, std::initializer_list<const 
 
 /// `__repr__` as "Name(field=repr, ...)" for the listed attributes.
 template <class T, class... Options>
-void DefFieldRepr(py::class_<T, Options...>& cls, std::initializer_list<const char*> fields) {
-  std::vector<std::string> names(fields.begin(), fields.end());
+void DefFieldRepr(py::class_<T, Options...>& cls, const std::vector<std::string>& fields) {
+  std::vector<std::string> names = fields;
   cls.def("__repr__", [names](const py::object& self) {
     std::string out = py::str(self.get_type().attr("__name__"));
     out += "(";

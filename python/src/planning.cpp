@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "common.hpp"
+#include "fields.hpp"
 #include "dwell/planning/circle_path.hpp"
 #include "dwell/planning/path.hpp"
 #include "dwell/planning/polyline_path.hpp"
@@ -116,15 +117,8 @@ void InitPlanning(py::module_& m) {
   py::class_<SwitchingTrajectoryOptions> options(m, "SwitchingTrajectoryOptions",
                                                  "Cushion depth |Phi| (4-16), partition weights p0..p3 (3-24), blend,\n"
                                                  "intermediate point scale (Section 3.7), alpha of Remark 3.3.");
-  options.def_readwrite("cushion_depth_m", &SwitchingTrajectoryOptions::cushion_depth_m)
-      .def_readwrite("partition_weights", &SwitchingTrajectoryOptions::partition_weights)
-      .def_readwrite("blend", &SwitchingTrajectoryOptions::blend)
-      .def_readwrite("intermediate_scale", &SwitchingTrajectoryOptions::intermediate_scale)
-      .def_readwrite("intermediate_components", &SwitchingTrajectoryOptions::intermediate_components)
-      .def_readwrite("min_inside_duration_s", &SwitchingTrajectoryOptions::min_inside_duration_s)
-      .def("validate", &SwitchingTrajectoryOptions::Validate);
-  DefKeywordInit(options, {"cushion_depth_m", "partition_weights", "blend", "intermediate_scale",
-                           "intermediate_components", "min_inside_duration_s"});
+  DefFields(options);
+  options.def("validate", &SwitchingTrajectoryOptions::Validate);
   DefFieldRepr(options, {"cushion_depth_m", "partition_weights", "blend", "intermediate_scale",
                          "intermediate_components", "min_inside_duration_s"});
 

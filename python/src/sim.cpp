@@ -6,6 +6,7 @@
 #include <string>
 
 #include "common.hpp"
+#include "fields.hpp"
 #include "dwell/sim/disturbance.hpp"
 #include "dwell/sim/plant.hpp"
 #include "dwell/sim/run_output.hpp"
@@ -56,30 +57,18 @@ void InitSim(py::module_& m) {
   DefFieldRepr(disturbance, {"kind", "low", "high", "mean", "sigma", "bound", "period_s", "scale"});
 
   py::class_<SensorConfig> sensor(m, "SensorConfig", "Measures the true state only inside F (Section 3.2).");
-  sensor.def_readwrite("period_s", &SensorConfig::period_s)
-      .def_readwrite("noise_std", &SensorConfig::noise_std)
-      .def_readwrite("dropout_probability", &SensorConfig::dropout_probability)
-      .def("validate", &SensorConfig::Validate);
-  DefKeywordInit(sensor, {"period_s", "noise_std", "dropout_probability"});
-  DefFieldRepr(sensor, {"period_s", "noise_std", "dropout_probability"});
+  DefFields(sensor);
+  sensor.def("validate", &SensorConfig::Validate);
 
   py::class_<OdometryConfig> odometry(m, "OdometryConfig", "Measured velocity fed to the predictor (Sections 3.7, 4.6).");
-  odometry.def_readwrite("enabled", &OdometryConfig::enabled).def_readwrite("noise_std", &OdometryConfig::noise_std);
-  DefKeywordInit(odometry, {"enabled", "noise_std"});
-  DefFieldRepr(odometry, {"enabled", "noise_std"});
+  DefFields(odometry);
 
   py::enum_<PlantMethod> method(m, "PlantMethod", "Plant integrator: adaptive Dormand-Prince 5(4) or fixed-step RK4.");
   method.value("dormand_prince", PlantMethod::kDormandPrince).value("runge_kutta4", PlantMethod::kRungeKutta4);
 
   py::class_<PlantSettings> plant_settings(m, "PlantSettings",
                                            "Plant integrator, its tolerances or substeps, and crossing samples.");
-  plant_settings.def_readwrite("method", &PlantSettings::method)
-      .def_readwrite("absolute", &PlantSettings::absolute)
-      .def_readwrite("relative", &PlantSettings::relative)
-      .def_readwrite("substeps", &PlantSettings::substeps)
-      .def_readwrite("samples_per_step", &PlantSettings::samples_per_step);
-  DefKeywordInit(plant_settings, {"method", "absolute", "relative", "substeps", "samples_per_step"});
-  DefFieldRepr(plant_settings, {"method", "absolute", "relative", "substeps", "samples_per_step"});
+  DefFields(plant_settings);
 
   py::class_<SimulationConfig> config_cls(m, "SimulationConfig", "Duration, control period, disturbance, sensor, seed.");
   config_cls.def_readwrite("duration_s", &SimulationConfig::duration_s)

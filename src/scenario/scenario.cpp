@@ -16,11 +16,87 @@
 #include "dwell/regions/polygon.hpp"
 #include "dwell/regions/union.hpp"
 #include "dwell/scenario/yaml_reader.hpp"
+#include "field_archive.hpp"
 #include "dwell/sim/disturbance.hpp"
 #include "dwell/sim/run_output.hpp"
 
 namespace dwell::scenario {
 namespace {
+
+using detail::AutoOrNumber;
+using detail::Components;
+
+constexpr std::array<std::pair<supervisor::MinDwellClock, std::string_view>, 2> kMinDwellClockNames{
+    {{supervisor::MinDwellClock::kPhysicalEntry, "physical_entry"}, {supervisor::MinDwellClock::kEndOfReturn, "end_of_return"}}};
+
+// The sections whose keys are field descriptions (config_field.hpp), in reading
+// order. One description drives YAML reading, the run metadata and the tables
+// of docs/SCENARIOS.md (KeyTables); the struct's values when visited are the defaults.
+
+/// timing: the control period and the true plant's integrator.
+template <class Archive>
+void SerializeTiming(Archive& a, sim::SimulationConfig& c) {
+  a.In("SimulationConfig").Visit(MakeField("control_period_s", &c.control_period_s).Required().Rule("> 0").Meaning(
+      "controller and estimator tick (sampled-data software)"));
+  c.plant.Serialize(&a.In("PlantSettings"));
+}
+
+template <class Archive>
+void SerializeSensor(Archive& a, sim::SensorConfig& c) {
+  c.Serialize(&a.In("SensorConfig"));
+}
+
+template <class Archive>
+void SerializeOdometry(Archive& a, sim::OdometryConfig& c) {
+  c.Serialize(&a.In("OdometryConfig"));
+}
+
+/// output: what the run directory keeps.
+template <class Archive>
+void SerializeOutput(Archive& a, sim::SimulationConfig& c) {
+  a.In("SimulationConfig").Visit(MakeField("record_every", &c.record_every).Rule(">= 1").Meaning(
+      "keep every k-th tick in timeseries.csv; metrics always use every tick"));
+}
+
+/// planner: the switching / auxiliary trajectory and the supervisor's clocks.
+template <class Archive>
+void SerializePlanner(Archive& a, planning::SwitchingTrajectoryOptions& o, supervisor::SupervisorConfig& sup) {
+  o.Serialize(&a.In("SwitchingTrajectoryOptions"));
+  a.In("HolonomicDesignConfig").Visit(MakeField("min_dwell_clock", &sup.min_dwell_clock).Names(kMinDwellClockNames).Meaning(
+      "when Δt_a starts counting: the physical entry or `end_of_return`"));
+  a.In("SupervisorConfig").Visit(MakeField("feedback_timeout_s", &sup.feedback_timeout_s).Rule("> 0").Auto(
+      "1.5 sensor periods").Meaning("feedback counts as lost when the newest measurement is older"));
+}
+
+/// The planner options a scenario starts from (the library's defaults are for
+/// direct use: min_inside_s 0.01 there, 0.05 here; components {0, 1} here).
+planning::SwitchingTrajectoryOptions ScenarioPlannerDefaults() {
+  planning::SwitchingTrajectoryOptions o;
+  o.partition_weights = {0.0, 0.3, 0.4, 0.3};
+  o.blend = planning::BlendKind::kSmootherStep;
+  o.intermediate_scale = 1.0;
+  o.intermediate_components = {0, 1};
+  o.min_inside_duration_s = 0.05;
+  return o;
+}
+
+/// Reads a section of field descriptions from `reader` and rejects its unknown keys.
+template <class Describe>
+void ReadSection(YamlReader reader, int dim, Describe&& describe) {
+  detail::YamlArchive archive(reader, dim);
+  describe(archive);
+  reader.RejectUnknownKeys();
+}
+
+/// The section's values as JSON (the run metadata).
+template <class Describe>
+nlohmann::json SectionJson(Describe&& describe) {
+  nlohmann::json out = nlohmann::json::object();
+  detail::JsonArchive archive(out);
+  describe(archive);
+  return out;
+}
+
 
 /// Runs `build`; a std::invalid_argument from a constructor becomes an error
 /// at `key` of `reader` (file and line).
@@ -35,18 +111,6 @@ auto Within(YamlReader& reader, const std::string& key, F&& build) {
   } catch (const std::invalid_argument& e) {
     reader.Fail(key, fmt::format("{}: {}", reader.Dotted(key), e.what()));
   }
-}
-
-std::vector<int> Components(YamlReader& r, const std::string& key, int dim, std::vector<int> fallback) {
-  std::vector<double> raw = r.Numbers(key, -1, std::vector<double>(fallback.begin(), fallback.end()));
-  std::vector<int> out;
-  for (double c : raw) {
-    if (c != std::floor(c) || c < 0 || c >= dim) {
-      r.Fail(key, fmt::format("{} = {}; expected component indices in [0, {})", r.Dotted(key), c, dim));
-    }
-    out.push_back(static_cast<int>(c));
-  }
-  return out;
 }
 
 std::shared_ptr<const models::Drift> ReadDrift(YamlReader r, int n) {
@@ -146,23 +210,6 @@ planning::PathPtr ReadPath(YamlReader r, int n, nlohmann::json& geometry) {
   return path;
 }
 
-/// "auto" or a number.
-std::optional<double> AutoOrNumber(YamlReader& r, const std::string& key, const std::string& rule) {
-  if (r.Has(key)) {
-    YamlReader probe = r;
-    try {
-      if (probe.String(key) == "auto") {
-        r.String(key);
-        return std::nullopt;
-      }
-    } catch (const InvalidParameter&) {
-    }
-    return r.Number(key, std::nullopt, rule);
-  }
-  r.String(key, "auto");
-  return std::nullopt;
-}
-
 sim::DisturbanceConfig ReadDisturbance(YamlReader r, int n, double control_period_s) {
   sim::DisturbanceConfig d;
   d.kind = sim::ParseDisturbanceKind(
@@ -227,14 +274,7 @@ Scenario ParseScenario(const std::string& text, const std::string& source, const
   if (n > kMaxStateDim) r.Fail("state_dim", fmt::format("state_dim = {}; expected <= {}", n, kMaxStateDim));
 
   // Timing first: other sections default to the control period.
-  YamlReader timing = r.Child("timing");
-  s.simulation.control_period_s = timing.Number("control_period_s", std::nullopt, "> 0");
-  s.simulation.plant.method = sim::ParsePlantMethod(timing.Choice("plant_integrator", {"dopri5", "rk4"}, "dopri5"));
-  s.simulation.plant.substeps = timing.Integer("plant_substeps", 1, ">= 1");
-  s.simulation.plant.relative = timing.Number("plant_rtol", 1e-8, "> 0");
-  s.simulation.plant.absolute = timing.Number("plant_atol", 1e-10, "> 0");
-  s.simulation.plant.samples_per_step = timing.Integer("crossing_samples", 8, ">= 1");
-  timing.RejectUnknownKeys();
+  ReadSection(r.Child("timing"), n, [&](auto& a) { SerializeTiming(a, s.simulation); });
   s.simulation.duration_s = r.Number("duration_s", std::nullopt, "> 0");
   s.simulation.seed = r.Seed("seed", 1);
   const double T = s.simulation.control_period_s;
@@ -252,20 +292,10 @@ Scenario ParseScenario(const std::string& text, const std::string& source, const
   s.region = shaped_region;
   s.path = ReadPath(r.Child("path"), n, path_geometry);
   s.simulation.disturbance = ReadDisturbance(r.Child("disturbance", true), n, T);
-  {
-    YamlReader sensor = r.Child("sensor", true);
-    s.simulation.sensor.period_s = AutoOrNumber(sensor, "period_s", "> 0").value_or(T);
-    s.simulation.sensor.noise_std = sensor.Number("noise_std", 0.0, ">= 0");
-    s.simulation.sensor.dropout_probability = sensor.Number("dropout_probability", 0.0, "in [0, 1)");
-    sensor.RejectUnknownKeys();
-    YamlReader odometry = r.Child("odometry", true);
-    s.simulation.odometry.enabled = odometry.Flag("enabled", false);
-    s.simulation.odometry.noise_std = odometry.Number("noise_std", 0.0, ">= 0");
-    odometry.RejectUnknownKeys();
-    YamlReader output = r.Child("output", true);
-    s.simulation.record_every = output.Integer("record_every", 1, ">= 1");
-    output.RejectUnknownKeys();
-  }
+  s.simulation.sensor.period_s = T;  // auto
+  ReadSection(r.Child("sensor", true), n, [&](auto& a) { SerializeSensor(a, s.simulation.sensor); });
+  ReadSection(r.Child("odometry", true), n, [&](auto& a) { SerializeOdometry(a, s.simulation.odometry); });
+  ReadSection(r.Child("output", true), n, [&](auto& a) { SerializeOutput(a, s.simulation); });
   if (auto error = s.simulation.Validate(); !error.empty()) r.Fail("timing", error);
 
   // The disturbance the design assumes: the bounds of the unscaled distribution.
@@ -339,18 +369,13 @@ Scenario ParseScenario(const std::string& text, const std::string& source, const
   }
 
   YamlReader planner = r.Child("planner", true);
-  planning::SwitchingTrajectoryOptions o;
-  const auto weights = planner.Numbers("weights", 4, std::vector<double>{0.0, 0.3, 0.4, 0.3});
-  for (std::size_t i = 0; i < 4; ++i) o.partition_weights[i] = weights[i];
-  const std::string blend = planner.Choice("blend", {"smootherstep", "linear"}, std::string("smootherstep"));
-  o.blend = blend == "linear" ? planning::BlendKind::kLinear : planning::BlendKind::kSmootherStep;
-  o.cushion_depth_m = AutoOrNumber(planner, "cushion_depth", "> 0").value_or(cushion_auto);
-  o.intermediate_scale = planner.Number("intermediate_scale", 1.0, "in (0, 1]");
-  o.intermediate_components = Components(planner, "intermediate_components", n, {0, 1});
-  o.min_inside_duration_s = planner.Number("min_inside_s", 0.05, "> 0");
-  const std::string clock = planner.Choice("min_dwell_clock", {"physical_entry", "end_of_return"}, std::string("physical_entry"));
-  sup.min_dwell_clock = clock == "physical_entry" ? supervisor::MinDwellClock::kPhysicalEntry : supervisor::MinDwellClock::kEndOfReturn;
-  sup.feedback_timeout_s = AutoOrNumber(planner, "feedback_timeout_s", "> 0").value_or(1.5 * s.simulation.sensor.period_s);
+  planning::SwitchingTrajectoryOptions o = ScenarioPlannerDefaults();
+  o.cushion_depth_m = cushion_auto;                               // auto
+  sup.feedback_timeout_s = 1.5 * s.simulation.sensor.period_s;    // auto
+  {
+    detail::YamlArchive archive(planner, n);
+    SerializePlanner(archive, o, sup);
+  }
   if (o.cushion_depth_m > shaped_region->MaxCushionDepth()) {
     planner.Fail("cushion_depth", fmt::format("planner.cushion_depth = {} (auto: {} = {}) exceeds the region's largest cushion {}; "
                                               "set planner.cushion_depth <= {} (the bound then no longer guarantees re-entry)",
@@ -381,8 +406,11 @@ Scenario ParseScenario(const std::string& text, const std::string& source, const
       {"lipschitz", sup.dwell.lipschitz},
       {"region", RegionJson(*shaped_region, region_geometry)},
       {"path", {{"description", s.path->Describe()}, {"geometry", path_geometry}}},
-      {"planner", {{"weights", weights}, {"blend", blend}, {"cushion_depth", o.cushion_depth_m},
-                   {"intermediate_scale", o.intermediate_scale}, {"min_dwell_clock", clock}}},
+      {"planner", SectionJson([&](auto& a) { SerializePlanner(a, o, sup); })},
+      {"timing", SectionJson([&](auto& a) { SerializeTiming(a, s.simulation); })},
+      {"sensor", SectionJson([&](auto& a) { SerializeSensor(a, s.simulation.sensor); })},
+      {"odometry", SectionJson([&](auto& a) { SerializeOdometry(a, s.simulation.odometry); })},
+      {"output", SectionJson([&](auto& a) { SerializeOutput(a, s.simulation); })},
       {"x0", vec(s.x0)},
       {"x_hat0", vec(s.x_hat0)},
       {"control_period_s", T},
@@ -393,6 +421,24 @@ Scenario ParseScenario(const std::string& text, const std::string& source, const
   const nlohmann::json design = sim::DesignMetadata(supervisor::Supervisor(sup));
   for (const auto& [key, value] : design.items()) s.metadata[key] = value;
   return s;
+}
+
+std::vector<std::pair<std::string, std::string>> KeyTables() {
+  const auto table = [](auto&& describe) {
+    detail::TableArchive archive;
+    describe(archive);
+    return archive.Table();
+  };
+  sim::SimulationConfig simulation;
+  planning::SwitchingTrajectoryOptions planner = ScenarioPlannerDefaults();
+  supervisor::SupervisorConfig supervisor;
+  return {
+      {"timing", table([&](auto& a) { SerializeTiming(a, simulation); })},
+      {"sensor", table([&](auto& a) { SerializeSensor(a, simulation.sensor); })},
+      {"odometry", table([&](auto& a) { SerializeOdometry(a, simulation.odometry); })},
+      {"output", table([&](auto& a) { SerializeOutput(a, simulation); })},
+      {"planner", table([&](auto& a) { SerializePlanner(a, planner, supervisor); })},
+  };
 }
 
 Scenario LoadScenario(const std::string& name_or_path, const std::vector<std::string>& overrides) {

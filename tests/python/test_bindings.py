@@ -500,3 +500,24 @@ def test_plant_integrator_is_a_scenario_option_and_a_settings_field():
     assert settings.substeps == 4 and "runge_kutta4" in repr(settings)
     with pytest.raises(_dwell.InvalidParameter, match="timing.plant_integrator = euler; expected one of: dopri5, rk4"):
         api.load("ch3-sim", {"timing.plant_integrator": "euler"})
+
+
+def test_config_attributes_are_the_described_fields():
+    # SensorConfig, OdometryConfig, PlantSettings and SwitchingTrajectoryOptions
+    # get their attributes from the structs' Serialize (docs/SCENARIOS.md lists the same fields).
+    sim, planning = _dwell.sim, _dwell.planning
+    sensor = sim.SensorConfig(noise_std=0.02)
+    assert sensor.noise_std == 0.02 and sensor.dropout_probability == 0.0
+    assert repr(sensor) == "SensorConfig(period_s=0.0, noise_std=0.02, dropout_probability=0.0)"
+    assert "chance that a sample inside F is lost" in sim.SensorConfig.dropout_probability.__doc__
+    assert "scenario key plant_integrator" in sim.PlantSettings.method.__doc__
+    settings = sim.PlantSettings(method=sim.PlantMethod.runge_kutta4, samples_per_step=3)
+    assert settings.samples_per_step == 3 and settings.method == sim.PlantMethod.runge_kutta4
+    options = planning.SwitchingTrajectoryOptions(partition_weights=[0.1, 0.3, 0.3, 0.3])
+    assert options.partition_weights == [0.1, 0.3, 0.3, 0.3]
+    assert options.min_inside_duration_s == 0.01  # the library's default (a scenario starts from 0.05)
+    with pytest.raises(TypeError, match="unknown field 'weights'; fields: partition_weights, blend"):
+        planning.SwitchingTrajectoryOptions(weights=[0, 0.3, 0.4, 0.3])
+    odometry = sim.OdometryConfig(enabled=True)
+    odometry.noise_std = 0.5
+    assert odometry.enabled and odometry.noise_std == 0.5

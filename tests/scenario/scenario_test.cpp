@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <map>
+#include <sstream>
 
 #include "dwell/error.hpp"
 
@@ -167,6 +170,65 @@ TEST(Scenario, GeometryThatBreaksTheDesignIsRejected) {
   const std::string weights = ErrorWith({"planner.weights=[0, 0.5, 0.5, 0.5]"});
   EXPECT_NE(weights.find("ch3.yaml:"), std::string::npos) << weights;
   EXPECT_NE(weights.find("weights"), std::string::npos) << weights;
+}
+
+// docs/SCENARIOS.md's key tables are generated from the field descriptions:
+// between "<!-- keys: SECTION -->" and "<!-- end keys -->" the file holds
+// exactly KeyTables()'s table. DWELL_UPDATE_DOCS=1 rewrites them instead.
+TEST(Scenario, ScenariosDocTablesAreTheFieldDescriptions) {
+  const std::string path = DWELL_SCENARIOS_DOC;
+  std::ifstream in(path);
+  ASSERT_TRUE(in) << path;
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  std::string doc = buffer.str();
+  const bool update = std::getenv("DWELL_UPDATE_DOCS") != nullptr;
+  const std::string end_marker = "<!-- end keys -->";
+  for (const auto& [section, table] : KeyTables()) {
+    SCOPED_TRACE(section);
+    const std::string begin_marker = "<!-- keys: " + section + " -->\n";
+    const auto begin = doc.find(begin_marker);
+    ASSERT_NE(begin, std::string::npos) << "no " << begin_marker << " in " << path;
+    const auto start = begin + begin_marker.size();
+    const auto end = doc.find(end_marker, start);
+    ASSERT_NE(end, std::string::npos) << "no " << end_marker << " after " << begin_marker;
+    if (update) {
+      doc.replace(start, end - start, table);
+    } else {
+      EXPECT_EQ(doc.substr(start, end - start), table)
+          << path << " differs from the field descriptions; regenerate with DWELL_UPDATE_DOCS=1 "
+          << "build/release/tests/scenario/scenario_test --gtest_filter='*ScenariosDoc*'";
+    }
+  }
+  if (update) std::ofstream(path) << doc;
+}
+
+TEST(Scenario, FieldDescriptionsRecordTheRunValuesInTheMetadata) {
+  const Scenario s = LoadScenario("ch3-sim", {"sensor.noise_std=0.01", "timing.plant_integrator=rk4",
+                                              "planner.min_inside_s=0.2", "odometry.enabled=true"});
+  const nlohmann::json& m = s.metadata;
+  EXPECT_EQ(m.at("timing").at("plant_integrator"), "rk4");
+  EXPECT_EQ(m.at("timing").at("control_period_s"), s.simulation.control_period_s);
+  EXPECT_EQ(m.at("sensor").at("noise_std"), 0.01);
+  EXPECT_EQ(m.at("sensor").at("period_s"), s.simulation.control_period_s);  // auto
+  EXPECT_EQ(m.at("odometry").at("enabled"), true);
+  EXPECT_EQ(m.at("output").at("record_every"), s.simulation.record_every);
+  EXPECT_EQ(m.at("planner").at("min_inside_s"), 0.2);
+  EXPECT_EQ(s.supervisor.trajectory->options().min_inside_duration_s, 0.2);
+  EXPECT_EQ(m.at("planner").at("cushion_depth"), 0.9);  // auto: 2 √V_M
+  EXPECT_EQ(m.at("planner").at("blend"), "smootherstep");
+  EXPECT_EQ(m.at("planner").at("min_dwell_clock"), "physical_entry");
+  EXPECT_EQ(m.at("planner").at("feedback_timeout_s"), 1.5 * s.simulation.sensor.period_s);
+  // A described key rejects a bad value with the reader's message, at its key.
+  EXPECT_NE(ErrorWith({"sensor.dropout_probability=1"}).find("sensor.dropout_probability = 1; expected in [0, 1)"),
+            std::string::npos);
+  EXPECT_NE(ErrorWith({"planner.blend=cubic"}).find("planner.blend = cubic; expected one of: smootherstep, linear"),
+            std::string::npos);
+  EXPECT_NE(ErrorWith({"planner.intermediate_components=[0, 3]"})
+                .find("planner.intermediate_components = 3; expected component indices in [0, 3)"),
+            std::string::npos);
+  EXPECT_NE(ErrorWith({"sensor.period_s=soon"}).find("sensor.period_s = soon; expected a finite number"),
+            std::string::npos);
 }
 
 TEST(Scenario, NotYamlAndNoSuchScenario) {

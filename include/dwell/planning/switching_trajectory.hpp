@@ -48,8 +48,10 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
+#include "dwell/config_field.hpp"
 #include "dwell/math/vector.hpp"
 #include "dwell/planning/path.hpp"
 #include "dwell/regions/region.hpp"
@@ -63,6 +65,9 @@ enum class BlendKind {
 };
 std::string_view ToString(BlendKind kind);  ///< "smootherstep" | "linear"
 std::optional<BlendKind> ParseBlendKind(std::string_view text);
+/// The names of the blends, as ToString gives them.
+inline constexpr std::array<std::pair<BlendKind, std::string_view>, 2> kBlendKindNames{
+    {{BlendKind::kSmootherStep, "smootherstep"}, {BlendKind::kLinear, "linear"}}};
 
 /// Where x_σ is at a time t, as Evaluate reports it.
 enum class SwitchingPhase {
@@ -111,6 +116,20 @@ struct SwitchingTrajectoryOptions {
   std::vector<int> intermediate_components;
   /// α of Remark 3.3: the inside phase lasts max(Δt_a, α). > 0.
   double min_inside_duration_s = 0.01;
+
+  /// The fields, their scenario keys (section `planner`) and rules (config_field.hpp).
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(DWELL_FIELD(partition_weights).Key("weights").Meaning("p₀..p₃ of (3-24), summing to 1"));
+    a->Visit(DWELL_FIELD(blend).Names(kBlendKindNames).Meaning(
+        "S(ρ) of (3-23), or `linear` (ρ, as (4-20)/(4-21) print)"));
+    a->Visit(DWELL_FIELD(cushion_depth_m).Key("cushion_depth").Rule("> 0").Auto("2√V_M (ch. 3) or e_M (ch. 4)").Meaning(
+        "‖Φ‖ of x_ε = x_b + Φ (4-16); at most the region's largest cushion"));
+    a->Visit(DWELL_FIELD(intermediate_scale).Rule("in (0, 1]").Meaning(
+        "s of x_int = c + s (x_b − c) (§3.7 uses 0.7)"));
+    a->Visit(DWELL_FIELD(intermediate_components).Rule("indices in [0, n)").Meaning("components scaled by s"));
+    a->Visit(DWELL_FIELD(min_inside_duration_s).Key("min_inside_s").Rule("> 0").Meaning("α of Remark 3.3"));
+  }
 
   /// Region-independent checks; throws dwell::InvalidParameter.
   void Validate() const;

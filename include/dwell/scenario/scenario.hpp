@@ -12,6 +12,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -51,6 +52,12 @@ Scenario ParseScenario(const std::string& text, const std::string& source,
 
 /// A built-in name or a path to a YAML file.
 Scenario LoadScenario(const std::string& name_or_path, const std::vector<std::string>& overrides = {});
+
+/// The key tables of docs/SCENARIOS.md for the sections read from field
+/// descriptions (config_field.hpp): {section, Markdown table} for timing,
+/// sensor, odometry, output and planner, in that order. Reading, the run
+/// metadata and these tables come from the same descriptions.
+std::vector<std::pair<std::string, std::string>> KeyTables();
 
 /// Builds the supervisor and runs the simulation.
 sim::SimulationResult RunScenario(const Scenario& scenario);

@@ -39,7 +39,10 @@
 #include <array>
 #include <cstddef>
 #include <string>
+#include <string_view>
+#include <utility>
 
+#include "dwell/config_field.hpp"
 #include "dwell/math/vector.hpp"
 #include "dwell/models/drift.hpp"
 #include "dwell/models/dynamics.hpp"
@@ -68,12 +71,33 @@ enum class PlantMethod { kDormandPrince, kRungeKutta4 };
 PlantMethod ParsePlantMethod(const std::string& name);
 std::string ToString(PlantMethod method);
 
+/// The names of the integrators, as YAML and ParsePlantMethod take them.
+inline constexpr std::array<std::pair<PlantMethod, std::string_view>, 2> kPlantMethodNames{
+    {{PlantMethod::kDormandPrince, "dopri5"}, {PlantMethod::kRungeKutta4, "rk4"}}};
+
 struct PlantSettings {
   PlantMethod method = PlantMethod::kDormandPrince;
   double absolute = 1e-10;   ///< Dormand–Prince tolerances (and the skip test's margin)
   double relative = 1e-8;
   int substeps = 1;          ///< RK4: equal steps per Advance interval (>= 1)
   int samples_per_step = 8;  ///< witness samples per step searched for crossings (>= 1)
+
+  /// The fields, their scenario keys (section `timing`) and rules (config_field.hpp).
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(DWELL_FIELD(method).Key("plant_integrator").Names(kPlantMethodNames).Meaning(
+        "the true plant's integrator (Boost.Odeint): `dopri5`, adaptive Dormand–Prince 5(4) with dense output; "
+        "`rk4`, classical Runge–Kutta 4 with fixed steps (constant cost per tick, the numpy baseline's algorithm), "
+        "crossings located on each step's cubic Hermite interpolant"));
+    a->Visit(DWELL_FIELD(substeps).Key("plant_substeps").Rule(">= 1").Meaning("`rk4`: equal steps per control period"));
+    a->Visit(DWELL_FIELD(relative).Key("plant_rtol").Rule("> 0").Meaning(
+        "Dormand–Prince 5(4) relative tolerance for the true plant"));
+    a->Visit(DWELL_FIELD(absolute).Key("plant_atol").Rule("> 0").Meaning(
+        "Dormand–Prince 5(4) absolute tolerance for the true plant (and the margin of the skip test)"));
+    a->Visit(DWELL_FIELD(samples_per_step).Key("crossing_samples").Rule(">= 1").Meaning(
+        "witness samples per plant step for locating region crossings; ticks that provably cannot reach ∂F "
+        "(time-invariant f, signed-distance witness: the Grönwall bound in `include/dwell/sim/plant.hpp`) skip the search"));
+  }
 };
 
 class Plant {

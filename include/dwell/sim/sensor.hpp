@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "dwell/config_field.hpp"
 #include "dwell/math/vector.hpp"
 #include "dwell/regions/region.hpp"
 #include "dwell/sim/random.hpp"
@@ -20,6 +21,15 @@ struct SensorConfig {
   double period_s = 0.0;             ///< time between samples (> 0)
   double noise_std = 0.0;            ///< per-component Gaussian noise, same units as x (>= 0)
   double dropout_probability = 0.0;  ///< chance a sample inside F is lost, in [0, 1)
+
+  /// The fields, their scenario keys (section `sensor`) and rules (config_field.hpp).
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(DWELL_FIELD(period_s).Rule("> 0").Auto("the control period").Meaning(
+        "time between samples; a whole number of control periods"));
+    a->Visit(DWELL_FIELD(noise_std).Rule(">= 0").Meaning("per-component Gaussian noise on each measurement, same units as x"));
+    a->Visit(DWELL_FIELD(dropout_probability).Rule("in [0, 1)").Meaning("chance that a sample inside F is lost"));
+  }
   /// Empty when valid, else a one-line reason naming the field.
   std::string Validate() const;
 };

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "dwell/config_field.hpp"
 #include "dwell/math/vector.hpp"
 #include "dwell/models/drift.hpp"
 #include "dwell/regions/region.hpp"
@@ -28,6 +29,13 @@ namespace dwell::sim {
 struct OdometryConfig {
   bool enabled = false;    ///< feed the measured velocity ẋ to the predictor (§3.7, §4.6)
   double noise_std = 0.0;  ///< per-component Gaussian noise on it (stream Stream::kOdometryNoise, random.hpp)
+
+  /// The fields, their scenario keys (section `odometry`) and rules (config_field.hpp).
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(DWELL_FIELD(enabled).Meaning("feed the measured velocity ẋ to the predictor (§3.7, §4.6)"));
+    a->Visit(DWELL_FIELD(noise_std).Rule(">= 0").Meaning("per-component Gaussian noise on the measured velocity"));
+  }
 };
 
 struct SimulationConfig {
