@@ -343,12 +343,15 @@ Scenario ParseScenario(const std::string& text, const std::string& source, const
   } else {
     sup.dwell.e_M = dwell.Number("e_M", std::nullopt, "> 0");
     if (!reset) sup.dwell.ehat_T = dwell.Number("ehat_T", std::nullopt, "> 0");
+    if (auto error = supervisor::CheckBoundRatio(sup.dwell.condition, sup.dwell.e_M, sup.dwell.ehat_T); !error.empty()) {
+      dwell.Fail("e_M", error);
+    }
     cushion_auto = sup.dwell.e_M;  // ‖Φ‖ >= e_M (4-16)
   }
   dwell.RejectUnknownKeys();
 
   YamlReader controller = r.Child("controller");
-  sup.dwell.tracking_gain = controller.Number("gain", std::nullopt, "> 0");
+  sup.dwell.tracking_gain = controller.Number("gain", std::nullopt, "> 0");  // k1 (3-10) or k (4-17): > 0, at its key
   sup.controller_epsilon = controller.Number("epsilon", 0.02, "> 0");
   controller.RejectUnknownKeys();
   YamlReader estimator = r.Child("estimator", reset);
@@ -356,17 +359,17 @@ Scenario ParseScenario(const std::string& text, const std::string& source, const
     const std::string form = estimator.Choice("form", {"sliding_mode", "high_gain"}, std::string("sliding_mode"));
     sup.observer_form = form == "high_gain" ? estimation::RobustifyingForm::kHighGain : estimation::RobustifyingForm::kSlidingMode;
     sup.dwell.observer_gain = estimator.Number("gain", std::nullopt, "> 0");
+    // k2 > c (Theorem 3.1) or k_ẽ > c (Section 4.5), with c = dwell.lipschitz read above.
+    if (auto error = supervisor::CheckObserverGain(sup.dwell.condition, sup.dwell.observer_gain, sup.dwell.lipschitz);
+        !error.empty()) {
+      estimator.Fail("gain", error);
+    }
     // The sgn term needs the per-component bound ‖d‖_∞ (FIDELITY.md).
     sup.observer_d_bar = AutoOrNumber(estimator, "d_bar", ">= 0").value_or(nominal.ComponentBound());
     sup.observer_epsilon = estimator.Number("epsilon", 0.1, "> 0");
   }
   sup.estimator_substeps = estimator.Integer("substeps", 1, ">= 1");
   estimator.RejectUnknownKeys();
-  if (auto error = sup.dwell.Validate(); !error.empty()) {
-    const std::string key = error.substr(0, error.find(' '));
-    YamlReader& owner = key == "tracking_gain" ? controller : key == "observer_gain" ? estimator : dwell;
-    owner.Fail(key == "tracking_gain" || key == "observer_gain" ? "gain" : key, error);
-  }
 
   YamlReader planner = r.Child("planner", true);
   planning::SwitchingTrajectoryOptions o = ScenarioPlannerDefaults();

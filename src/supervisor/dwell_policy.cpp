@@ -15,6 +15,17 @@ bool BoundsLyapunovValue(DwellCondition c) {
   return theory::OnlineFormOf(c).bounded == theory::BoundedQuantity::kLyapunovValue;
 }
 
+std::string CheckObserverGain(DwellCondition condition, double observer_gain, double lipschitz) {
+  if (UsesResetMap(condition) || observer_gain > lipschitz) return {};
+  return fmt::format("observer_gain = {}; expected > lipschitz constant c = {} ({})", observer_gain, lipschitz,
+                     BoundsLyapunovValue(condition) ? "Theorem 3.1" : "Section 4.5");
+}
+
+std::string CheckBoundRatio(DwellCondition condition, double e_M, double ehat_T) {
+  if (BoundsLyapunovValue(condition) || UsesResetMap(condition) || e_M >= 2.0 * ehat_T) return {};
+  return fmt::format("e_M = {}; expected >= 2 ehat_T = {} (Section 4.3)", e_M, 2.0 * ehat_T);
+}
+
 std::string DwellPolicyConfig::Validate() const {
   const auto positive = [](const char* name, double v) -> std::string {
     return v > 0.0 && std::isfinite(v) ? "" : fmt::format("{} = {}; expected > 0", name, v);
@@ -29,9 +40,7 @@ std::string DwellPolicyConfig::Validate() const {
     for (auto error : {positive("tracking_gain", tracking_gain), positive("V_M", V_M), positive("V_T", V_T)}) {
       if (!error.empty()) return error;
     }
-    if (!(observer_gain > lipschitz)) {
-      return fmt::format("observer_gain = {}; expected > lipschitz constant c = {} (Theorem 3.1)", observer_gain, lipschitz);
-    }
+    if (auto error = CheckObserverGain(condition, observer_gain, lipschitz); !error.empty()) return error;
     if (!(V_T < V_M)) return fmt::format("V_T = {}; expected < V_M = {}", V_T, V_M);
     return {};
   }
@@ -42,11 +51,8 @@ std::string DwellPolicyConfig::Validate() const {
   for (auto error : {positive("tracking_gain", tracking_gain), positive("ehat_T", ehat_T)}) {
     if (!error.empty()) return error;
   }
-  if (!(observer_gain > lipschitz)) {
-    return fmt::format("observer_gain = {}; expected > lipschitz constant c = {} (Section 4.5)", observer_gain, lipschitz);
-  }
-  if (!(e_M >= 2.0 * ehat_T)) return fmt::format("e_M = {}; expected >= 2 ehat_T = {} (Section 4.3)", e_M, 2.0 * ehat_T);
-  return {};
+  if (auto error = CheckObserverGain(condition, observer_gain, lipschitz); !error.empty()) return error;
+  return CheckBoundRatio(condition, e_M, ehat_T);
 }
 
 DwellPolicy::DwellPolicy(const DwellPolicyConfig& config)

@@ -30,6 +30,14 @@ bool UsesResetMap(DwellCondition condition);
 /// True for the chapter-3 conditions (bounds on V_σ rather than on ‖e‖).
 bool BoundsLyapunovValue(DwellCondition condition);
 
+/// The observer gain's rule for `condition`: k2 > c (Theorem 3.1) or k_ẽ > c
+/// (Section 4.5). Empty when it holds or the condition has no observer (reset
+/// maps), else one line naming observer_gain, its value and the rule.
+std::string CheckObserverGain(DwellCondition condition, double observer_gain, double lipschitz);
+/// e_M >= 2 ê_T (Section 4.3) for the chapter 4 observer conditions: empty
+/// when it holds or does not apply, else one line naming e_M and the rule.
+std::string CheckBoundRatio(DwellCondition condition, double e_M, double ehat_T);
+
 struct DwellPolicyConfig {
   DwellCondition condition = DwellCondition::kThm31;
   // Gains (minimum eigenvalues) and constants of the agent's model.
