@@ -5,6 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
 
 #include "dwell/error.hpp"
 
@@ -54,6 +58,38 @@ TEST(Scenario, Ch3SimReadsTheSection36Values) {
   EXPECT_DOUBLE_EQ(s.supervisor.trajectory->options().cushion_depth_m, 0.9);
 }
 
+TEST(Scenario, DesignIsInferredFromTheConditionWhenAbsent) {
+  const std::map<std::string, std::string> expected = {{"ch3-quadcopter", "chapter3"},
+                                                       {"ch3-sim", "chapter3"},
+                                                       {"ch4-observer", "chapter4-observer"},
+                                                       {"ch4-reset", "chapter4-reset"}};
+  for (const auto& [name, design] : expected) {
+    SCOPED_TRACE(name);
+    const std::string text = Builtin(name);
+    ASSERT_EQ(text.find("\ndesign:"), std::string::npos) << "the built-ins rely on the inference";
+    const Scenario inferred = ParseScenario(text, name + ".yaml");
+    EXPECT_EQ(inferred.metadata.at("design"), design);
+    // Stating the same design changes nothing but the saved text.
+    const Scenario stated = ParseScenario("design: " + design + "\n" + text, name + ".yaml");
+    nlohmann::json a = inferred.metadata, b = stated.metadata;
+    EXPECT_EQ(a, b);
+    EXPECT_EQ(stated.supervisor.dwell.condition, inferred.supervisor.dwell.condition);
+  }
+}
+
+TEST(Scenario, DesignInconsistentWithTheConditionIsOneLineAtTheDesignKey) {
+  const std::string text = "# mine\n\ndesign: chapter3\n" + Builtin("ch4-reset");
+  EXPECT_EQ(ErrorWith({}, text), "ch3.yaml:3: design = chapter3; dwell.condition rem4.2-reset belongs to design chapter4-reset");
+  const std::string observer = ErrorWith({"design=chapter4-observer"});
+  EXPECT_NE(observer.find("design = chapter4-observer; dwell.condition thm3.1 belongs to design chapter3"), std::string::npos)
+      << observer;
+  const std::string unknown = ErrorWith({"design=chapter9"});
+  EXPECT_NE(unknown.find("design = chapter9; expected one of: chapter3, chapter4-observer, chapter4-reset"),
+            std::string::npos)
+      << unknown;
+  EXPECT_EQ(ErrorWith({"design=chapter3"}), "(loaded)");
+}
+
 TEST(Scenario, BoundMappingReadsNormBoundsIntoV) {
   const Scenario e = LoadScenario("ch3-quadcopter");  // bound_mapping: e, V = (b/2)²
   EXPECT_DOUBLE_EQ(e.supervisor.dwell.V_M, 0.2025);
@@ -74,7 +110,7 @@ TEST(Scenario, UnknownKeysAreErrorsWithTheirLine) {
   const std::string text = Builtin("ch3-sim");
   EXPECT_EQ(ErrorWith({}, text + "colour: red\n"),
             "ch3.yaml:" + std::to_string(std::count(text.begin(), text.end(), '\n') + 1) +
-                ": unknown key colour; expected one of: controller, description, disturbance, duration_s, dwell, "
+                ": unknown key colour; expected one of: controller, description, design, disturbance, duration_s, dwell, "
                 "estimator, initial, name, odometry, output, path, planner, plant, region, seed, sensor, state_dim, "
                 "timing");
   const std::string nested = ErrorWith({"planner.wieghts=[0, 0.3, 0.4, 0.3]"});
@@ -134,6 +170,93 @@ TEST(Scenario, GeometryThatBreaksTheDesignIsRejected) {
   const std::string weights = ErrorWith({"planner.weights=[0, 0.5, 0.5, 0.5]"});
   EXPECT_NE(weights.find("ch3.yaml:"), std::string::npos) << weights;
   EXPECT_NE(weights.find("weights"), std::string::npos) << weights;
+}
+
+// docs/SCENARIOS.md's key tables are generated from the field descriptions:
+// between "<!-- keys: SECTION -->" and "<!-- end keys -->" the file holds
+// exactly KeyTables()'s table. DWELL_UPDATE_DOCS=1 rewrites them instead.
+TEST(Scenario, ScenariosDocTablesAreTheFieldDescriptions) {
+  const std::string path = DWELL_SCENARIOS_DOC;
+  std::ifstream in(path);
+  ASSERT_TRUE(in) << path;
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  std::string doc = buffer.str();
+  const bool update = std::getenv("DWELL_UPDATE_DOCS") != nullptr;
+  const std::string end_marker = "<!-- end keys -->";
+  for (const auto& [section, table] : KeyTables()) {
+    SCOPED_TRACE(section);
+    const std::string begin_marker = "<!-- keys: " + section + " -->\n";
+    const auto begin = doc.find(begin_marker);
+    ASSERT_NE(begin, std::string::npos) << "no " << begin_marker << " in " << path;
+    const auto start = begin + begin_marker.size();
+    const auto end = doc.find(end_marker, start);
+    ASSERT_NE(end, std::string::npos) << "no " << end_marker << " after " << begin_marker;
+    if (update) {
+      doc.replace(start, end - start, table);
+    } else {
+      EXPECT_EQ(doc.substr(start, end - start), table)
+          << path << " differs from the field descriptions; regenerate with DWELL_UPDATE_DOCS=1 "
+          << "build/release/tests/scenario/scenario_test --gtest_filter='*ScenariosDoc*'";
+    }
+  }
+  if (update) std::ofstream(path) << doc;
+}
+
+TEST(Scenario, FieldDescriptionsRecordTheRunValuesInTheMetadata) {
+  const Scenario s = LoadScenario("ch3-sim", {"sensor.noise_std=0.01", "timing.plant_integrator=rk4",
+                                              "planner.min_inside_s=0.2", "odometry.enabled=true"});
+  const nlohmann::json& m = s.metadata;
+  EXPECT_EQ(m.at("timing").at("plant_integrator"), "rk4");
+  EXPECT_EQ(m.at("timing").at("control_period_s"), s.simulation.control_period_s);
+  EXPECT_EQ(m.at("sensor").at("noise_std"), 0.01);
+  EXPECT_EQ(m.at("sensor").at("period_s"), s.simulation.control_period_s);  // auto
+  EXPECT_EQ(m.at("odometry").at("enabled"), true);
+  EXPECT_EQ(m.at("output").at("record_every"), s.simulation.record_every);
+  EXPECT_EQ(m.at("planner").at("min_inside_s"), 0.2);
+  EXPECT_EQ(s.supervisor.trajectory->options().min_inside_duration_s, 0.2);
+  EXPECT_EQ(m.at("planner").at("cushion_depth"), 0.9);  // auto: 2 √V_M
+  EXPECT_EQ(m.at("planner").at("blend"), "smootherstep");
+  EXPECT_EQ(m.at("planner").at("min_dwell_clock"), "physical_entry");
+  EXPECT_EQ(m.at("planner").at("feedback_timeout_s"), 1.5 * s.simulation.sensor.period_s);
+  // A described key rejects a bad value with the reader's message, at its key.
+  EXPECT_NE(ErrorWith({"sensor.dropout_probability=1"}).find("sensor.dropout_probability = 1; expected in [0, 1)"),
+            std::string::npos);
+  EXPECT_NE(ErrorWith({"planner.blend=cubic"}).find("planner.blend = cubic; expected one of: smootherstep, linear"),
+            std::string::npos);
+  EXPECT_NE(ErrorWith({"planner.intermediate_components=[0, 3]"})
+                .find("planner.intermediate_components = 3; expected component indices in [0, 3)"),
+            std::string::npos);
+  EXPECT_NE(ErrorWith({"sensor.period_s=soon"}).find("sensor.period_s = soon; expected a finite number"),
+            std::string::npos);
+}
+
+/// The 1-based line of `key:` inside the top-level `section:` of `text`.
+int LineIn(const std::string& text, const std::string& section, const std::string& key) {
+  const auto at_section = text.find("\n" + section + ":\n");
+  const auto at_key = text.find("\n  " + key + ":", at_section);
+  if (at_section == std::string::npos || at_key == std::string::npos) return -1;
+  return static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at_key) + 1, '\n')) + 1;
+}
+
+TEST(Scenario, EachGainIsRejectedAtItsOwnKey) {
+  const std::string ch3 = Builtin("ch3-sim");
+  // The observer gain must exceed the model's Lipschitz constant c = 0.5 (Theorem 3.1), at estimator.gain.
+  EXPECT_EQ(ErrorWith({"estimator.gain=0.3"}, ch3),
+            "ch3.yaml:" + std::to_string(LineIn(ch3, "estimator", "gain")) +
+                ": observer_gain = 0.3; expected > lipschitz constant c = 0.5 (Theorem 3.1)");
+  EXPECT_EQ(ErrorWith({"controller.gain=0"}, ch3),
+            "ch3.yaml:" + std::to_string(LineIn(ch3, "controller", "gain")) + ": controller.gain = 0; expected > 0");
+  // Chapter 4 (Section 4.5): c from dwell.lipschitz; and e_M >= 2 ê_T (Section 4.3) at dwell.e_M.
+  const std::string ch4 = Builtin("ch4-observer");
+  EXPECT_EQ(ErrorWith({"dwell.lipschitz=5"}, ch4),
+            "ch3.yaml:" + std::to_string(LineIn(ch4, "estimator", "gain")) +
+                ": observer_gain = 4; expected > lipschitz constant c = 5 (Section 4.5)");
+  EXPECT_EQ(ErrorWith({"dwell.ehat_T=0.5"}, ch4),
+            "ch3.yaml:" + std::to_string(LineIn(ch4, "dwell", "e_M")) +
+                ": e_M = 0.9; expected >= 2 ehat_T = 1 (Section 4.3)");
+  // Reset maps have no observer: no observer gain to check.
+  EXPECT_EQ(ErrorWith({"dwell.lipschitz=5", "planner.cushion_depth=0.5"}, Builtin("ch4-reset")), "(loaded)");
 }
 
 TEST(Scenario, NotYamlAndNoSuchScenario) {
