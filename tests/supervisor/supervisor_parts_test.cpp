@@ -56,7 +56,9 @@ TEST(FeedbackMonitor, GivenMeasurements_ThenEntryOnceExitAtTheLastMeasurementAft
       EXPECT_TRUE(s.entered);
       EXPECT_EQ(s.last_entry_s, 0.0);
     }
-    if (k == 5) EXPECT_TRUE(feedback);  // 0.01 s old: within the timeout
+    if (k == 5) {
+      EXPECT_TRUE(feedback);  // 0.01 s old: within the timeout
+    }
     if (k == 6) {
       EXPECT_FALSE(feedback);
       EXPECT_TRUE(s.exited);
@@ -158,8 +160,8 @@ TEST_P(Checkpoint, GivenARestoredStateOrACopiedSupervisor_ThenTheSameTicksGiveTh
 }
 
 INSTANTIATE_TEST_SUITE_P(Builtins, Checkpoint, ::testing::Values("ch3-sim", "ch4-observer", "ch4-reset"),
-                         [](const auto& info) {
-                           std::string name = info.param;
+                         [](const ::testing::TestParamInfo<const char*>& case_info) {
+                           std::string name = case_info.param;
                            for (char& c : name) c = c == '-' ? '_' : c;
                            return name;
                          });
