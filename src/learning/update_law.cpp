@@ -1,5 +1,7 @@
 #include "dwell/learning/update_law.hpp"
 
+#include <algorithm>
+
 // odeint's Eigen adaptors need the odeint core declared first.
 #include <boost/numeric/odeint.hpp>
 #include <boost/numeric/odeint/external/eigen/eigen.hpp>
@@ -121,6 +123,17 @@ bool PropagateWeights(const Network& network, UpdateCase update_case, const Basi
   // The first stage reuses the rate just computed; t_k = k h, not accumulated (as odeint::integrate_n_steps).
   stepper.do_step(system, state.W_hat, probe, 0.0, h);
   for (int step = 1; step < steps; ++step) stepper.do_step(system, state.W_hat, static_cast<double>(step) * h, h);
+  // The projected flow stays in Π_δ (KKK Lemma E.1 (i)); its RK4 discretisation
+  // may step past it when dt does not resolve the law. Then (only then) Ŵ is
+  // scaled back onto ‖Ŵ‖_F = W̄ + margin, and the state counts it.
+  const double limit = network.weight_bound() + network.ball().margin();
+  const double norm = state.W_hat.norm();
+  if (norm > limit) {
+    const double scale = limit / norm;
+    for (Eigen::Index i = 0; i < state.W_hat.size(); ++i) state.W_hat.data()[i] *= scale;
+    ++state.projection_clamps;
+    state.largest_clamped_overshoot = std::max(state.largest_clamped_overshoot, norm / limit - 1.0);
+  }
   return true;
 }
 

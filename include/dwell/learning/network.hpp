@@ -45,6 +45,12 @@ struct NetworkGains {
 /// The agent's learned weights Ŵ (per-tick state).
 struct NetworkState {
   WeightMat W_hat;
+  /// Ticks after which Runge–Kutta had left Π_δ (a tick too long for the
+  /// gains: the projection keeps the flow, not its discretisation, in Π_δ)
+  /// and Ŵ was scaled back onto ‖Ŵ‖_F = W̄ + margin; 0 when dt resolves the law.
+  long projection_clamps = 0;
+  /// The largest relative overshoot ‖Ŵ‖_F / (W̄ + margin) − 1 that was clamped.
+  double largest_clamped_overshoot = 0.0;
 };
 
 /// σ, Γ, W̄, k_CL and the projection set; (5-24), (5-29).

@@ -18,7 +18,11 @@
 /// ODE above, integrated with Boost.Odeint's classic Runge–Kutta 4
 /// (`substeps` steps of dt/substeps, the gains' `substeps`) on vec(Ŵ) with an
 /// entry-by-entry algebra; Ŵ depends on itself through A Ŵ and the projection.
-/// Case 2 is exact (Ŵ unchanged, no integration).
+/// Case 2 is exact (Ŵ unchanged, no integration). The projection keeps the
+/// flow in Π_δ = {‖Ŵ‖_F <= W̄ + margin}; should RK4 step past it (a tick too
+/// long for the gains: choose `substeps` so that ‖Ŵ'‖ dt/substeps is small
+/// against the margin), Ŵ is scaled back onto ∂Π_δ and
+/// NetworkState::projection_clamps counts it.
 ///
 /// What (5-43)/(5-45) give with Γ kept (the text drops it): V = ½ tr(W̃ᵀΓ⁻¹W̃)
 /// decays, with ε = d = 0 and for t >= T outside F, at least at the rate
