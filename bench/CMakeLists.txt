@@ -19,3 +19,5 @@ dwell_add_benchmark(sweep_bench SOURCES sweep_bench.cpp DEPENDS dwell::scenario)
 dwell_add_benchmark(ch3_sim_plain_bench SOURCES ch3_sim_plain_bench.cpp DEPENDS Eigen3::Eigen Boost::headers)
 # Chapter 2 geometry on the per-tick path: field-of-view witness, Bézier unicycle reference (2-6).
 dwell_add_benchmark(geometry_bench SOURCES geometry_bench.cpp DEPENDS dwell::regions dwell::planning)
+# Chapter 5 learning per tick: (5-29) with and without a history-stack event (L = 16, N = 20).
+dwell_add_benchmark(learning_bench SOURCES learning_bench.cpp DEPENDS dwell::learning)
