@@ -1,0 +1,346 @@
+#include "bridge.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace dwell::ros_bridge {
+namespace {
+
+constexpr std::array<std::pair<PoseField, const char*>, 4> kPoseNames{{{PoseField::kPositionX, "position.x"},
+                                                                      {PoseField::kPositionY, "position.y"},
+                                                                      {PoseField::kPositionZ, "position.z"},
+                                                                      {PoseField::kYaw, "yaw"}}};
+constexpr std::array<std::pair<TwistField, const char*>, 6> kTwistNames{{{TwistField::kLinearX, "linear.x"},
+                                                                        {TwistField::kLinearY, "linear.y"},
+                                                                        {TwistField::kLinearZ, "linear.z"},
+                                                                        {TwistField::kAngularX, "angular.x"},
+                                                                        {TwistField::kAngularY, "angular.y"},
+                                                                        {TwistField::kAngularZ, "angular.z"}}};
+
+template <class Field, std::size_t N>
+std::vector<Field> ParseFields(const std::vector<std::string>& names, int dim, const std::string& param,
+                               const std::array<std::pair<Field, const char*>, N>& table) {
+  std::string accepted;
+  for (const auto& [field, name] : table) accepted += fmt::format("{}{}", accepted.empty() ? "" : ", ", name);
+  const std::string given = fmt::format("[{}]", fmt::join(names, ", "));
+  if (static_cast<int>(names.size()) != dim) {
+    throw ParamError(fmt::format("{} = {}; expected {} names (the scenario's dimension), each one of {}", param, given,
+                                 dim, accepted));
+  }
+  std::vector<Field> fields;
+  for (const std::string& name : names) {
+    const auto it = std::find_if(table.begin(), table.end(), [&](const auto& entry) { return name == entry.second; });
+    if (it == table.end()) {
+      throw ParamError(fmt::format("{} = {}; expected each name one of {}, got '{}'", param, given, accepted, name));
+    }
+    if (std::find(fields.begin(), fields.end(), it->first) != fields.end()) {
+      throw ParamError(fmt::format("{} = {}; expected each name once, got '{}' twice", param, given, name));
+    }
+    fields.push_back(it->first);
+  }
+  return fields;
+}
+
+std::string Number(double value) { return fmt::format("{:.17g}", value); }
+
+std::string Components(const Vec& v) {
+  std::string out;
+  for (Eigen::Index i = 0; i < v.size(); ++i) out += fmt::format("{}{:.17g}", i == 0 ? "" : " ", v[i]);
+  return out;
+}
+
+void AddPoseCounts(const PoseCounts& poses, std::vector<std::pair<std::string, std::string>>& out) {
+  out.emplace_back("poses_accepted", std::to_string(poses.accepted));
+  out.emplace_back("poses_not_finite", std::to_string(poses.not_finite));
+  out.emplace_back("poses_out_of_order", std::to_string(poses.out_of_order));
+  out.emplace_back("poses_stale", std::to_string(poses.stale));
+  out.emplace_back("poses_outside_region", std::to_string(poses.outside_region));
+  out.emplace_back("poses_wrong_frame", std::to_string(poses.wrong_frame));
+  out.emplace_back("poses_late", std::to_string(poses.late));
+}
+
+}  // namespace
+
+std::string ToString(PoseField field) {
+  for (const auto& [f, name] : kPoseNames) {
+    if (f == field) return name;
+  }
+  return "?";
+}
+
+std::string ToString(TwistField field) {
+  for (const auto& [f, name] : kTwistNames) {
+    if (f == field) return name;
+  }
+  return "?";
+}
+
+std::vector<PoseField> DefaultStateFields(int dim) {
+  if (dim < 1 || dim > 4) {
+    throw ParamError(fmt::format("~state_fields = []; expected a list of {} pose fields: a state of dimension {} has "
+                                 "no default (position.x, position.y, position.z, yaw cover 1 to 4)",
+                                 dim, dim));
+  }
+  std::vector<PoseField> fields;
+  for (int i = 0; i < dim; ++i) fields.push_back(kPoseNames[static_cast<std::size_t>(i)].first);
+  return fields;
+}
+
+std::vector<TwistField> DefaultCommandFields(int dim) {
+  if (dim < 1 || dim > 4) {
+    throw ParamError(fmt::format("~command_fields = []; expected a list of {} twist fields: a command of dimension {} "
+                                 "has no default (linear.x, linear.y, linear.z, angular.z cover 1 to 4)",
+                                 dim, dim));
+  }
+  constexpr std::array<TwistField, 4> kDefault{TwistField::kLinearX, TwistField::kLinearY, TwistField::kLinearZ,
+                                               TwistField::kAngularZ};
+  return {kDefault.begin(), kDefault.begin() + dim};
+}
+
+std::vector<PoseField> ParseStateFields(const std::vector<std::string>& names, int dim, const std::string& param) {
+  if (names.empty()) return DefaultStateFields(dim);
+  return ParseFields(names, dim, param, kPoseNames);
+}
+
+std::vector<TwistField> ParseCommandFields(const std::vector<std::string>& names, int dim, const std::string& param) {
+  if (names.empty()) return DefaultCommandFields(dim);
+  return ParseFields(names, dim, param, kTwistNames);
+}
+
+double YawOf(const std::array<double, 4>& q) {
+  const double x = q[0], y = q[1], z = q[2], w = q[3];
+  return std::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
+}
+
+std::array<double, 4> QuaternionOfYaw(double yaw) { return {0.0, 0.0, std::sin(0.5 * yaw), std::cos(0.5 * yaw)}; }
+
+Vec StateOf(const PoseSample& pose, const std::vector<PoseField>& fields, std::optional<double> previous_yaw) {
+  Vec x(static_cast<Eigen::Index>(fields.size()));
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    double value = 0.0;
+    switch (fields[i]) {
+      case PoseField::kPositionX: value = pose.position[0]; break;
+      case PoseField::kPositionY: value = pose.position[1]; break;
+      case PoseField::kPositionZ: value = pose.position[2]; break;
+      case PoseField::kYaw:
+        value = YawOf(pose.orientation);
+        if (previous_yaw && std::isfinite(*previous_yaw) && std::isfinite(value)) {
+          value += 2.0 * std::numbers::pi * std::round((*previous_yaw - value) / (2.0 * std::numbers::pi));
+        }
+        break;
+    }
+    x[static_cast<Eigen::Index>(i)] = value;
+  }
+  return x;
+}
+
+PoseSample PoseOf(const Vec& x, const std::vector<PoseField>& fields, std::int64_t stamp_ns, const std::string& frame_id) {
+  PoseSample pose;
+  pose.stamp_ns = stamp_ns;
+  pose.frame_id = frame_id;
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    const double value = x[static_cast<Eigen::Index>(i)];
+    switch (fields[i]) {
+      case PoseField::kPositionX: pose.position[0] = value; break;
+      case PoseField::kPositionY: pose.position[1] = value; break;
+      case PoseField::kPositionZ: pose.position[2] = value; break;
+      case PoseField::kYaw: pose.orientation = QuaternionOfYaw(value); break;
+    }
+  }
+  return pose;
+}
+
+double SupervisorTime(std::int64_t delta_ns, double period_s) {
+  const auto period_ns = static_cast<std::int64_t>(std::llround(period_s * 1e9));
+  if (period_ns > 0 && delta_ns % period_ns == 0 && std::abs(static_cast<double>(period_ns) * 1e-9 - period_s) <= 1e-15) {
+    return static_cast<double>(delta_ns / period_ns) * period_s;  // tick k at k T, as sim::Simulate
+  }
+  return static_cast<double>(delta_ns) * 1e-9;
+}
+
+std::array<double, 6> TwistOf(const Vec& v, const std::vector<TwistField>& fields) {
+  std::array<double, 6> twist{};
+  for (std::size_t j = 0; j < fields.size(); ++j) twist[static_cast<std::size_t>(fields[j])] = v[static_cast<Eigen::Index>(j)];
+  return twist;
+}
+
+Vec CommandOf(const std::array<double, 6>& twist, const std::vector<TwistField>& fields) {
+  Vec v(static_cast<Eigen::Index>(fields.size()));
+  for (std::size_t j = 0; j < fields.size(); ++j) v[static_cast<Eigen::Index>(j)] = twist[static_cast<std::size_t>(fields[j])];
+  return v;
+}
+
+Vec VelocityOf(const std::array<double, 6>& twist, const std::vector<PoseField>& fields) {
+  Vec v(static_cast<Eigen::Index>(fields.size()));
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    // position.x/y/z <- linear.x/y/z (indices 0..2), yaw <- angular.z (index 5)
+    v[static_cast<Eigen::Index>(i)] = fields[i] == PoseField::kYaw ? twist[5] : twist[static_cast<std::size_t>(fields[i])];
+  }
+  return v;
+}
+
+std::string ToString(PoseVerdict verdict) {
+  switch (verdict) {
+    case PoseVerdict::kAccepted: return "accepted";
+    case PoseVerdict::kNotFinite: return "not_finite";
+    case PoseVerdict::kOutOfOrder: return "out_of_order";
+    case PoseVerdict::kStale: return "stale";
+    case PoseVerdict::kOutsideRegion: return "outside_region";
+    case PoseVerdict::kWrongFrame: return "wrong_frame";
+  }
+  return "?";
+}
+
+PoseVerdict PoseGate::Offer(const PoseSample& pose, std::int64_t now_ns) {
+  if (!config_.frame_id.empty() && pose.frame_id != config_.frame_id) {
+    ++counts_.wrong_frame;
+    return PoseVerdict::kWrongFrame;
+  }
+  Vec x = StateOf(pose, config_.fields, last_yaw_);
+  bool finite = true;
+  for (Eigen::Index i = 0; i < x.size(); ++i) finite = finite && std::isfinite(x[i]);
+  for (double q : pose.orientation) finite = finite && std::isfinite(q);
+  if (!finite) {
+    ++counts_.not_finite;
+    return PoseVerdict::kNotFinite;
+  }
+  if (newest_stamp_ns_ && pose.stamp_ns <= *newest_stamp_ns_) {
+    ++counts_.out_of_order;  // older than, or as old as, one already taken
+    return PoseVerdict::kOutOfOrder;
+  }
+  if (static_cast<double>(now_ns - pose.stamp_ns) * 1e-9 > config_.stale_after_s) {
+    ++counts_.stale;
+    return PoseVerdict::kStale;
+  }
+  if (config_.deny_outside != nullptr && !config_.deny_outside->Contains(x)) {
+    ++counts_.outside_region;
+    return PoseVerdict::kOutsideRegion;
+  }
+  ++counts_.accepted;
+  if (last_tick_ns_ && pose.stamp_ns < *last_tick_ns_) ++counts_.late;
+  newest_stamp_ns_ = pose.stamp_ns;
+  for (std::size_t i = 0; i < config_.fields.size(); ++i) {
+    if (config_.fields[i] == PoseField::kYaw) last_yaw_ = x[static_cast<Eigen::Index>(i)];
+  }
+  pending_ = Pending{pose.stamp_ns, std::move(x)};
+  return PoseVerdict::kAccepted;
+}
+
+std::optional<estimation::Measurement> PoseGate::Take(std::int64_t tick_ns, std::int64_t origin_ns, double period_s) {
+  last_tick_ns_ = tick_ns;
+  if (!pending_ || pending_->stamp_ns > tick_ns) return std::nullopt;
+  estimation::Measurement m;
+  m.time_s = SupervisorTime(pending_->stamp_ns - origin_ns, period_s);
+  m.state = std::move(pending_->state);
+  pending_.reset();
+  return m;
+}
+
+bool ReturnNow(const supervisor::Status& status) {
+  if (status.budget_kind != supervisor::BudgetKind::kMaxDwellLeft) return false;
+  return status.late || status.phase == planning::SwitchingPhase::kU3 ||
+         status.phase == planning::SwitchingPhase::kAtCushion;
+}
+
+StatusHeadline WaitingHeadline(const std::string& pose_topic) {
+  return {1, fmt::format("no pose yet on {}: commanding zero", pose_topic)};
+}
+
+StatusHeadline RunningHeadline(const supervisor::Status& status) {
+  if (status.mode == supervisor::Mode::kDenied && status.worst_case_bound > status.upper_bound) {
+    return {2, fmt::format("feedback denied: worst-case bound {:.4g} above {:.4g}", status.worst_case_bound,
+                           status.upper_bound)};
+  }
+  if (status.late) return {2, fmt::format("late: {:.3f} s past the maximum dwell", -status.budget_left_s)};
+  if (status.mode == supervisor::Mode::kDenied) {
+    return {1, fmt::format("feedback denied: predictor, {:.3f} s of {} ({})", status.budget_left_s,
+                           supervisor::ToString(status.budget_kind), planning::ToString(status.phase))};
+  }
+  return {0, fmt::format("feedback: observer, {:.3f} s of {} ({})", status.budget_left_s,
+                         supervisor::ToString(status.budget_kind), planning::ToString(status.phase))};
+}
+
+std::vector<std::pair<std::string, std::string>> StatusValues(const supervisor::Status& status, double t_s,
+                                                              std::int64_t tick, const PoseCounts& poses) {
+  std::vector<std::pair<std::string, std::string>> out;
+  out.reserve(32);
+  out.emplace_back("t_s", Number(t_s));
+  out.emplace_back("tick", std::to_string(tick));
+  out.emplace_back("mode", supervisor::ToString(status.mode));
+  out.emplace_back("phase", std::string(planning::ToString(status.phase)));
+  out.emplace_back("cycle", std::to_string(status.cycle));
+  out.emplace_back("budget_kind", std::string(supervisor::ToString(status.budget_kind)));
+  out.emplace_back("budget_left_s", Number(status.budget_left_s));
+  out.emplace_back("min_dwell_s", Number(status.min_dwell_s));
+  out.emplace_back("max_dwell_s", Number(status.max_dwell_s));
+  out.emplace_back("excursion_began", status.excursion_began ? "1" : "0");
+  out.emplace_back("late", status.late ? "1" : "0");
+  out.emplace_back("return_now", ReturnNow(status) ? "1" : "0");
+  out.emplace_back("bounded_value", Number(status.bounded_value));
+  out.emplace_back("worst_case_bound", Number(status.worst_case_bound));
+  out.emplace_back("upper_bound", Number(status.upper_bound));
+  out.emplace_back("threshold", Number(status.threshold));
+  out.emplace_back("x_hat", Components(status.x_hat));
+  out.emplace_back("x_sigma", Components(status.x_sigma));
+  out.emplace_back("command", Components(status.command));
+  AddPoseCounts(poses, out);
+  out.emplace_back("rejected_measurements", std::to_string(status.rejected_measurements));
+  out.emplace_back("rejected_odometry", std::to_string(status.rejected_odometry));
+  out.emplace_back("invalid_ticks", std::to_string(status.invalid_ticks));
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> WaitingValues(double t_s, std::int64_t tick, const PoseCounts& poses) {
+  std::vector<std::pair<std::string, std::string>> out;
+  out.emplace_back("t_s", Number(t_s));
+  out.emplace_back("tick", std::to_string(tick));
+  out.emplace_back("mode", "none");
+  AddPoseCounts(poses, out);
+  return out;
+}
+
+namespace {
+long WholeTicks(double period_s, double control_period_s) {  // as sim::Simulate (validated by the scenario)
+  return static_cast<long>(std::round(period_s / control_period_s));
+}
+}  // namespace
+
+SimWorld::SimWorld(const scenario::Scenario& scenario)
+    : scenario_(scenario),
+      plant_(*scenario.plant, *scenario.region, scenario.simulation.plant),
+      disturbance_(scenario.simulation.disturbance, scenario.dim, scenario.simulation.seed),
+      sensor_(scenario.simulation.sensor, *scenario.region, scenario.simulation.seed),
+      sensor_every_(WholeTicks(scenario.simulation.sensor.period_s, scenario.simulation.control_period_s)),
+      period_s_(scenario.simulation.control_period_s),
+      ticks_(static_cast<std::int64_t>(std::llround(scenario.simulation.duration_s / period_s_))),
+      x_(scenario.x0) {
+  if (auto error = scenario.simulation.Validate(); !error.empty()) throw std::invalid_argument("simulation: " + error);
+  if (scenario.simulation.odometry.enabled) {
+    throw std::invalid_argument(fmt::format("{}: odometry.enabled = true; expected false (dwell_sim_node does not "
+                                            "publish odometry yet)",
+                                            scenario.source));
+  }
+  if (!scenario.region->Contains(x_)) {
+    throw std::invalid_argument("simulation: x0 lies outside the feedback region (Assumption 3.2: start in F)");
+  }
+}
+
+std::optional<estimation::Measurement> SimWorld::Measure(std::int64_t k) {
+  if (--sensor_countdown_ != 0) return std::nullopt;
+  sensor_countdown_ = sensor_every_;
+  return sensor_.Sample(static_cast<double>(k) * period_s_, x_);
+}
+
+void SimWorld::Advance(std::int64_t k, const Vec& v) {
+  const double t = static_cast<double>(k) * period_s_;
+  const Vec& d = disturbance_.At(t);
+  crossings_.clear();
+  plant_.Advance(x_, t, t + period_s_, v, d, crossings_);
+  if (crossings_.size > 0) inside_ = crossings_.items[crossings_.size - 1].entering;
+}
+
+}  // namespace dwell::ros_bridge

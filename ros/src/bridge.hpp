@@ -1,0 +1,218 @@
+#pragma once
+/// The ROS-free half of dwell's ROS 1 nodes: everything `dwell_node` and
+/// `dwell_sim_node` decide, as plain functions and small classes that
+/// GoogleTest runs without a master (ros/tests/bridge_test.cpp). The nodes
+/// themselves (dwell_node.cpp, dwell_sim_node.cpp) only copy ROS messages into
+/// these types and back.
+///
+/// - Field maps: which pose field is state component i (position.x/y/z, yaw)
+///   and which twist field is command component j (linear.x/y/z,
+///   angular.x/y/z). A new design (chapter 2's unicycle: state x, y, yaw;
+///   command linear.x, angular.z) needs only these two lists, nothing else.
+/// - PoseGate: what the node does with an arriving pose (NaN, out of order,
+///   stale, outside F when denied there, wrong frame: counted and ignored),
+///   and which pose a tick at time t uses (the newest with stamp <= t, once).
+/// - StatusValues: the supervisor's Status as the key/value pairs of a
+///   diagnostic_msgs/DiagnosticStatus, and its level and message.
+/// - SimWorld: the simulator's true plant, disturbance and sensor stepped one
+///   control period at a time in the order sim::Simulate uses, so that a
+///   closed loop over ROS computes what `dwell run` computes.
+///
+/// Not for the hot path of the library: the ROS layer builds strings for its
+/// status messages (ROS messages allocate anyway); the supervisor's Step
+/// stays allocation-free.
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "node_api.hpp"
+#include "dwell/math/vector.hpp"
+#include "dwell/regions/region.hpp"
+#include "dwell/scenario/scenario.hpp"
+#include "dwell/sim/disturbance.hpp"
+#include "dwell/sim/plant.hpp"
+#include "dwell/sim/sensor.hpp"
+#include "dwell/supervisor/supervisor.hpp"
+
+namespace dwell::ros_bridge {
+
+/// A pose field that a state component reads (and the simulator writes).
+enum class PoseField : std::uint8_t { kPositionX, kPositionY, kPositionZ, kYaw };
+/// A twist field that a command component is written to (and read from).
+enum class TwistField : std::uint8_t { kLinearX, kLinearY, kLinearZ, kAngularX, kAngularY, kAngularZ };
+
+/// "position.x" | "position.y" | "position.z" | "yaw".
+std::string ToString(PoseField field);
+/// "linear.x" ... "angular.z".
+std::string ToString(TwistField field);
+
+/// The default state map for dimension `dim`: position.x, position.y,
+/// position.z, yaw, in that order, the first `dim` of them (dim 1..4).
+std::vector<PoseField> DefaultStateFields(int dim);
+/// The default command map for input dimension `dim`: linear.x, linear.y,
+/// linear.z, angular.z, the first `dim` (the holonomic designs: v = ẋ).
+std::vector<TwistField> DefaultCommandFields(int dim);
+
+/// Parses the `~state_fields` list (`param` names it in errors); an empty list
+/// gives the default. Throws ParamError for an unknown name, a repeated one
+/// or a length other than `dim`.
+std::vector<PoseField> ParseStateFields(const std::vector<std::string>& names, int dim, const std::string& param);
+/// As ParseStateFields, for `~command_fields`.
+std::vector<TwistField> ParseCommandFields(const std::vector<std::string>& names, int dim, const std::string& param);
+
+/// Yaw (rad, (−π, π]) of a quaternion (x, y, z, w): atan2(2(wz + xy), 1 − 2(y² + z²)).
+double YawOf(const std::array<double, 4>& q);
+/// The quaternion (x, y, z, w) of a rotation by `yaw` about z.
+std::array<double, 4> QuaternionOfYaw(double yaw);
+
+/// The state (dim fields.size()) a pose measures. A yaw is unwrapped to lie
+/// within π of `previous_yaw` (when given), so a heading that crosses ±π stays
+/// continuous for the observer.
+Vec StateOf(const PoseSample& pose, const std::vector<PoseField>& fields, std::optional<double> previous_yaw = {});
+/// The pose of state `x` (the simulator's sensor output); unmapped fields are 0.
+PoseSample PoseOf(const Vec& x, const std::vector<PoseField>& fields, std::int64_t stamp_ns, const std::string& frame_id);
+
+/// The supervisor's time of a ROS time `delta_ns` after its start: k T when
+/// `delta_ns` is a whole number k of control periods in nanoseconds (ROS times
+/// are integer nanoseconds; the simulator's tick k is at k T, computed so),
+/// else delta_ns · 1e-9.
+double SupervisorTime(std::int64_t delta_ns, double period_s);
+
+/// Twist fields (linear x, y, z, angular x, y, z) of command `v`; unmapped fields are 0.
+std::array<double, 6> TwistOf(const Vec& v, const std::vector<TwistField>& fields);
+/// The command that a twist carries (the simulator's plant input).
+Vec CommandOf(const std::array<double, 6>& twist, const std::vector<TwistField>& fields);
+/// The velocity (dim fields.size()) an odometry twist gives for the state map:
+/// position.* ← linear.*, yaw ← angular.z.
+Vec VelocityOf(const std::array<double, 6>& twist, const std::vector<PoseField>& fields);
+
+/// What PoseGate did with a pose.
+enum class PoseVerdict : std::uint8_t { kAccepted, kNotFinite, kOutOfOrder, kStale, kOutsideRegion, kWrongFrame };
+std::string ToString(PoseVerdict verdict);
+
+struct PoseGateConfig {
+  std::vector<PoseField> fields;
+  /// Poses older than this when they arrive (now − stamp) are stale (> 0; the
+  /// supervisor's feedback timeout: a pose that old could not keep mode a).
+  double stale_after_s = 0.0;
+  /// Ignore poses outside F (the experiments: motion capture covered the
+  /// room, the controller ignored it outside F). Null: use every pose.
+  const regions::Region* deny_outside = nullptr;
+  /// Expected frame id of the poses; empty: any.
+  std::string frame_id;
+};
+
+/// Counters of the poses refused, reported in the status.
+struct PoseCounts {
+  std::int64_t accepted = 0, not_finite = 0, out_of_order = 0, stale = 0, outside_region = 0, wrong_frame = 0;
+  /// Accepted poses whose stamp was already behind the tick that ran after
+  /// their stamp (they are used at the next tick, with their stamp).
+  std::int64_t late = 0;
+  std::int64_t refused() const { return not_finite + out_of_order + stale + outside_region + wrong_frame; }
+};
+
+/// Which pose a control tick uses. Offer each arriving pose (in arrival order)
+/// with the ROS time it arrived; Take at each tick. A pose is used once, at
+/// the first tick at or after its stamp, with its stamp as the measurement
+/// time (so the supervisor's timeout counts from when the pose was taken).
+class PoseGate {
+ public:
+  explicit PoseGate(PoseGateConfig config) : config_(std::move(config)) {}
+
+  /// Judges a pose that arrived at ROS time `now_ns`; an accepted one replaces
+  /// the pending pose.
+  PoseVerdict Offer(const PoseSample& pose, std::int64_t now_ns);
+  /// The pending pose if its stamp is <= `tick_ns`, as a measurement whose
+  /// time is SupervisorTime(stamp − origin_ns, period_s); it is then consumed.
+  std::optional<estimation::Measurement> Take(std::int64_t tick_ns, std::int64_t origin_ns, double period_s);
+
+  bool has_pending() const { return pending_.has_value(); }
+  /// The pending pose's state (dim n), or null.
+  const Vec* pending_state() const { return pending_ ? &pending_->state : nullptr; }
+  /// An accepted pose has been seen (the node started its supervisor).
+  bool seen_any() const { return newest_stamp_ns_.has_value(); }
+  const PoseCounts& counts() const { return counts_; }
+
+ private:
+  PoseGateConfig config_;
+  PoseCounts counts_;
+  std::optional<std::int64_t> newest_stamp_ns_;  ///< newest accepted stamp (out-of-order test)
+  std::optional<double> last_yaw_;
+  std::optional<std::int64_t> last_tick_ns_;
+  struct Pending {
+    std::int64_t stamp_ns;
+    Vec state;
+  };
+  std::optional<Pending> pending_;
+};
+
+/// "return now": an excursion is under way and its trajectory has turned back
+/// (phase u3, g → x_ε, or at_cushion), or it is late. Said to an operator or a
+/// higher-level planner: head for F now.
+bool ReturnNow(const supervisor::Status& status);
+
+/// What the status message says besides its values.
+struct StatusHeadline {
+  int level = 0;  ///< diagnostic_msgs/DiagnosticStatus: 0 OK, 1 WARN, 2 ERROR
+  std::string message;
+};
+
+/// The supervisor is not started (no pose yet): level WARN, "no pose yet on
+/// <topic>: commanding zero".
+StatusHeadline WaitingHeadline(const std::string& pose_topic);
+/// A running supervisor: OK in F, WARN outside F (with the budget left),
+/// ERROR when the excursion is late or a bound is exceeded.
+StatusHeadline RunningHeadline(const supervisor::Status& status);
+
+/// The key/value pairs of one status message (doubles with 17 significant
+/// digits, so a recorder can compare them bit for bit): t_s, tick, mode,
+/// phase, cycle, budget_kind, budget_left_s, min_dwell_s, max_dwell_s, late,
+/// return_now, bounded_value, worst_case_bound, upper_bound, threshold,
+/// x_hat, x_sigma, command (space-separated components), the pose counts and
+/// the supervisor's refused inputs.
+std::vector<std::pair<std::string, std::string>> StatusValues(const supervisor::Status& status, double t_s,
+                                                              std::int64_t tick, const PoseCounts& poses);
+/// The pairs said before the first pose: t_s, tick, mode "none", the pose counts.
+std::vector<std::pair<std::string, std::string>> WaitingValues(double t_s, std::int64_t tick, const PoseCounts& poses);
+
+/// The simulated world of a scenario, one control period at a time, in the
+/// order of sim::Simulate's holonomic loop: at tick k (t = k T) the sensor
+/// samples x (every sensor period, from tick 0), the supervisor steps, then the
+/// plant advances over [t, t + T] with the command and d(t) held. So a loop that
+/// feeds Measure's output to a Supervisor and its command to Advance computes
+/// the bits of `dwell run` (tested in bridge_test.cpp).
+class SimWorld {
+ public:
+  /// Throws std::invalid_argument for a scenario the holonomic loop does not
+  /// run (its checks) and for odometry (not simulated by the node yet).
+  explicit SimWorld(const scenario::Scenario& scenario);
+
+  /// The sensor's output at tick k (t = k T), if it measures then. Call once per tick, in order.
+  std::optional<estimation::Measurement> Measure(std::int64_t k);
+  /// Advances the true state over [k T, (k + 1) T] with command v (dim n) held.
+  void Advance(std::int64_t k, const Vec& v);
+
+  const Vec& x() const { return x_; }
+  bool inside() const { return inside_; }
+  double period_s() const { return period_s_; }
+  std::int64_t ticks() const { return ticks_; }  ///< the last tick of duration_s
+
+ private:
+  const scenario::Scenario& scenario_;
+  sim::Plant plant_;
+  sim::Disturbance disturbance_;
+  sim::Sensor sensor_;
+  long sensor_every_ = 1;
+  long sensor_countdown_ = 1;
+  double period_s_ = 0.0;
+  std::int64_t ticks_ = 0;
+  Vec x_;
+  bool inside_ = true;
+  sim::CrossingList crossings_;
+};
+
+}  // namespace dwell::ros_bridge

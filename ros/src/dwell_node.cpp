@@ -1,0 +1,164 @@
+// dwell_node: the supervisor of a scenario (the one `dwell run` simulates) on
+// ROS 1. Poses in (geometry_msgs/PoseStamped, optionally nav_msgs/Odometry),
+// Supervisor::Step on a timer at the scenario's control period on ROS time
+// (use_sim_time works), the command out (geometry_msgs/Twist and
+// TwistStamped) and the status (diagnostic_msgs/DiagnosticArray). What it
+// decides is node_api.hpp's Controller; this file only moves messages.
+// Parameters: ros/README.md. C++17: see node_api.hpp.
+
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/Twist.h>
+#include <geometry_msgs/TwistStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "node_api.hpp"
+#include "params.hpp"
+
+namespace dwell::ros_bridge {
+namespace {
+
+TwistArray ToArray(const geometry_msgs::Twist& t) {
+  return {t.linear.x, t.linear.y, t.linear.z, t.angular.x, t.angular.y, t.angular.z};
+}
+
+class DwellNode {
+ public:
+  DwellNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
+    Params p(pnh);
+    ControllerConfig c;
+    c.scenario = p.RequiredString("scenario", "a built-in scenario name or a YAML file");
+    c.overrides = p.StringList("set");
+    c.state_fields = p.StringList("state_fields");
+    c.command_fields = p.StringList("command_fields");
+    c.deny_outside_region = p.Bool("deny_outside_region", false);
+    c.pose_frame = p.String("pose_frame", "");
+    const std::string initial = p.String("initial_estimate", "first_pose");
+    if (initial != "first_pose" && initial != "scenario") {
+      throw ParamError(fmt::format("~initial_estimate = '{}'; expected first_pose or scenario", initial));
+    }
+    c.initial_estimate_from_scenario = initial == "scenario";
+    const std::string pose_topic = p.String("pose_topic", "pose");
+    const std::string odometry_topic = p.String("odometry_topic", "");
+    const std::string command_topic = p.String("command_topic", "cmd_vel");
+    const std::string stamped_topic = p.String("command_stamped_topic", "cmd_vel_stamped");
+    const std::string status_topic = p.String("status_topic", "dwell/status");
+    command_frame_ = p.String("command_frame", "base_link");
+    status_every_ = p.Int("status_every", 1, 1);
+    const auto queue = static_cast<std::uint32_t>(p.Int("queue_size", 100, 1));
+    p.RejectUnknown();
+    c.pose_topic = ros::names::resolve(pose_topic);
+    controller_ = std::make_unique<Controller>(c);
+
+    // Poses and odometry go to their own queue, drained at each tick before the step.
+    ros::NodeHandle input(nh);
+    input.setCallbackQueue(&input_queue_);
+    pose_sub_ = input.subscribe(pose_topic, queue, &DwellNode::OnPose, this, ros::TransportHints().tcpNoDelay());
+    if (!odometry_topic.empty()) {
+      odometry_sub_ =
+          input.subscribe(odometry_topic, queue, &DwellNode::OnOdometry, this, ros::TransportHints().tcpNoDelay());
+    }
+    if (!command_topic.empty()) command_pub_ = nh.advertise<geometry_msgs::Twist>(command_topic, queue);
+    if (!stamped_topic.empty()) stamped_pub_ = nh.advertise<geometry_msgs::TwistStamped>(stamped_topic, queue);
+    status_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>(status_topic, queue);
+    status_name_ = "dwell: " + controller_->scenario_name();
+
+    ros::Time::waitForValid();  // with use_sim_time: the first /clock
+    timer_ = nh.createTimer(ros::Duration(controller_->period_s()), &DwellNode::Tick, this);
+    ROS_INFO("dwell_node: scenario %s (%s), control period %g s, poses on %s", controller_->scenario_name().c_str(),
+             controller_->scenario_source().c_str(), controller_->period_s(), pose_sub_.getTopic().c_str());
+  }
+
+ private:
+  void OnPose(const geometry_msgs::PoseStamped::ConstPtr& msg) {
+    PoseSample pose;
+    pose.stamp_ns = static_cast<std::int64_t>(msg->header.stamp.toNSec());
+    pose.frame_id = msg->header.frame_id;
+    pose.position = {msg->pose.position.x, msg->pose.position.y, msg->pose.position.z};
+    pose.orientation = {msg->pose.orientation.x, msg->pose.orientation.y, msg->pose.orientation.z,
+                        msg->pose.orientation.w};
+    const std::string why = controller_->OfferPose(pose, now_ns_);
+    if (!why.empty()) {
+      ROS_WARN_THROTTLE(1.0, "dwell_node: pose stamped %.9f s ignored: %s", msg->header.stamp.toSec(), why.c_str());
+    }
+  }
+
+  void OnOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
+    controller_->OfferOdometry(ToArray(msg->twist.twist), static_cast<std::int64_t>(msg->header.stamp.toNSec()));
+  }
+
+  void Tick(const ros::TimerEvent& event) {
+    const auto tick_ns = static_cast<std::int64_t>(event.current_expected.toNSec());
+    now_ns_ = tick_ns;
+    input_queue_.callAvailable();  // every pose that has arrived, judged at this tick's time
+    TickOutput out = controller_->Tick(tick_ns);
+    if (!out.stepped) {
+      ROS_WARN_THROTTLE(1.0, "dwell_node: ROS time went back (%.9f s); tick skipped", event.current_expected.toSec());
+      return;
+    }
+    // The status first: a simulator waiting for the command then finds this tick's status already sent.
+    if (ticks_ % status_every_ == 0) {
+      diagnostic_msgs::DiagnosticArray status;
+      status.header.stamp = event.current_expected;
+      status.status.resize(1);
+      diagnostic_msgs::DiagnosticStatus& s = status.status[0];
+      s.name = status_name_;
+      s.hardware_id = ros::this_node::getName();
+      s.level = static_cast<std::uint8_t>(out.level);
+      s.message = std::move(out.message);
+      s.values.reserve(out.values.size());
+      for (auto& kv : out.values) {
+        diagnostic_msgs::KeyValue v;
+        v.key = std::move(kv.first);
+        v.value = std::move(kv.second);
+        s.values.push_back(std::move(v));
+      }
+      status_pub_.publish(status);
+    }
+    geometry_msgs::TwistStamped cmd;
+    cmd.header.stamp = event.current_expected;
+    cmd.header.frame_id = command_frame_;
+    cmd.twist.linear.x = out.twist[0];
+    cmd.twist.linear.y = out.twist[1];
+    cmd.twist.linear.z = out.twist[2];
+    cmd.twist.angular.x = out.twist[3];
+    cmd.twist.angular.y = out.twist[4];
+    cmd.twist.angular.z = out.twist[5];
+    if (command_pub_) command_pub_.publish(cmd.twist);
+    if (stamped_pub_) stamped_pub_.publish(cmd);
+    ++ticks_;
+  }
+
+  std::unique_ptr<Controller> controller_;
+  ros::CallbackQueue input_queue_;
+  ros::Subscriber pose_sub_, odometry_sub_;
+  ros::Publisher command_pub_, stamped_pub_, status_pub_;
+  ros::Timer timer_;
+  std::string command_frame_, status_name_;
+  int status_every_ = 1;
+  std::int64_t now_ns_ = 0, ticks_ = 0;
+};
+
+}  // namespace
+}  // namespace dwell::ros_bridge
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "dwell_node");
+  try {
+    ros::NodeHandle nh, pnh("~");
+    dwell::ros_bridge::DwellNode node(nh, pnh);
+    ros::spin();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dwell_node: error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

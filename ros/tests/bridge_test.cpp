@@ -1,0 +1,301 @@
+// The ROS-free half of the ROS nodes (ros/src/bridge.hpp), without a master:
+//  - field maps: defaults, parsing, one-line errors naming the parameter;
+//  - pose <-> state and twist <-> command round trips (yaw unwrapped);
+//  - PoseGate: NaN, out-of-order, stale, outside-F and wrong-frame poses are
+//    counted and ignored; a pose is used once, at the first tick at or after
+//    its stamp; a pose behind the last tick is counted late;
+//  - the status key/values and headline (waiting for a pose, in F, denied, late);
+//  - SimWorld, fed through the node's own conversions (pose message fields,
+//    nanosecond stamps, twist fields), reproduces `dwell run` bit for bit on
+//    ch4-reset: the closed loop over ROS differs from the simulator only by
+//    message timing.
+
+#include "bridge.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "dwell/scenario/scenario.hpp"
+#include "dwell/sim/simulation.hpp"
+
+namespace dwell::ros_bridge {
+namespace {
+
+std::string ValueOf(const std::vector<std::pair<std::string, std::string>>& values, const std::string& key) {
+  for (const auto& [k, v] : values) {
+    if (k == key) return v;
+  }
+  ADD_FAILURE() << "no key " << key;
+  return {};
+}
+
+TEST(FieldMaps, DefaultsFollowTheDimension) {
+  EXPECT_EQ(DefaultStateFields(3),
+            (std::vector<PoseField>{PoseField::kPositionX, PoseField::kPositionY, PoseField::kPositionZ}));
+  EXPECT_EQ(DefaultStateFields(4).back(), PoseField::kYaw);
+  EXPECT_EQ(DefaultCommandFields(4).back(), TwistField::kAngularZ);
+  EXPECT_THROW(DefaultStateFields(5), ParamError);
+}
+
+TEST(FieldMaps, TheUnicycleIsOnlyAMapping) {
+  // Chapter 2: state (x, y, θ), command (v1, v2) = (linear.x, angular.z).
+  const auto s = ParseStateFields({"position.x", "position.y", "yaw"}, 3, "~state_fields");
+  const auto c = ParseCommandFields({"linear.x", "angular.z"}, 2, "~command_fields");
+  Vec v(2);
+  v << 0.3, -0.7;
+  const auto twist = TwistOf(v, c);
+  EXPECT_EQ(twist[0], 0.3);
+  EXPECT_EQ(twist[5], -0.7);
+  EXPECT_EQ(twist[1], 0.0);
+  EXPECT_EQ(CommandOf(twist, c), v);
+  Vec x(3);
+  x << 1.0, 2.0, 0.5;
+  const PoseSample pose = PoseOf(x, s, 7, "world");
+  EXPECT_NEAR(StateOf(pose, s)[2], 0.5, 1e-15);
+  EXPECT_EQ(StateOf(pose, s)[0], 1.0);
+}
+
+TEST(FieldMaps, BadListsAreOneLineNamingTheParameter) {
+  try {
+    ParseStateFields({"position.x", "pos.y"}, 2, "~state_fields");
+    FAIL();
+  } catch (const ParamError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "~state_fields = [position.x, pos.y]; expected each name one of position.x, position.y, position.z, "
+              "yaw, got 'pos.y'");
+  }
+  EXPECT_THROW(ParseStateFields({"position.x"}, 2, "~state_fields"), ParamError);
+  EXPECT_THROW(ParseCommandFields({"linear.x", "linear.x"}, 2, "~command_fields"), ParamError);
+  try {
+    ParseCommandFields({"linear.x"}, 3, "~command_fields");
+    FAIL();
+  } catch (const ParamError& e) {
+    EXPECT_NE(std::string(e.what()).find("~command_fields = [linear.x]; expected 3 names"), std::string::npos);
+  }
+}
+
+TEST(Pose, YawIsUnwrappedNearThePreviousOne) {
+  const auto fields = DefaultStateFields(4);
+  Vec x(4);
+  x << 0.0, 0.0, 0.0, 3.1;
+  const PoseSample a = PoseOf(x, fields, 0, "");
+  x[3] = 3.2;  // past π: the quaternion's yaw is 3.2 − 2π
+  const PoseSample b = PoseOf(x, fields, 0, "");
+  EXPECT_NEAR(StateOf(b, fields)[3], 3.2 - 2.0 * std::numbers::pi, 1e-12);
+  EXPECT_NEAR(StateOf(b, fields, StateOf(a, fields)[3])[3], 3.2, 1e-12);
+}
+
+TEST(Pose, SupervisorTimeIsTheTickGrid) {
+  EXPECT_EQ(SupervisorTime(0, 0.01), 0.0);
+  EXPECT_EQ(SupervisorTime(12345 * 10'000'000LL, 0.01), 12345 * 0.01);  // k T, as sim::Simulate
+  EXPECT_EQ(SupervisorTime(5'000'000, 0.01), 0.005);                    // off the grid: ns
+}
+
+PoseGateConfig GateConfig() {
+  PoseGateConfig c;
+  c.fields = DefaultStateFields(3);
+  c.stale_after_s = 0.015;
+  return c;
+}
+
+PoseSample PoseAt(std::int64_t stamp_ns, double x) {
+  PoseSample p;
+  p.stamp_ns = stamp_ns;
+  p.position = {x, 0.0, 0.0};
+  return p;
+}
+
+TEST(PoseGate, BadPosesAreCountedAndIgnored) {
+  PoseGate gate(GateConfig());
+  PoseSample nan = PoseAt(10, std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(gate.Offer(nan, 10), PoseVerdict::kNotFinite);
+  PoseSample bad_q = PoseAt(10, 0.0);
+  bad_q.orientation[3] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(gate.Offer(bad_q, 10), PoseVerdict::kNotFinite);
+  EXPECT_FALSE(gate.seen_any());
+  EXPECT_EQ(gate.Offer(PoseAt(20'000'000, 0.5), 20'000'000), PoseVerdict::kAccepted);
+  EXPECT_EQ(gate.Offer(PoseAt(10'000'000, 0.4), 20'000'000), PoseVerdict::kOutOfOrder);
+  EXPECT_EQ(gate.Offer(PoseAt(20'000'000, 0.4), 20'000'000), PoseVerdict::kOutOfOrder);  // same stamp again
+  EXPECT_EQ(gate.Offer(PoseAt(30'000'000, 0.4), 50'000'000), PoseVerdict::kStale);       // 20 ms old > 15 ms
+  EXPECT_EQ(gate.counts().not_finite, 2);
+  EXPECT_EQ(gate.counts().out_of_order, 2);
+  EXPECT_EQ(gate.counts().stale, 1);
+  EXPECT_EQ(gate.counts().accepted, 1);
+  EXPECT_EQ(gate.counts().refused(), 5);
+  // The pending pose is still the accepted one.
+  const auto m = gate.Take(20'000'000, 0, 0.01);
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->state[0], 0.5);
+  EXPECT_EQ(m->time_s, 0.02);
+}
+
+TEST(PoseGate, DeniedOutsideTheRegionAndInTheWrongFrame) {
+  const scenario::Scenario s = scenario::LoadScenario("ch4-reset");
+  PoseGateConfig c = GateConfig();
+  c.deny_outside = s.region.get();  // the unit disc
+  c.frame_id = "world";
+  PoseGate gate(c);
+  PoseSample out = PoseAt(10, 1.2);
+  out.frame_id = "world";
+  EXPECT_EQ(gate.Offer(out, 10), PoseVerdict::kOutsideRegion);
+  PoseSample in = PoseAt(20, 0.2);
+  in.frame_id = "map";
+  EXPECT_EQ(gate.Offer(in, 20), PoseVerdict::kWrongFrame);
+  in.frame_id = "world";
+  EXPECT_EQ(gate.Offer(in, 20), PoseVerdict::kAccepted);
+  EXPECT_EQ(gate.counts().outside_region, 1);
+  EXPECT_EQ(gate.counts().wrong_frame, 1);
+}
+
+TEST(PoseGate, APoseIsUsedOnceAtTheFirstTickAtOrAfterItsStamp) {
+  PoseGate gate(GateConfig());
+  EXPECT_EQ(gate.Offer(PoseAt(15'000'000, 0.1), 10'000'000), PoseVerdict::kAccepted);  // stamped ahead
+  EXPECT_FALSE(gate.Take(10'000'000, 0, 0.01));
+  const auto m = gate.Take(20'000'000, 0, 0.01);
+  ASSERT_TRUE(m);
+  EXPECT_DOUBLE_EQ(m->time_s, 0.015);  // off the tick grid: 15e6 ns · 1e-9
+  EXPECT_FALSE(gate.Take(30'000'000, 0, 0.01));  // used once
+  // A pose stamped before the tick that already ran is late (used at the next tick).
+  EXPECT_EQ(gate.Offer(PoseAt(25'000'000, 0.2), 30'000'000), PoseVerdict::kAccepted);
+  EXPECT_EQ(gate.counts().late, 1);
+}
+
+TEST(Status, ValuesAndHeadlines) {
+  EXPECT_EQ(WaitingHeadline("/pose").message, "no pose yet on /pose: commanding zero");
+  EXPECT_EQ(WaitingHeadline("/pose").level, 1);
+  EXPECT_EQ(ValueOf(WaitingValues(1.5, 3, PoseCounts{}), "mode"), "none");
+
+  const scenario::Scenario s = scenario::LoadScenario("ch4-reset");
+  supervisor::Supervisor sup(s.supervisor);
+  sup.Reset(0.0, s.x_hat0);
+  Vec v = Vec::Zero(3);
+  estimation::Measurement m;
+  m.state = s.x0;
+  const supervisor::Status& st = sup.Step(0.0, &m, nullptr, v);
+  PoseCounts counts;
+  counts.not_finite = 4;
+  const auto values = StatusValues(st, 0.0, 0, counts);
+  EXPECT_EQ(ValueOf(values, "mode"), "a");
+  EXPECT_EQ(ValueOf(values, "poses_not_finite"), "4");
+  EXPECT_EQ(ValueOf(values, "upper_bound"), "0.90000000000000002");  // e_M, 17 digits
+  EXPECT_EQ(ValueOf(values, "return_now"), "0");
+  EXPECT_EQ(ValueOf(values, "x_hat"), "0 0 0");
+  EXPECT_EQ(RunningHeadline(st).level, 0);
+
+  supervisor::Status late = st;
+  late.mode = supervisor::Mode::kDenied;
+  late.budget_kind = supervisor::BudgetKind::kMaxDwellLeft;
+  late.budget_left_s = -0.5;
+  late.late = true;
+  late.worst_case_bound = 0.1;
+  EXPECT_TRUE(ReturnNow(late));
+  EXPECT_EQ(RunningHeadline(late).level, 2);
+  late.late = false;
+  late.budget_left_s = 3.0;
+  late.phase = planning::SwitchingPhase::kU2;
+  EXPECT_FALSE(ReturnNow(late));
+  late.phase = planning::SwitchingPhase::kU3;
+  EXPECT_TRUE(ReturnNow(late));
+  EXPECT_EQ(RunningHeadline(late).level, 1);
+}
+
+// GIVEN ch4-reset for 40 s (two excursions) WHEN the node's logic (pose
+// fields, ns stamps, PoseGate, SupervisorTime, twist fields) closes the loop
+// around SimWorld THEN every tick's x, x̂ and command equal `dwell run`'s bits.
+TEST(SimWorld, TheNodesLoopIsTheSimulatorsLoop) {
+  const scenario::Scenario s = scenario::LoadScenario("ch4-reset", {"duration_s=40"});
+  const sim::SimulationResult reference = scenario::RunScenario(s);
+  const auto& cols = reference.series.columns;
+  const auto col = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin());
+  };
+  ASSERT_LT(col("x_hat_2"), cols.size());
+  ASSERT_LT(col("v_2"), cols.size());
+
+  SimWorld world(s);
+  supervisor::Supervisor sup(s.supervisor);
+  const auto fields = DefaultStateFields(3);
+  const auto cfields = DefaultCommandFields(3);
+  PoseGateConfig gc;
+  gc.fields = fields;
+  gc.stale_after_s = s.supervisor.feedback_timeout_s;
+  PoseGate gate(gc);
+  const std::int64_t origin_ns = 1'000'000'000, period_ns = 10'000'000;
+  Vec v = Vec::Zero(3);
+  ASSERT_EQ(reference.series.rows(), static_cast<std::size_t>(world.ticks() + 1));
+  for (std::int64_t k = 0; k <= world.ticks(); ++k) {
+    const std::int64_t t_ns = origin_ns + k * period_ns;
+    if (const auto m = world.Measure(k)) {
+      ASSERT_EQ(gate.Offer(PoseOf(m->state, fields, t_ns, "world"), t_ns), PoseVerdict::kAccepted);
+    }
+    if (k == 0) sup.Reset(0.0, s.x_hat0);
+    const auto m = gate.Take(t_ns, origin_ns, world.period_s());
+    Vec command(3);
+    const supervisor::Status& st = sup.Step(SupervisorTime(t_ns - origin_ns, world.period_s()), m ? &*m : nullptr,
+                                            nullptr, command);
+    v = CommandOf(TwistOf(command, cfields), cfields);
+    const double* row = &reference.series.values[static_cast<std::size_t>(k) * cols.size()];
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_EQ(world.x()[i], row[col("x_" + std::to_string(i))]) << "tick " << k;
+      ASSERT_EQ(st.x_hat[i], row[col("x_hat_" + std::to_string(i))]) << "tick " << k;
+      ASSERT_EQ(v[i], row[col("v_" + std::to_string(i))]) << "tick " << k;
+    }
+    if (k == world.ticks()) break;
+    world.Advance(k, v);
+  }
+  EXPECT_GE(sup.status().cycle, 2);
+  EXPECT_EQ(gate.counts().refused(), 0);
+}
+
+// GIVEN dwell_node's controller WHEN ticks run before any pose THEN it
+// commands zero and says why; the first pose starts the supervisor at t = 0;
+// a tick not later than the last is not stepped; bad poses are named.
+TEST(Controller, WaitsForTheFirstPoseThenSteps) {
+  ControllerConfig c;
+  c.scenario = "ch4-reset";
+  c.pose_topic = "/mocap/pose";
+  Controller ctl(c);
+  EXPECT_EQ(ctl.period_s(), 0.01);
+  TickOutput a = ctl.Tick(1'000'000'000);
+  ASSERT_TRUE(a.stepped);
+  EXPECT_EQ(a.message, "no pose yet on /mocap/pose: commanding zero");
+  EXPECT_EQ(a.twist, TwistArray{});
+  EXPECT_EQ(ValueOf(a.values, "mode"), "none");
+  PoseSample nan;
+  nan.stamp_ns = 1'005'000'000;
+  nan.position[0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(ctl.OfferPose(nan, 1'005'000'000), "not_finite");
+  PoseSample pose;
+  pose.stamp_ns = 1'010'000'000;
+  EXPECT_EQ(ctl.OfferPose(pose, 1'010'000'000), "");
+  TickOutput b = ctl.Tick(1'010'000'000);
+  EXPECT_EQ(ValueOf(b.values, "mode"), "a");
+  EXPECT_EQ(ValueOf(b.values, "t_s"), "0");
+  EXPECT_EQ(ValueOf(b.values, "poses_not_finite"), "1");
+  EXPECT_FALSE(ctl.Tick(1'010'000'000).stepped);
+  // No pose for longer than the feedback timeout: mode u, the predictor, the budget counting down.
+  double budget = 0.0;
+  for (int k = 2; k < 200; ++k) {
+    TickOutput o = ctl.Tick(1'000'000'000 + k * 10'000'000LL);
+    if (k > 3) {
+      EXPECT_EQ(ValueOf(o.values, "mode"), "u") << k;
+      EXPECT_EQ(ValueOf(o.values, "budget_kind"), "max_dwell_left") << k;
+      const double left = std::stod(ValueOf(o.values, "budget_left_s"));
+      if (k > 4) EXPECT_NEAR(left, budget - 0.01, 1e-9) << k;
+      budget = left;
+    }
+  }
+}
+
+TEST(SimWorld, RefusesWhatItDoesNotSimulate) {
+  const scenario::Scenario s = scenario::LoadScenario("ch4-reset", {"odometry.enabled=true"});
+  EXPECT_THROW(SimWorld{s}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dwell::ros_bridge
