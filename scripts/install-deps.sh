@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs dwell's build and test dependencies from Debian 12's archive.
+# Installs dwell's build and test dependencies from Debian 12's archive (ROS 1
+# included: the nodes in ros/, ros/README.md).
 # Idempotent: does nothing when every package is already installed; runs
 # `apt-get update` at most once, and only when something is missing.
 set -euo pipefail
@@ -11,6 +12,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
   python3 python3-numpy python3-matplotlib python3-pytest
   python3-dev pybind11-dev python3-pandas python3-distributed python3-yaml
+  libroscpp-dev libgeometry-msgs-dev libnav-msgs-dev libdiagnostic-msgs-dev libros-rosgraph-msgs-dev
+  python3-rosmaster python3-rospy python3-geometry-msgs python3-diagnostic-msgs python3-rosgraph-msgs
 )
 
 missing=()

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Runs every test: installs dependencies, builds the release preset and runs
-# its tests, then does the same under AddressSanitizer + UBSan, then runs the
+# Runs every test: installs dependencies, builds the release preset (with the
+# ROS 1 nodes of ros/) and runs its tests (with closed loops over a ROS master on 127.0.0.1), then does the same under AddressSanitizer + UBSan, then runs the
 # Python tests (tests/python, Debian's python3-pytest) against the release
 # binary.
 # Usage: bash scripts/test.sh
@@ -9,7 +9,11 @@ cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 for preset in release asan; do
   echo "== $preset: configure, build, test"
-  cmake --preset "$preset" >/dev/null
+  # The ROS 1 nodes (ros/) and their closed-loop tests in the release build
+  # only; the asan preset has DWELL_ROS=OFF (CI time).
+  ros=()
+  if [ "$preset" = release ]; then ros=(-DDWELL_ROS=ON); fi
+  cmake --preset "$preset" "${ros[@]}" >/dev/null
   cmake --build --preset "$preset"
   ctest --preset "$preset"
 done

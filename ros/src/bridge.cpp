@@ -221,7 +221,7 @@ PoseVerdict PoseGate::Offer(const PoseSample& pose, std::int64_t now_ns) {
     return PoseVerdict::kOutsideRegion;
   }
   ++counts_.accepted;
-  if (last_tick_ns_ && pose.stamp_ns < *last_tick_ns_) ++counts_.late;
+  if (last_tick_ns_ && pose.stamp_ns <= *last_tick_ns_) ++counts_.late;  // its tick ran without it
   newest_stamp_ns_ = pose.stamp_ns;
   for (std::size_t i = 0; i < config_.fields.size(); ++i) {
     if (config_.fields[i] == PoseField::kYaw) last_yaw_ = x[static_cast<Eigen::Index>(i)];

@@ -109,8 +109,8 @@ struct PoseGateConfig {
 /// Counters of the poses refused, reported in the status.
 struct PoseCounts {
   std::int64_t accepted = 0, not_finite = 0, out_of_order = 0, stale = 0, outside_region = 0, wrong_frame = 0;
-  /// Accepted poses whose stamp was already behind the tick that ran after
-  /// their stamp (they are used at the next tick, with their stamp).
+  /// Accepted poses that arrived after the tick at (or after) their stamp had
+  /// run without them (they are used at the next tick, with their stamp).
   std::int64_t late = 0;
   std::int64_t refused() const { return not_finite + out_of_order + stale + outside_region + wrong_frame; }
 };

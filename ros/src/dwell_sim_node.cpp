@@ -5,7 +5,8 @@
 // control period. Lockstep: tick k's clock is published after its pose, and
 // the plant advances once the command stamped with tick k's time has arrived
 // (or ~lockstep_timeout_s of wall time passed: the previous command is held and
-// counted), so the loop runs as fast as the two nodes exchange messages.
+// counted), so the loop runs as fast as the two nodes exchange messages. A pose
+// is published ~pose_lead_s (wall) before its clock.
 //
 // Start-up: it advances the clock by one control period every
 // ~preroll_period_s (wall) with no pose until a command arrives; the scenario's
@@ -65,6 +66,7 @@ int Run(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
   const double real_time_factor = p.Double("real_time_factor", 0.0, non_negative, ">= 0 (0: as fast as the loop runs)");
   const double pose_off_after_s = p.Double("pose_off_after_s", -1.0, [](double) { return true; },
                                            "(the scenario time after which no pose is published; < 0: never)");
+  const double pose_lead_s = p.Double("pose_lead_s", 0.001, non_negative, ">= 0");
   const int queue_size = p.Int("queue_size", 1000, 1);
   p.RejectUnknown();
 
@@ -145,6 +147,11 @@ int Run(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
     if (m && (pose_off_after_s < 0.0 || t < pose_off_after_s)) {
       pose_pub.publish(ToMsg(*m));
       ++poses;
+      // roscpp writes both messages from its poll thread, on two connections: the
+      // pose goes first by this much wall time, so it is in the controller's queue
+      // when the clock makes its timer fire (a pose that loses the race is
+      // counted late by the controller and used one tick later).
+      if (pose_lead_s > 0.0) ros::WallDuration(pose_lead_s).sleep();
     }
     if (truth_pub) truth_pub.publish(ToMsg(world.Truth(t_ns, world_frame)));
     publish_clock(t_ns);

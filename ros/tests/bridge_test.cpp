@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -163,6 +164,8 @@ TEST(PoseGate, APoseIsUsedOnceAtTheFirstTickAtOrAfterItsStamp) {
   // A pose stamped before the tick that already ran is late (used at the next tick).
   EXPECT_EQ(gate.Offer(PoseAt(25'000'000, 0.2), 30'000'000), PoseVerdict::kAccepted);
   EXPECT_EQ(gate.counts().late, 1);
+  EXPECT_EQ(gate.Offer(PoseAt(30'000'000, 0.2), 30'000'000), PoseVerdict::kAccepted);  // its own tick ran already
+  EXPECT_EQ(gate.counts().late, 2);
 }
 
 TEST(Status, ValuesAndHeadlines) {
@@ -204,29 +207,35 @@ TEST(Status, ValuesAndHeadlines) {
   EXPECT_EQ(RunningHeadline(late).level, 1);
 }
 
-// GIVEN ch4-reset for 40 s (two excursions) WHEN the node's logic (pose
-// fields, ns stamps, PoseGate, SupervisorTime, twist fields) closes the loop
-// around SimWorld THEN every tick's x, x̂ and command equal `dwell run`'s bits.
-TEST(SimWorld, TheNodesLoopIsTheSimulatorsLoop) {
-  const scenario::Scenario s = scenario::LoadScenario("ch4-reset", {"duration_s=40"});
+// GIVEN ch4-reset and ch3-quadcopter for 40 s (two excursions or more) WHEN
+// the node's logic (pose fields, ns stamps, PoseGate, SupervisorTime, twist
+// fields) closes the loop around SimWorld THEN every tick's x, x̂ and command
+// equal `dwell run`'s bits (ch3-quadcopter's yaw: within 1e-12).
+class SimWorldLoop : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SimWorldLoop, TheNodesLoopIsTheSimulatorsLoop) {
+  const scenario::Scenario s = scenario::LoadScenario(GetParam(), {"duration_s=40"});
+  const int n = s.dim;
   const sim::SimulationResult reference = scenario::RunScenario(s);
   const auto& cols = reference.series.columns;
   const auto col = [&](const std::string& name) {
     return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin());
   };
-  ASSERT_LT(col("x_hat_2"), cols.size());
-  ASSERT_LT(col("v_2"), cols.size());
+  ASSERT_LT(col("v_" + std::to_string(n - 1)), cols.size());
 
   SimWorld world(s);
   supervisor::Supervisor sup(s.supervisor);
-  const auto fields = DefaultStateFields(3);
-  const auto cfields = DefaultCommandFields(3);
+  const auto fields = DefaultStateFields(n);
+  const auto cfields = DefaultCommandFields(n);
   PoseGateConfig gc;
   gc.fields = fields;
   gc.stale_after_s = s.supervisor.feedback_timeout_s;
   PoseGate gate(gc);
   const std::int64_t origin_ns = 1'000'000'000, period_ns = 10'000'000;
-  Vec v = Vec::Zero(3);
+  Vec v = Vec::Zero(n);
+  // Positions and commands travel as float64: the same bits. A yaw travels as a
+  // quaternion, exact to a few ulp, and the stable loop keeps that small.
+  const double tolerance = n == 4 ? 1e-12 : 0.0;
   ASSERT_EQ(reference.series.rows(), static_cast<std::size_t>(world.ticks() + 1));
   for (std::int64_t k = 0; k <= world.ticks(); ++k) {
     const std::int64_t t_ns = origin_ns + k * period_ns;
@@ -235,15 +244,15 @@ TEST(SimWorld, TheNodesLoopIsTheSimulatorsLoop) {
     }
     if (k == 0) sup.Reset(0.0, s.x_hat0);
     const auto m = gate.Take(t_ns, origin_ns, world.period_s());
-    Vec command(3);
+    Vec command(n);
     const supervisor::Status& st = sup.Step(SupervisorTime(t_ns - origin_ns, world.period_s()), m ? &*m : nullptr,
                                             nullptr, command);
     v = CommandOf(TwistOf(command, cfields), cfields);
     const double* row = &reference.series.values[static_cast<std::size_t>(k) * cols.size()];
-    for (int i = 0; i < 3; ++i) {
-      ASSERT_EQ(world.x()[i], row[col("x_" + std::to_string(i))]) << "tick " << k;
-      ASSERT_EQ(st.x_hat[i], row[col("x_hat_" + std::to_string(i))]) << "tick " << k;
-      ASSERT_EQ(v[i], row[col("v_" + std::to_string(i))]) << "tick " << k;
+    for (int i = 0; i < n; ++i) {
+      ASSERT_NEAR(world.x()[i], row[col("x_" + std::to_string(i))], tolerance) << "tick " << k;
+      ASSERT_NEAR(st.x_hat[i], row[col("x_hat_" + std::to_string(i))], tolerance) << "tick " << k;
+      ASSERT_NEAR(v[i], row[col("v_" + std::to_string(i))], tolerance) << "tick " << k;
     }
     if (k == world.ticks()) break;
     world.Advance(k, v);
@@ -251,6 +260,8 @@ TEST(SimWorld, TheNodesLoopIsTheSimulatorsLoop) {
   EXPECT_GE(sup.status().cycle, 2);
   EXPECT_EQ(gate.counts().refused(), 0);
 }
+
+INSTANTIATE_TEST_SUITE_P(Builtin, SimWorldLoop, ::testing::Values("ch4-reset", "ch3-quadcopter"));
 
 // GIVEN dwell_node's controller WHEN ticks run before any pose THEN it
 // commands zero and says why; the first pose starts the supervisor at t = 0;
