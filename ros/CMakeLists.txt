@@ -17,6 +17,9 @@ foreach(node dwell_node dwell_sim_node)
   install(TARGETS ${node} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
 
+# roslaunch finds the nodes through a package.xml beside them (ROS_PACKAGE_PATH=build/release/ros).
+configure_file(package.xml ${CMAKE_CURRENT_BINARY_DIR}/package.xml COPYONLY)
+
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)  # imported targets are directory-scoped: tests/ found them for itself
   include(GoogleTest)
