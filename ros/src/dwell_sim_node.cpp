@@ -151,7 +151,9 @@ int Run(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
       // pose goes first by this much wall time, so it is in the controller's queue
       // when the clock makes its timer fire (a pose that loses the race is
       // counted late by the controller and used one tick later).
-      if (pose_lead_s > 0.0) ros::WallDuration(pose_lead_s).sleep();
+      // The first pose starts the controller's supervisor: it leads by at least 0.1 s.
+      const double lead_s = k == 0 ? std::max(pose_lead_s, 0.1) : pose_lead_s;
+      if (lead_s > 0.0) ros::WallDuration(lead_s).sleep();
     }
     if (truth_pub) truth_pub.publish(ToMsg(world.Truth(t_ns, world_frame)));
     publish_clock(t_ns);

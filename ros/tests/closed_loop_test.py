@@ -156,6 +156,7 @@ def run_loop(case, args, tmp):
         master.setParam("/dwell_sim_node/scenario", c["scenario"])
         master.setParam("/dwell_sim_node/set", [f"duration_s={c['duration']}"])
         master.setParam("/dwell_sim_node/pose_off_after_s", c["pose_off_after"])
+        master.setParam("/dwell_sim_node/pose_lead_s", 0.002)  # twice the default: ctest runs two loops at once
 
         import rospy
         from diagnostic_msgs.msg import DiagnosticArray
