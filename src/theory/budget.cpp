@@ -244,7 +244,7 @@ std::vector<BudgetCondition> MakeConditions() {
        {Required("lambda_r_u", "lambda_r^u, growth rate of V_r_tilde outside F (5-13)"),
         Required("delta_r_u", "delta_r^u, constant term of (5-13)"),
         Required("V_bound", "V_r_tilde,T (or V_r_tilde,I / V_r_tilde,M), bound on V_r_tilde")},
-       ComputeThm51},
+       ComputeThm51, &OnlineFormOf(DwellCondition::kThm51)},
       {"thm5.2", "explorer, time between state updates from the relay", "Theorem 5.2, (5-18)",
        {Required("lambda_e_u", "lambda_e^u, growth rate of V_e_tilde between updates (5-14)"),
         Required("delta_e_u", "delta_e^u, constant term of (5-14)"),

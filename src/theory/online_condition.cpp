@@ -2,6 +2,8 @@
 
 #include <array>
 
+#include "dwell/theory/relay_budget.hpp"
+
 namespace dwell::theory {
 namespace {
 
@@ -25,6 +27,9 @@ Thm41Rates Chapter2Rates(const OnlineGains& g) {
       Thm21RatesFromGains(g.tracking_gain, g.second_tracking_gain, g.observer_gain, g.lipschitz, g.d_bar);
   return {r.lambda_s, r.lambda_s, r.lambda_u, r.epsilon};
 }
+
+/// Theorem 5.1's rates are per exit (ErrorNorms::relay_lambda_u, relay_delta_u): none from gains.
+Thm41Rates NoFixedRates(const OnlineGains&) { return {}; }
 
 // ---- minimum dwell -------------------------------------------------------------
 
@@ -57,6 +62,11 @@ double Thm21MaxDwell(const OnlineConstants& k, const ErrorNorms& x) {
   const double V = x.DesignLyapunovValue();
   if (V >= k.upper_bound) return 0.0;
   return Thm21MaxLossOfVisibilityDwell(k.rates.lambda_u, k.rates.delta, k.upper_bound, V);  // (2-36)
+}
+
+RelayRates RelayRatesOf(const ErrorNorms& x) { return {x.relay_lambda_u, x.relay_delta_u}; }
+double Thm51MaxDwell(const OnlineConstants& k, const ErrorNorms& x) {
+  return RelayMaxDwell(RelayRatesOf(x), k.upper_bound, x.e_tilde);  // (5-15) to ẽ_r,M; 0 if ‖ẽ_r(t_u)‖ >= ẽ_r,M
 }
 
 /// The exit state of (4-11); ‖ê(t_u)‖ = 0 after a reset (x_σ restarts at x(t_a)).
@@ -112,11 +122,15 @@ double Rem42WorstCase(const OnlineConstants& k, const ErrorNorms& x, double tau)
 }
 double Rem42ResetWorstCase(const OnlineConstants& k, const ErrorNorms& x, double tau) { return x.e_tilde + k.d_bar * tau; }
 
+double Thm51WorstCase(const OnlineConstants&, const ErrorNorms& x, double tau) {
+  return RelayWorstCase(RelayRatesOf(x), x.e_tilde, tau);  // (5-17)
+}
+
 constexpr BoundedQuantity kV = BoundedQuantity::kLyapunovValue;
 constexpr BoundedQuantity kE = BoundedQuantity::kTrackingError;
 constexpr BoundedQuantity kV2 = BoundedQuantity::kDesignLyapunovValue;
 
-constexpr std::array<OnlineForm, 8> kForms{{
+constexpr std::array<OnlineForm, 9> kForms{{
     {DwellCondition::kThm31, kV, ThresholdQuantity::kLyapunovValue, "V_sigma", "V_M", "V_T", false, "chapter3",
      Chapter3Rates, Chapter3MinDwell, Thm31MaxDwell, Thm31WorstCase},
     {DwellCondition::kRem31, kV, ThresholdQuantity::kLyapunovValue, "V_sigma", "V_M", "V_T", false, "chapter3",
@@ -133,6 +147,8 @@ constexpr std::array<OnlineForm, 8> kForms{{
      Chapter4Rates, NoMinDwell, Rem42ResetMaxDwell, Rem42ResetWorstCase},
     {DwellCondition::kThm21, kV2, ThresholdQuantity::kDesignLyapunovValue, "V_sigma", "V_M", "V_T", false, "chapter2",
      Chapter2Rates, Chapter2MinDwell, Thm21MaxDwell, Thm21WorstCase},
+    {DwellCondition::kThm51, BoundedQuantity::kEstimationError, ThresholdQuantity::kNone, "|e_tilde_r|", "e_M", "",
+     true, "chapter5-relay", NoFixedRates, NoMinDwell, Thm51MaxDwell, Thm51WorstCase},
 }};
 
 constexpr bool FormsInIdOrder() {

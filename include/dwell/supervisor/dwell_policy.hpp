@@ -23,7 +23,7 @@ namespace dwell::supervisor {
 /// registry of conditions (theory/budget.hpp, theory/online_condition.hpp).
 using theory::DwellCondition;
 using theory::ErrorNorms;
-/// "thm3.1", "rem3.1", "thm4.1", "rem4.1", "rem4.2", "thm4.1-reset", "rem4.2-reset", "thm2.1":
+/// "thm3.1", "rem3.1", "thm4.1", "rem4.1", "rem4.2", "thm4.1-reset", "rem4.2-reset", "thm2.1", "thm5.1":
 /// std::invalid_argument listing the names otherwise.
 DwellCondition ParseDwellCondition(const std::string& name);
 std::string ToString(DwellCondition condition);

@@ -71,7 +71,7 @@ struct BudgetCondition {
   std::vector<BudgetParameter> parameters;
   Budget (*compute)(BudgetInputs& inputs);
   /// How a supervisor evaluates it online (its form names the design it
-  /// belongs to: thm2.1's is chapter 2's); null for the chapter 5 conditions,
+  /// belongs to: thm2.1's is chapter 2's, thm5.1's the relay's); null for the explorers' chapter 5 conditions,
   /// which come with their own designs, and for thm5.4, a gain rule.
   const OnlineForm* online = nullptr;
 };

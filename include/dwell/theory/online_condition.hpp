@@ -13,8 +13,8 @@
 /// which no norm gives, so ErrorNorms carries that value too.
 ///
 /// Not for offline budgets from named parameters (that is BudgetCondition's
-/// compute), nor for the chapter 5 conditions, whose online forms read other
-/// quantities and come with their designs.
+/// compute). Of chapter 5 only the relay's Theorem 5.1 has an online form here
+/// (its rates come with the errors at exit); the explorers' come with their designs.
 ///
 /// Every function is pure, allocation-free and never throws.
 
@@ -36,6 +36,11 @@ struct ErrorNorms {
   /// The design's tracking Lyapunov value V1 when it is not ½‖ê‖²: chapter 2's
   /// ½w² + ½z̃ᵀz̃ (2-30). Chapters 3 and 4 leave it 0 (their V1 is ½‖ê‖²).
   double tracking_lyapunov = 0.0;
+  /// The chapter 5 relay (thm5.1) only: the rates (5-46) of this exit,
+  /// λ_r^u and δ_r^u, which the relay's design derives at each exit from its
+  /// learning state (theory/relay_budget.hpp). The other conditions leave them 0.
+  double relay_lambda_u = 0.0;
+  double relay_delta_u = 0.0;
   /// V_σ = ½‖ê‖² + ½‖ẽ‖² (3-13)-(3-15).
   double LyapunovValue() const { return 0.5 * (e_hat * e_hat + e_tilde * e_tilde); }
   /// V_σ = V1 + V2 (2-32) with the design's V1 and V2 = ½‖e2‖² (2-31), e2 = ẽ.
@@ -43,12 +48,13 @@ struct ErrorNorms {
 };
 
 /// The id of an online condition (a compact handle; the registry holds its name).
-/// (kThm21 comes last so that the ids of the others keep their values.)
-enum class DwellCondition { kThm31, kRem31, kThm41, kRem41, kRem42, kThm41Reset, kRem42Reset, kThm21 };
+/// (kThm21 and kThm51 come last so that the ids of the others keep their values.)
+enum class DwellCondition { kThm31, kRem31, kThm41, kRem41, kRem42, kThm41Reset, kRem42Reset, kThm21, kThm51 };
 
 /// What the condition bounds: V_σ of the norms (chapter 3), ‖e‖ (chapter 4),
-/// or V_σ with the design's V1 (chapter 2, ErrorNorms::DesignLyapunovValue).
-enum class BoundedQuantity { kLyapunovValue, kTrackingError, kDesignLyapunovValue };
+/// or V_σ with the design's V1 (chapter 2, ErrorNorms::DesignLyapunovValue),
+/// or V_r̃ = ‖ẽ‖ (5-37) (chapter 5's relay).
+enum class BoundedQuantity { kLyapunovValue, kTrackingError, kDesignLyapunovValue, kEstimationError };
 /// What must reach the threshold before leaving F (2-34): V_σ, ‖ê‖, nothing
 /// (reset maps), or V_σ with the design's V1 (chapter 2).
 enum class ThresholdQuantity { kLyapunovValue, kEstimatedTrackingError, kNone, kDesignLyapunovValue };
@@ -96,6 +102,7 @@ struct OnlineForm {
       case BoundedQuantity::kLyapunovValue: return errors.LyapunovValue();
       case BoundedQuantity::kTrackingError: return errors.e;
       case BoundedQuantity::kDesignLyapunovValue: return errors.DesignLyapunovValue();
+      case BoundedQuantity::kEstimationError: return errors.e_tilde;
     }
     return errors.e;
   }
@@ -111,7 +118,13 @@ struct OnlineForm {
   }
 };
 
-/// The online forms of thm3.1, rem3.1, thm4.1, rem4.1, rem4.2, thm4.1-reset, rem4.2-reset, thm2.1.
+/// The online forms of thm3.1, rem3.1, thm4.1, rem4.1, rem4.2, thm4.1-reset, rem4.2-reset, thm2.1, thm5.1.
+///
+/// thm5.1 (the relay, §5.4.1): bounds V_r̃ = ‖ẽ_r‖ (5-37) by e_M = ẽ_r,M;
+/// x̂_r is reset in F, so there is no minimum dwell and no threshold; its
+/// rates are per exit, read from ErrorNorms::relay_lambda_u, relay_delta_u
+/// (the design fills them, theory/relay_budget.hpp); max_dwell is (5-15) to
+/// ẽ_r,M from ‖ẽ_r(t_u)‖, worst_case is (5-17).
 const OnlineForm& OnlineFormOf(DwellCondition id);
 
 }  // namespace dwell::theory
