@@ -69,7 +69,8 @@ DwellPolicy::DwellPolicy(const DwellPolicyConfig& config)
   constants_.rates = form_->rates(
       {config.tracking_gain, config.observer_gain, config.lipschitz, config.d_bar, config.second_tracking_gain});
   constants_.d_bar = config.d_bar;
-  const bool bounds_V = form_->bounded != theory::BoundedQuantity::kTrackingError;  // chapters 3 and 2: V_M, V_T
+  const bool bounds_V = form_->bounded == theory::BoundedQuantity::kLyapunovValue ||
+                        form_->bounded == theory::BoundedQuantity::kDesignLyapunovValue;  // chapters 3 and 2: V_M, V_T
   constants_.upper_bound = bounds_V ? config.V_M : config.e_M;
   constants_.threshold = bounds_V ? config.V_T : config.ehat_T;
 }

@@ -70,6 +70,7 @@ inline TrueErrors CalcTrueErrors(const Vec& x, const supervisor::Status& status,
     r.bounded = r.V;
     r.value_at_exit = r.V;
   }
+  if (facts.bounded == BoundedQuantity::kEstimationError) r.bounded = r.e_tilde;  // the relay: V_r̃ = ‖ẽ_r‖ (5-37)
   return r;
 }
 
