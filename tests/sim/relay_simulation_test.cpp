@@ -1,178 +1,190 @@
-// §5.5's relay through sim::Simulate (tests/support/relay_setup.hpp for the setup and the two
-// true drifts): repeated excursions from F to a point of the explorer's path and back, learning
-// across cycles. Checks, per seed: ‖ẽ_r‖ <= ẽ_r,I when the target is reached (the first tick of
-// u2), ‖ẽ_r‖ <= ẽ_r,M until back in F, no return late; with online rates the budgets grow as the
-// bound on ‖W̃‖ shrinks; a negative control (k_CL = 0, a wrong Ŵ(0), rates as if learned) finds
-// violations; a seed's run is bit-identical when repeated.
+// §5.5's relay through the simulator's closed loop (tests/support/relay_setup.hpp for the setup,
+// the two true drifts and FlyRelay, which is sim::Simulate's loop reading the design's learning
+// state): repeated excursions from F to a point of the explorer's path and back, learning across
+// cycles. Checks, per seed and excursion: ‖ẽ_r‖ <= ẽ_r,I when the target is reached (the first
+// tick of u2), ‖ẽ_r‖ <= ẽ_r,M until back in F, no return late. With online rates the budgets grow
+// as the bound on ‖W̃‖ shrinks, and the bound holds; with the printed rates (which presume a
+// learned network) the bounds hold once their premise does; a negative control (k_CL = 0, a wrong
+// Ŵ(0), rates as if learned) finds violations; a seed's run is bit-identical when repeated.
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
 #include "../support/relay_setup.hpp"
+#include "dwell/learning/basis.hpp"
 #include "dwell/sim/simulation.hpp"
 #include "dwell/supervisor/supervisor.hpp"
 
 namespace dwell::sim {
 namespace {
 
-using supervisor::RelayDesign;
 using supervisor::RelayDesignConfig;
 using supervisor::RelayRatesMode;
+using testing::RelayExcursion;
 
-struct RelayRun {
-  SimulationResult result;
-  std::size_t Col(const std::string& name) const {
-    const auto& c = result.series.columns;
-    const auto it = std::find(c.begin(), c.end(), name);
-    EXPECT_NE(it, c.end()) << "no column " << name;
-    return static_cast<std::size_t>(it - c.begin());
-  }
-  double At(std::size_t row, std::size_t col) const {
-    return result.series.values[row * result.series.columns.size() + col];
-  }
-};
-
-RelayRun Fly(const RelayDesignConfig& c, bool out_of_span, std::uint64_t seed, double duration_s) {
-  SimulationConfig s;
-  s.duration_s = duration_s;
-  s.control_period_s = 0.01;  // 100 Hz
-  s.disturbance.kind = DisturbanceKind::kNormBounded;
-  s.disturbance.bound = c.d_bar_r;
-  s.disturbance.period_s = 0.01;
-  s.sensor.period_s = 0.01;
-  s.plant.method = PlantMethod::kRungeKutta4;
-  s.seed = seed;
-  auto design = supervisor::MakeRelayDesign(c);
-  supervisor::Supervisor sup(design, 0.015);
-  const auto drift = testing::TrueDrift(c, out_of_span);
+SimulationResult Simulated(const RelayDesignConfig& c, const models::Drift& drift, std::uint64_t seed,
+                           double duration_s) {
+  supervisor::Supervisor sup(supervisor::MakeRelayDesign(c), testing::kRelayFeedbackTimeoutS);
   const Vec x0 = Vec::Zero(3);
-  RelayRun run{Simulate(s, *drift, c.trajectory->region(), sup, x0, x0)};
-  EXPECT_FALSE(run.result.divergence.diverged) << run.result.divergence.Message();
-  return run;
+  SimulationResult r = Simulate(testing::RelaySimulationConfig(c, seed, duration_s), drift, c.trajectory->region(),
+                                sup, x0, x0);
+  EXPECT_FALSE(r.divergence.diverged) << r.divergence.Message();
+  return r;
 }
 
-/// One excursion as the series shows it.
-struct Excursion {
-  double etilde_at_target = -1.0;  ///< at the first u2 tick (-1: not reached before re-entry)
-  double peak_etilde = 0.0;        ///< until back in F
-  double least_budget_left = 1e9;  ///< over the ticks the max-dwell budget ran
-  double budget_in_F = 0.0;
-  bool back = false;
-};
-
-std::vector<Excursion> Excursions(const RelayRun& r) {
-  const std::size_t t_phase = r.Col("phase"), t_mode = r.Col("mode"), t_et = r.Col("e_tilde"),
-                    t_left = r.Col("budget_left"), t_kind = r.Col("budget_kind"), t_cycle = r.Col("cycle");
-  std::vector<Excursion> out;
-  int cycle = 0;
-  bool outside = false;
-  for (std::size_t i = 0; i < r.result.series.rows(); ++i) {
-    const int c = static_cast<int>(r.At(i, t_cycle));
-    if (c > cycle) {  // an excursion began
-      cycle = c;
-      out.push_back({});
-      out.back().budget_in_F = r.At(i, t_left);  // the max dwell left at its first tick (the recorder has no design values)
-    }
-    if (out.empty() || out.back().back) continue;
-    Excursion& e = out.back();
-    const bool denied = r.At(i, t_mode) == 1.0;
-    if (denied) outside = true;
-    if (outside && !denied) {  // back in F
-      e.back = true;
-      outside = false;
-      continue;
-    }
-    e.peak_etilde = std::max(e.peak_etilde, r.At(i, t_et));
-    if (r.At(i, t_kind) == 1.0) e.least_budget_left = std::min(e.least_budget_left, r.At(i, t_left));
-    if (e.etilde_at_target < 0.0 && r.At(i, t_phase) == static_cast<double>(planning::SwitchingPhase::kU2)) {
-      e.etilde_at_target = r.At(i, t_et);
-    }
+std::vector<RelayExcursion> Complete(const std::vector<RelayExcursion>& xs) {
+  std::vector<RelayExcursion> out;
+  for (const RelayExcursion& e : xs) {
+    if (e.back_s >= 0.0) out.push_back(e);
   }
   return out;
 }
 
-int CountViolations(const std::vector<Excursion>& xs, const RelayDesignConfig& c) {
+/// Theorem 5.1's guarantees on one excursion, as the simulator measures them.
+void ExpectSafe(const RelayExcursion& e, const RelayDesignConfig& c) {
+  SCOPED_TRACE(::testing::Message() << "excursion at t_u = " << e.exit_s << " s");
+  ASSERT_GE(e.target_s, 0.0) << "the target was not reached before the return";
+  EXPECT_LE(e.target_s - e.exit_s, e.budgets.to_target_s + 1e-9) << "the target reached after its budget";
+  EXPECT_LE(e.etilde_at_target, c.etilde_I);
+  EXPECT_LE(e.peak_etilde, c.etilde_M);
+  EXPECT_LE(e.back_s - e.exit_s, e.budgets.in_F_by_s) << "returned late";
+}
+
+int Violations(const std::vector<RelayExcursion>& xs, const RelayDesignConfig& c) {
   int v = 0;
-  for (const Excursion& e : xs) {
-    if (!e.back) continue;
+  for (const RelayExcursion& e : xs) {
     v += e.etilde_at_target > c.etilde_I ? 1 : 0;
     v += e.peak_etilde > c.etilde_M ? 1 : 0;
-    v += e.least_budget_left < 0.0 ? 1 : 0;
+    v += e.back_s < 0.0 || e.back_s - e.exit_s > e.budgets.in_F_by_s ? 1 : 0;
   }
   return v;
 }
 
-void ExpectSafe(const std::vector<Excursion>& xs, const RelayDesignConfig& c, int least_excursions) {
-  int complete = 0;
-  for (const Excursion& e : xs) {
-    if (!e.back) continue;
-    ++complete;
-    EXPECT_GE(e.etilde_at_target, 0.0) << "the target was not reached before the return";
-    EXPECT_LE(e.etilde_at_target, c.etilde_I);
-    EXPECT_LE(e.peak_etilde, c.etilde_M);
-    EXPECT_GE(e.least_budget_left, 0.0) << "returned late";
-  }
-  EXPECT_GE(complete, least_excursions);
+/// δ_r^u of (5-46) with the true weight error (the largest over the excursion) in place of its bound.
+double DeltaWithTrueWeightError(const RelayExcursion& e, const RelayDesignConfig& c) {
+  const learning::TanhBasis basis(c.basis);
+  return e.max_weight_error * (basis.lipschitz_constant() * e.ehat_at_exit + basis.sup_norm_bound()) + c.eps_bar +
+         c.d_bar_r;
 }
 
-// DISABLED: not yet true on this setup. With the printed rates (which presume a learned network)
-// and Ŵ(0) = 0, seed 3 in the span peaks at ‖ẽ_r‖ = 0.707 > ẽ_r,M, and the excursions are fewer
-// than 3 in 90 s. Kept to show what the rates must deliver; see docs/FIDELITY.md (to be written).
-TEST(RelaySimulation, DISABLED_PrintedRatesKeepTheBoundsInEitherVariant) {
-  for (const bool out_of_span : {false, true}) {
-    RelayDesignConfig c = testing::RelayConfig(out_of_span);
-    c.rates = RelayRatesMode::kPrinted;
-    for (std::uint64_t seed : {1u, 2u, 3u}) {
-      SCOPED_TRACE(::testing::Message() << (out_of_span ? "outside the span" : "in the span") << ", seed " << seed);
-      const auto xs = Excursions(Fly(c, out_of_span, seed, 90.0));
-      ExpectSafe(xs, c, 3);
-      for (const Excursion& e : xs) EXPECT_NEAR(e.budget_in_F, 17.56, 0.02);  // the text's budget (§5.5)
+TEST(RelaySimulation, FlyRelayIsTheSimulatorsLoop) {
+  const RelayDesignConfig c = testing::RelayConfig(true);
+  const Eigen::MatrixXd W = testing::TrueWeights(c.basis.neurons + 1);
+  const auto drift = testing::TrueDrift(c, W, true);
+  const SimulationResult sim = Simulated(c, *drift, 7, 40.0);
+  const testing::RelayFlight flight = testing::FlyRelay(c, *drift, W, 7, 40.0);
+  const auto& cols = sim.series.columns;
+  const auto x0 = static_cast<std::size_t>(std::find(cols.begin(), cols.end(), "x_0") - cols.begin());
+  ASSERT_EQ(flight.x.size(), 3 * sim.series.rows());
+  for (std::size_t row = 0; row < sim.series.rows(); ++row) {
+    for (std::size_t i = 0; i < 3; ++i) {
+      ASSERT_EQ(flight.x[3 * row + i], sim.series.values[row * cols.size() + x0 + i]) << "row " << row;
+    }
+  }
+  EXPECT_GE(flight.excursions.size(), 1u);
+}
+
+// The printed pair (λ_r^u, δ_r^u) ≈ (0.0310, 0.0257) is a valid bound in (5-40)/(5-46) only if
+// c1 = ‖W‖ Lip σ <= λ_r^u and ‖W̃(t_u)‖ (c2 ‖ê_r(t_u)‖ + c3) + ε̄ + d̄_r <= δ_r^u: a network that has
+// learned a small drift. So: W in the span, ‖W‖ Lip σ = 0.8 λ_r^u, Ŵ(0) = W, and the premise is
+// checked with the true W̃ at every excursion before its bounds are.
+TEST(RelaySimulation, PrintedRatesKeepTheBoundsOnceTheNetworkHasLearned) {
+  RelayDesignConfig c = testing::RelayConfig(false);
+  c.rates = RelayRatesMode::kPrinted;
+  const learning::TanhBasis basis(c.basis);
+  const theory::RelayRates printed = theory::PrintedRelayRates();
+  const Eigen::MatrixXd W =
+      testing::TrueWeights(c.basis.neurons + 1, 0.8 * printed.lambda_r_u / basis.lipschitz_constant());
+  ASSERT_LE(W.norm() * basis.lipschitz_constant(), printed.lambda_r_u);  // c1 <= λ_r^u
+  c.initial_weights = W;
+  const auto drift = testing::TrueDrift(c, W, false);
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    SCOPED_TRACE(::testing::Message() << "seed " << seed);
+    const auto xs = Complete(testing::FlyRelay(c, *drift, W, seed, 90.0).excursions);
+    EXPECT_GE(xs.size(), 3u);
+    for (const RelayExcursion& e : xs) {
+      EXPECT_NEAR(e.budgets.to_target_s, 6.97, 1e-9);  // the text's budgets (§5.5)
+      EXPECT_NEAR(e.budgets.in_F_by_s, 17.56, 1e-9);
+      ASSERT_LE(DeltaWithTrueWeightError(e, c), printed.delta_r_u) << "the printed rates' premise";
+      ExpectSafe(e, c);
     }
   }
 }
 
-// DISABLED: on this setup the online budgets stay below min_excursion_s = 4 s for the whole 240 s
-// (the worst case ‖W̃‖ <= W̄ before T and the slow decay of the bound after it): the relay never
-// leaves F. The setup (L, Γ, the excitation in F, λ̲) must be chosen so that the bound converges.
-TEST(RelaySimulation, DISABLED_OnlineBudgetsGrowAsTheWeightErrorBoundShrinks) {
+// Outside the span ε̄ + d̄_r = 0.0241 leaves 0.0016 of the printed δ_r^u for ‖W̃‖ (c2 ‖ê_r‖ + c3):
+// ‖W̃‖ <= 0.0009, while ICL converges to the least-squares fit over F, ≈ 0.014 away from the W of
+// (5-23). The printed rates are then no bound this setup can certify (docs/FIDELITY.md).
+TEST(RelaySimulation, PrintedRatesHaveNoValidPremiseOutsideTheSpan) {
+  RelayDesignConfig c = testing::RelayConfig(true);
+  c.rates = RelayRatesMode::kPrinted;
+  const Eigen::MatrixXd W = testing::TrueWeights(c.basis.neurons + 1);
+  c.initial_weights = W;
+  const auto drift = testing::TrueDrift(c, W, true);
+  const auto xs = Complete(testing::FlyRelay(c, *drift, W, 1, 90.0).excursions);
+  ASSERT_GE(xs.size(), 2u);
+  EXPECT_GT(DeltaWithTrueWeightError(xs.back(), c), theory::PrintedRelayRates().delta_r_u);
+}
+
+// Online rates: before T the worst case ‖W̃‖ <= W̄ gives budgets of ~0.1 s and the relay circles
+// in F; after T the bound of (5-43)/(5-45) shrinks, the relay leaves as soon as the budget to be
+// back in F reaches min_excursion_s, and each later exit gets a budget at least as long.
+TEST(RelaySimulation, OnlineBudgetsGrowAsTheWeightErrorBoundShrinks) {
   for (const bool out_of_span : {false, true}) {
     const RelayDesignConfig c = testing::RelayConfig(out_of_span);
-    for (std::uint64_t seed : {1u, 2u}) {
+    const Eigen::MatrixXd W = testing::TrueWeights(c.basis.neurons + 1);
+    const auto drift = testing::TrueDrift(c, W, out_of_span);
+    for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
       SCOPED_TRACE(::testing::Message() << (out_of_span ? "outside the span" : "in the span") << ", seed " << seed);
-      const RelayRun run = Fly(c, out_of_span, seed, 240.0);
-      const auto xs = Excursions(run);
-      ExpectSafe(xs, c, 2);
-      // The budget per excursion does not shrink as the bound on ‖W̃‖ does (it only falls, (5-45)).
-      for (std::size_t i = 1; i < xs.size(); ++i) EXPECT_GE(xs[i].budget_in_F, xs[i - 1].budget_in_F - 0.05);
+      const auto xs = Complete(testing::FlyRelay(c, *drift, W, seed, 120.0).excursions);
+      ASSERT_GE(xs.size(), 5u);
       std::printf("%s seed %llu: budget to be back in F per excursion:", out_of_span ? "outside" : "in span",
                   static_cast<unsigned long long>(seed));
-      for (const Excursion& e : xs) std::printf(" %.2f", e.budget_in_F);
-      std::printf(" s\n");
+      for (const RelayExcursion& e : xs) std::printf(" %.2f", e.budgets.in_F_by_s);
+      std::printf(" s; bound on |W_tilde| %.3f -> %.3f\n", xs.front().weight_error_bound,
+                  xs.back().weight_error_bound);
+      EXPECT_GE(xs.front().budgets.in_F_by_s, c.min_excursion_s);
+      for (std::size_t i = 0; i < xs.size(); ++i) {
+        ExpectSafe(xs[i], c);
+        EXPECT_LE(xs[i].max_weight_error, xs[i].weight_error_bound) << "the bound on |W_tilde| (5-45)";
+        if (i > 0) {
+          EXPECT_GE(xs[i].budgets.in_F_by_s, xs[i - 1].budgets.in_F_by_s - 0.05);
+        }
+      }
+      EXPECT_GT(xs.back().budgets.in_F_by_s, 1.2 * xs.front().budgets.in_F_by_s);
+      EXPECT_LT(xs.back().weight_error_bound, xs.front().weight_error_bound);
     }
   }
 }
 
 TEST(RelaySimulation, NegativeControlWithoutLearningAndRatesAsIfLearnedFindsViolations) {
   RelayDesignConfig c = testing::RelayConfig(false);
+  const Eigen::MatrixXd W = testing::TrueWeights(c.basis.neurons + 1);
   c.gains.concurrent_learning_gain = 0.0;
-  c.gains.learning_rate = 1e-6 * Eigen::MatrixXd::Identity(9, 9);  // and practically no gradient learning
-  c.initial_weights = -8.0 * testing::TrueWeights(9);               // wrong: ‖W̃(0)‖ = 9 ‖W_true‖
-  c.initial_weights *= std::min(1.0, 1.5 / c.initial_weights.norm());  // inside the projection's ball
-  c.assumed_weight_error = 0.0;  // (5-46) as if learned
-  int violations = 0;
-  for (std::uint64_t seed : {1u, 2u, 3u}) violations += CountViolations(Excursions(Fly(c, false, seed, 90.0)), c);
+  c.gains.learning_rate = 1e-6 * Eigen::MatrixXd::Identity(c.basis.neurons + 1, c.basis.neurons + 1);
+  c.initial_weights = -10.0 * W;  // wrong: ‖W̃(0)‖ = 11 ‖W‖
+  c.assumed_weight_error = 0.0;   // (5-46) as if learned
+  const auto drift = testing::TrueDrift(c, W, false);
+  int violations = 0, excursions = 0;
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const auto xs = testing::FlyRelay(c, *drift, W, seed, 60.0).excursions;
+    excursions += static_cast<int>(xs.size());
+    violations += Violations(xs, c);
+  }
+  EXPECT_GT(excursions, 0);
   EXPECT_GT(violations, 0);
 }
 
 TEST(RelaySimulation, BitIdenticalPerSeed) {
   const RelayDesignConfig c = testing::RelayConfig(true);
-  const RelayRun a = Fly(c, true, 7, 30.0), b = Fly(c, true, 7, 30.0), other = Fly(c, true, 8, 30.0);
-  EXPECT_EQ(a.result.series.values, b.result.series.values);
-  EXPECT_NE(a.result.series.values, other.result.series.values);
+  const auto drift = testing::TrueDrift(c, testing::TrueWeights(c.basis.neurons + 1), true);
+  const SimulationResult a = Simulated(c, *drift, 7, 30.0), b = Simulated(c, *drift, 7, 30.0),
+                         other = Simulated(c, *drift, 8, 30.0);
+  EXPECT_EQ(a.series.values, b.series.values);
+  EXPECT_NE(a.series.values, other.series.values);
 }
 
 }  // namespace
