@@ -9,3 +9,7 @@ dwell_add_test(supervisor_parts_test SOURCES supervisor_parts_test.cpp DEPENDS d
 dwell_add_test(supervisor_test_design_test SOURCES test_design_test.cpp DEPENDS dwell::supervisor dwell::scenario dwell::sim)
 target_compile_definitions(supervisor_test_design_test PRIVATE DWELL_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")
 dwell_add_test(supervisor_unicycle_design_test SOURCES unicycle_design_test.cpp DEPENDS dwell::supervisor dwell::theory)
+# chapter 5's relay design (replaces the allocation functions: its own executable; the §5.5 setup
+# compiled with it)
+dwell_add_test(supervisor_relay_design_test SOURCES relay_design_test.cpp ../support/relay_setup.cpp
+  DEPENDS dwell::supervisor dwell::sim dwell::learning dwell::regions dwell::planning)
