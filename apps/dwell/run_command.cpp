@@ -30,7 +30,8 @@ void PrintSummary(std::ostream& out, const scenario::Scenario& s, const sim::Sim
                   const std::string& dir) {
   const sim::Metrics& m = result.metrics;
   // What the condition bounds, from the condition registry (theory/online_condition.hpp).
-  const supervisor::DwellPolicy policy(s.supervisor.PolicyConfig());
+  const supervisor::Supervisor supervisor = scenario::MakeSupervisor(s);
+  const supervisor::DwellPolicy& policy = supervisor.policy();
   const theory::OnlineForm& form = policy.form();
   if (result.divergence.diverged) {
     // Its metrics are those of a run cut short by non-finite values: no line of them, so none reads as a result.
@@ -47,7 +48,7 @@ void PrintSummary(std::ostream& out, const scenario::Scenario& s, const sim::Sim
   out << fmt::format("  mean time outside / inside  {:.3f} s / {:.3f} s (ratio {:.2f})\n", m.mean_outside_s,
                      m.mean_inside_s, m.time_outside_inside_ratio);
   out << fmt::format("  share of max dwell on path  {:.1f} %\n", 100.0 * m.path_share_of_max_dwell);
-  const bool lyapunov = form.bounded == theory::BoundedQuantity::kLyapunovValue;
+  const bool lyapunov = form.bounded != theory::BoundedQuantity::kTrackingError;  // V_σ (ch. 3, ch. 2) or ‖e‖ (ch. 4)
   const char* unit = lyapunov ? "" : " m";  // V_σ in m², printed bare as the text does; ‖e‖ in m
   out << fmt::format("  peak {:<23}{:.4g}{} ({} = {:.4g}{}, {:.1f} % of it)\n",
                      fmt::format("{} outside F", lyapunov ? "V" : "|e|"), m.peak_bounded_value, unit,
@@ -55,6 +56,10 @@ void PrintSummary(std::ostream& out, const scenario::Scenario& s, const sim::Sim
   out << fmt::format("  peak / RMS |e|              {:.4g} / {:.4g} m\n", m.peak_e, m.rms_e);
   out << fmt::format("  violations                  {} (bound {}, threshold {}, late re-entry {})\n", m.violations(),
                      m.bound_violation_cycles, m.threshold_violations, m.late_reentries);
+  if (result.saturation) {
+    out << fmt::format("  commands limited by the base {} ticks (|v1| {}, |v2| {}, wheels {})\n", result.saturation->ticks,
+                       result.saturation->linear, result.saturation->angular, result.saturation->wheel);
+  }
   out << fmt::format("results in {}\n", dir);
 }
 

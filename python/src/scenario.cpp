@@ -35,6 +35,7 @@ void InitScenario(py::module_& m) {
       .def_readonly("source", &Scenario::source, "file path, or the built-in's name + '.yaml'")
       .def_readonly("yaml", &Scenario::yaml, "the scenario after overrides (saved as scenario.yaml)")
       .def_readonly("dim", &Scenario::dim)
+      .def_readonly("design", &Scenario::design, "the design: chapter3, chapter4-observer, chapter4-reset or chapter2")
       .def_property_readonly("plant", [](const Scenario& s) { return std::const_pointer_cast<models::Drift>(s.plant); },
                              "the true plant")
       .def_property_readonly("model", [](const Scenario& s) { return std::const_pointer_cast<models::Drift>(s.model); },
@@ -43,15 +44,16 @@ void InitScenario(py::module_& m) {
                              [](const Scenario& s) { return std::const_pointer_cast<regions::Region>(s.region); })
       .def_property_readonly("path", [](const Scenario& s) { return std::const_pointer_cast<planning::Path>(s.path); })
       .def_property_readonly("supervisor", [](const Scenario& s) { return s.supervisor; },
-                             "SupervisorConfig (a copy): build a Supervisor from it to step by hand")
+                             "SupervisorConfig (a copy) of a holonomic design (chapters 3, 4): build a Supervisor\n"
+                             "from it to step by hand; make_supervisor() serves every design")
       .def_property_readonly("simulation", [](const Scenario& s) { return s.simulation; }, "SimulationConfig (a copy)")
       .def_readonly("x0", &Scenario::x0)
       .def_readonly("x_hat0", &Scenario::x_hat0)
       .def_property_readonly("metadata", [](const Scenario& s) { return JsonToPython(s.metadata); },
                              "geometry, bounds and design (summary.json without metrics)")
       .def(
-          "make_supervisor", [](const Scenario& s) { return supervisor::Supervisor(s.supervisor); },
-          "A fresh Supervisor with this scenario's configuration (call reset(0, x_hat0) before stepping).")
+          "make_supervisor", [](const Scenario& s) { return scenario::MakeSupervisor(s); },
+          "A fresh Supervisor with this scenario's design (call reset(0, x_hat0) before stepping).")
       .def(
           "run",
           [](const Scenario& s) {

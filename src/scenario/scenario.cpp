@@ -17,46 +17,54 @@
 #include "dwell/regions/union.hpp"
 #include "dwell/scenario/yaml_reader.hpp"
 #include "field_archive.hpp"
+#include "scenario_sections.hpp"
 #include "dwell/sim/disturbance.hpp"
 #include "dwell/sim/run_output.hpp"
 
 namespace dwell::scenario {
+namespace detail {
+
+sim::DisturbanceConfig ReadDisturbance(YamlReader r, int n, double control_period_s) {
+  sim::DisturbanceConfig d;
+  d.kind = sim::ParseDisturbanceKind(
+      r.Choice("kind", {"none", "uniform", "truncated_normal", "norm_bounded"}, std::string("none")));
+  d.period_s = AutoOrNumber(r, "period_s", "> 0").value_or(control_period_s);
+  d.scale = r.Number("scale", 1.0, ">= 0");
+  switch (d.kind) {
+    case sim::DisturbanceKind::kNone: break;
+    case sim::DisturbanceKind::kUniform:
+      d.low = r.Vector("low", n);
+      d.high = r.Vector("high", n);
+      break;
+    case sim::DisturbanceKind::kTruncatedNormal:
+      d.mean = r.Vector("mean", n, Vec::Zero(n));
+      d.sigma = r.Number("sigma", std::nullopt, "> 0");
+      d.bound = r.Number("bound", std::nullopt, "> 0");
+      break;
+    case sim::DisturbanceKind::kNormBounded: d.bound = r.Number("bound", std::nullopt, ">= 0"); break;
+  }
+  if (auto error = d.Validate(n); !error.empty()) r.Fail("kind", "disturbance." + error);
+  r.RejectUnknownKeys();
+  return d;
+}
+
+}  // namespace detail
+
 namespace {
 
 using detail::AutoOrNumber;
 using detail::Components;
+using detail::ReadDisturbance;
+using detail::ReadSection;
+using detail::SectionJson;
+using detail::SerializeOdometry;
+using detail::SerializeOutput;
+using detail::SerializeSensor;
+using detail::SerializeTiming;
+using detail::Within;
 
 constexpr std::array<std::pair<supervisor::MinDwellClock, std::string_view>, 2> kMinDwellClockNames{
     {{supervisor::MinDwellClock::kPhysicalEntry, "physical_entry"}, {supervisor::MinDwellClock::kEndOfReturn, "end_of_return"}}};
-
-// The sections whose keys are field descriptions (config_field.hpp), in reading
-// order. One description drives YAML reading, the run metadata and the tables
-// of docs/SCENARIOS.md (KeyTables); the struct's values when visited are the defaults.
-
-/// timing: the control period and the true plant's integrator.
-template <class Archive>
-void SerializeTiming(Archive& a, sim::SimulationConfig& c) {
-  a.In("SimulationConfig").Visit(MakeField("control_period_s", &c.control_period_s).Required().Rule("> 0").Meaning(
-      "controller and estimator tick (sampled-data software)"));
-  c.plant.Serialize(&a.In("PlantSettings"));
-}
-
-template <class Archive>
-void SerializeSensor(Archive& a, sim::SensorConfig& c) {
-  c.Serialize(&a.In("SensorConfig"));
-}
-
-template <class Archive>
-void SerializeOdometry(Archive& a, sim::OdometryConfig& c) {
-  c.Serialize(&a.In("OdometryConfig"));
-}
-
-/// output: what the run directory keeps.
-template <class Archive>
-void SerializeOutput(Archive& a, sim::SimulationConfig& c) {
-  a.In("SimulationConfig").Visit(MakeField("record_every", &c.record_every).Rule(">= 1").Meaning(
-      "keep every k-th tick in timeseries.csv; metrics always use every tick"));
-}
 
 /// planner: the switching / auxiliary trajectory and the supervisor's clocks.
 template <class Archive>
@@ -92,39 +100,6 @@ planning::SwitchingTrajectoryOptions ScenarioPlannerDefaults() {
   o.intermediate_components = {0, 1};
   o.min_inside_duration_s = 0.05;
   return o;
-}
-
-/// Reads a section of field descriptions from `reader` and rejects its unknown keys.
-template <class Describe>
-void ReadSection(YamlReader reader, int dim, Describe&& describe) {
-  detail::YamlArchive archive(reader, dim);
-  describe(archive);
-  reader.RejectUnknownKeys();
-}
-
-/// The section's values as JSON (the run metadata).
-template <class Describe>
-nlohmann::json SectionJson(Describe&& describe) {
-  nlohmann::json out = nlohmann::json::object();
-  detail::JsonArchive archive(out);
-  describe(archive);
-  return out;
-}
-
-
-/// Runs `build`; a std::invalid_argument from a constructor becomes an error
-/// at `key` of `reader` (file and line).
-template <class F>
-auto Within(YamlReader& reader, const std::string& key, F&& build) {
-  try {
-    return build();
-  } catch (const InvalidParameter& e) {
-    const std::string what = e.what();
-    if (what.find(reader.file() + ":") == 0) throw;
-    reader.Fail(key, fmt::format("{}: {}", reader.Dotted(key), what));
-  } catch (const std::invalid_argument& e) {
-    reader.Fail(key, fmt::format("{}: {}", reader.Dotted(key), e.what()));
-  }
 }
 
 std::shared_ptr<const models::Drift> ReadDrift(YamlReader r, int n) {
@@ -224,34 +199,22 @@ planning::PathPtr ReadPath(YamlReader r, int n, nlohmann::json& geometry) {
   return path;
 }
 
-sim::DisturbanceConfig ReadDisturbance(YamlReader r, int n, double control_period_s) {
-  sim::DisturbanceConfig d;
-  d.kind = sim::ParseDisturbanceKind(
-      r.Choice("kind", {"none", "uniform", "truncated_normal", "norm_bounded"}, std::string("none")));
-  d.period_s = AutoOrNumber(r, "period_s", "> 0").value_or(control_period_s);
-  d.scale = r.Number("scale", 1.0, ">= 0");
-  switch (d.kind) {
-    case sim::DisturbanceKind::kNone: break;
-    case sim::DisturbanceKind::kUniform:
-      d.low = r.Vector("low", n);
-      d.high = r.Vector("high", n);
-      break;
-    case sim::DisturbanceKind::kTruncatedNormal:
-      d.mean = r.Vector("mean", n, Vec::Zero(n));
-      d.sigma = r.Number("sigma", std::nullopt, "> 0");
-      d.bound = r.Number("bound", std::nullopt, "> 0");
-      break;
-    case sim::DisturbanceKind::kNormBounded: d.bound = r.Number("bound", std::nullopt, ">= 0"); break;
-  }
-  if (auto error = d.Validate(n); !error.empty()) r.Fail("kind", "disturbance." + error);
-  r.RejectUnknownKeys();
-  return d;
+/// The designs the loader builds: the holonomic ones here (supervisor/designs/holonomic_design.hpp),
+/// chapter 2's unicycle in chapter2_scenario.cpp (IsChapter2).
+bool LoaderBuildsDesign(std::string_view design) {
+  return design == "chapter3" || design == "chapter4-observer" || design == "chapter4-reset" || design == "chapter2";
 }
 
-/// The designs this loader builds (supervisor/designs/holonomic_design.hpp). The registry also
-/// holds thm2.1, whose design (chapter 2's unicycle) has no scenario section yet.
-bool LoaderBuildsDesign(std::string_view design) {
-  return design == "chapter3" || design == "chapter4-observer" || design == "chapter4-reset";
+/// `design: chapter2`, or no design and `dwell.condition: thm2.1`: chapter 2's
+/// sections (chapter2_scenario.cpp). Read from the nodes without consuming a
+/// key, so that either reader names what is wrong.
+bool IsChapter2(const YAML::Node& root) {
+  const auto scalar_is = [](const YAML::Node& node, const char* value) {
+    return node && node.IsScalar() && node.Scalar() == value;
+  };
+  if (root["design"]) return scalar_is(root["design"], "chapter2");
+  const YAML::Node dwell = root["dwell"];
+  return dwell && dwell.IsMap() && scalar_is(dwell["condition"], "thm2.1");
 }
 
 /// The designs the registry's online conditions belong to, in the registry's order.
@@ -286,6 +249,10 @@ Scenario ParseScenario(const std::string& text, const std::string& source, const
   YamlReader r(root, source);
   s.name = r.FileName("name");  // it names the run directory: no path separator, no ".."
   s.description = r.String("description", "");
+  if (IsChapter2(root)) {
+    detail::ParseChapter2(r, s);
+    return s;
+  }
   const int n = s.dim = r.Integer("state_dim", std::nullopt, ">= 1");
   if (n > kMaxStateDim) r.Fail("state_dim", fmt::format("state_dim = {}; expected <= {}", n, kMaxStateDim));
 
@@ -330,7 +297,7 @@ Scenario ParseScenario(const std::string& text, const std::string& source, const
   sup.dwell.condition = supervisor::ParseDwellCondition(condition);
   // design: one of the registry's designs; absent, the condition's (every file before the key loads unchanged).
   const std::string_view condition_design = theory::OnlineFormOf(sup.dwell.condition).design;
-  const std::string design_name = r.Choice("design", DesignNames(), std::string(condition_design));
+  const std::string design_name = s.design = r.Choice("design", DesignNames(), std::string(condition_design));
   if (design_name != condition_design) {
     r.Fail("design", fmt::format("design = {}; dwell.condition {} belongs to design {}", design_name, condition,
                                  condition_design));
@@ -449,7 +416,7 @@ std::vector<std::pair<std::string, std::string>> KeyTables() {
   sim::SimulationConfig simulation;
   planning::SwitchingTrajectoryOptions planner = ScenarioPlannerDefaults();
   supervisor::SupervisorConfig supervisor;
-  return {
+  std::vector<std::pair<std::string, std::string>> tables{
       {"timing", table([&](auto& a) { SerializeTiming(a, simulation); })},
       {"sensor", table([&](auto& a) { SerializeSensor(a, simulation.sensor); })},
       {"odometry", table([&](auto& a) { SerializeOdometry(a, simulation.odometry); })},
@@ -458,6 +425,8 @@ std::vector<std::pair<std::string, std::string>> KeyTables() {
       {"estimator", table([&](auto& a) { SerializeEstimator(a, supervisor, false); })},
       {"controller", table([&](auto& a) { SerializeController(a, supervisor); })},
   };
+  for (auto& entry : detail::Chapter2KeyTables()) tables.push_back(std::move(entry));
+  return tables;
 }
 
 Scenario LoadScenario(const std::string& name_or_path, const std::vector<std::string>& overrides) {
@@ -480,8 +449,22 @@ Scenario LoadScenario(const std::string& name_or_path, const std::vector<std::st
   return ParseScenario(text.str(), name_or_path, overrides);
 }
 
+supervisor::Supervisor MakeSupervisor(const Scenario& scenario) {
+  if (scenario.unicycle) {
+    return supervisor::Supervisor(supervisor::MakeUnicycleDesign(scenario.unicycle->design),
+                                  scenario.unicycle->feedback_timeout_s);
+  }
+  return supervisor::Supervisor(scenario.supervisor);
+}
+
 sim::SimulationResult RunScenario(const Scenario& scenario) {
-  supervisor::Supervisor supervisor(scenario.supervisor);
+  supervisor::Supervisor supervisor = MakeSupervisor(scenario);
+  if (scenario.unicycle) {
+    // The base draws its slip from the run's seed (Stream::kWheelSlip): built per run.
+    const auto base = sim::MakeUnicyclePlant(scenario.unicycle->base, scenario.region, scenario.simulation.plant,
+                                             scenario.simulation.seed);
+    return sim::Simulate(scenario.simulation, *base, supervisor, scenario.x0, scenario.x_hat0);
+  }
   return sim::Simulate(scenario.simulation, *scenario.plant, *scenario.region, supervisor, scenario.x0, scenario.x_hat0);
 }
 

@@ -21,8 +21,12 @@ nlohmann::json DesignMetadata(const supervisor::Supervisor& supervisor) {
   const supervisor::Design& design = supervisor.design();
   const supervisor::DwellPolicy& policy = supervisor.policy();
   const theory::OnlineForm& form = policy.form();
-  const bool lyapunov = form.bounded == theory::BoundedQuantity::kLyapunovValue;
-  const char* threshold_quantity = form.threshold_quantity == theory::ThresholdQuantity::kLyapunovValue ? "V"
+  // V_σ: chapter 3's, or chapter 2's with the design's V1 (2-32); else a norm.
+  const bool lyapunov = form.bounded == theory::BoundedQuantity::kLyapunovValue ||
+                        form.bounded == theory::BoundedQuantity::kDesignLyapunovValue;
+  const bool threshold_on_V = form.threshold_quantity == theory::ThresholdQuantity::kLyapunovValue ||
+                              form.threshold_quantity == theory::ThresholdQuantity::kDesignLyapunovValue;
+  const char* threshold_quantity = threshold_on_V ? "V"
                                    : form.threshold_quantity == theory::ThresholdQuantity::kEstimatedTrackingError
                                        ? "e_hat"
                                        : "none";
@@ -149,6 +153,11 @@ nlohmann::json RunSummary(const SimulationResult& result, const nlohmann::json& 
   summary["source_commit"] = std::string(SourceCommit());
   summary["scenario_sha256"] = Sha256Hex(scenario_yaml);
   summary["metrics"] = MetricsToJson(result.metrics);
+  if (result.saturation) {
+    // Ticks whose command the base limited: the design assumed it applied (a hypothesis, counted).
+    const SaturationCounts& c = *result.saturation;
+    summary["saturation"] = {{"ticks", c.ticks}, {"linear", c.linear}, {"angular", c.angular}, {"wheel", c.wheel}};
+  }
   return summary;
 }
 

@@ -291,6 +291,7 @@ SimulationResult Simulate(const SimulationConfig& config, UnicyclePlant& plant, 
   result.metrics.rejected_odometry = last.rejected_odometry;
   result.metrics.invalid_ticks = last.invalid_ticks;
   result.divergence = divergence;
+  result.saturation = plant.saturation();
   return result;
 }
 

@@ -1,3 +1,4 @@
 dwell_add_test(scenario_test SOURCES scenario_test.cpp yaml_reader_test.cpp DEPENDS dwell::scenario)
 dwell_add_test(sweep_test SOURCES sweep_test.cpp DEPENDS dwell::scenario dwell_cli)
 target_compile_definitions(scenario_test PRIVATE DWELL_SCENARIOS_DOC="${PROJECT_SOURCE_DIR}/docs/SCENARIOS.md")
+dwell_add_test(scenario_chapter2_test SOURCES chapter2_scenario_test.cpp DEPENDS dwell::scenario)

@@ -34,13 +34,19 @@ std::string ErrorWith(const std::vector<std::string>& overrides, const std::stri
 }
 
 TEST(Scenario, EveryBuiltinLoadsWithItsDocumentedDesign) {
-  ASSERT_EQ(BuiltinScenarios().size(), 4u);
+  ASSERT_EQ(BuiltinScenarios().size(), 6u);
   for (const auto& b : BuiltinScenarios()) {
     SCOPED_TRACE(std::string(b.name));
     const Scenario s = ParseScenario(std::string(b.text), std::string(b.name) + ".yaml");
     EXPECT_EQ(s.name, b.name);
     EXPECT_FALSE(s.description.empty());
     EXPECT_TRUE(s.region->Contains(s.x0));
+    EXPECT_EQ(s.metadata.at("design"), s.design);
+    if (s.design == "chapter2") {  // tests/scenario/chapter2_scenario_test.cpp
+      EXPECT_TRUE(s.unicycle.has_value());
+      continue;
+    }
+    EXPECT_FALSE(s.unicycle.has_value());
     EXPECT_EQ(s.supervisor.trajectory->dim(), s.dim);
   }
 }
@@ -84,7 +90,7 @@ TEST(Scenario, DesignInconsistentWithTheConditionIsOneLineAtTheDesignKey) {
   EXPECT_NE(observer.find("design = chapter4-observer; dwell.condition thm3.1 belongs to design chapter3"), std::string::npos)
       << observer;
   const std::string unknown = ErrorWith({"design=chapter9"});
-  EXPECT_NE(unknown.find("design = chapter9; expected one of: chapter3, chapter4-observer, chapter4-reset"),
+  EXPECT_NE(unknown.find("design = chapter9; expected one of: chapter2, chapter3, chapter4-observer, chapter4-reset"),
             std::string::npos)
       << unknown;
   EXPECT_EQ(ErrorWith({"design=chapter3"}), "(loaded)");
@@ -124,7 +130,7 @@ TEST(Scenario, OutOfRangeWrongTypeAndMissingValuesAreOneLineErrors) {
   const std::string type = ErrorWith({"region.radius=big"});
   EXPECT_NE(type.find("region.radius = big; expected a finite number"), std::string::npos) << type;
   const std::string choice = ErrorWith({"dwell.condition=thm9"});
-  EXPECT_NE(choice.find("dwell.condition = thm9; expected one of: thm3.1, rem3.1"), std::string::npos) << choice;
+  EXPECT_NE(choice.find("dwell.condition = thm9; expected one of: thm2.1, thm3.1, rem3.1"), std::string::npos) << choice;
   const std::string vt = ErrorWith({"dwell.V_T=0.3"});
   EXPECT_NE(vt.find("V_T = 0.3 must be < V_M = 0.2025"), std::string::npos) << vt;
   const std::string size = ErrorWith({"initial.x=[0, 0]"});
@@ -265,7 +271,7 @@ TEST(Scenario, NotYamlAndNoSuchScenario) {
     LoadScenario("no-such-scenario");
     ADD_FAILURE() << "loaded";
   } catch (const InvalidParameter& e) {
-    EXPECT_NE(std::string(e.what()).find("built-in: ch3-quadcopter, ch3-sim, ch4-observer, ch4-reset"),
+    EXPECT_NE(std::string(e.what()).find("built-in: ch2-certified, ch2-sim, ch3-quadcopter, ch3-sim, ch4-observer, ch4-reset"),
               std::string::npos)
         << e.what();
   }

@@ -10,6 +10,7 @@
 /// every key.
 
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <utility>
@@ -22,9 +23,19 @@
 #include "dwell/planning/switching_trajectory.hpp"
 #include "dwell/regions/region.hpp"
 #include "dwell/sim/simulation.hpp"
+#include "dwell/sim/unicycle_plant.hpp"
+#include "dwell/supervisor/designs/unicycle_design.hpp"
 #include "dwell/supervisor/supervisor.hpp"
 
 namespace dwell::scenario {
+
+/// Chapter 2's parts (`design: chapter2`): the differential-drive base the
+/// simulator integrates and the unicycle design the supervisor runs.
+struct UnicycleParts {
+  sim::UnicycleBaseConfig base;            ///< section `plant` (kind: unicycle)
+  supervisor::UnicycleDesignConfig design; ///< path, controller, estimator, dwell
+  double feedback_timeout_s = 0.0;         ///< the supervisor's (planner.feedback_timeout_s)
+};
 
 struct Scenario {
   std::string name;
@@ -32,11 +43,15 @@ struct Scenario {
   std::string source;  ///< file path, or "built-in NAME"
   std::string yaml;    ///< the scenario after --set overrides (saved as scenario.yaml)
   int dim = 0;
+  /// The design's name in the condition registry: "chapter3", "chapter4-observer", "chapter4-reset" or "chapter2".
+  std::string design;
+  /// The holonomic designs (chapters 3, 4): the drift of the true plant and the model's; null for chapter 2.
   std::shared_ptr<const models::Drift> plant;  ///< the true plant
   std::shared_ptr<const models::Drift> model;  ///< what the agent assumes
   regions::RegionPtr region;  ///< feedback region (membership); the planner holds its shaped view (supervisor.trajectory)
   planning::PathPtr path;
-  supervisor::SupervisorConfig supervisor;
+  supervisor::SupervisorConfig supervisor;  ///< the holonomic designs' (unused for chapter 2)
+  std::optional<UnicycleParts> unicycle;    ///< chapter 2's, set exactly when design == "chapter2"
   sim::SimulationConfig simulation;
   Vec x0, x_hat0;
   nlohmann::json metadata;  ///< geometry, bounds and design, for summary.json and the report
@@ -55,11 +70,16 @@ Scenario LoadScenario(const std::string& name_or_path, const std::vector<std::st
 
 /// The key tables of docs/SCENARIOS.md for the sections read from field
 /// descriptions (config_field.hpp): {section, Markdown table} for timing,
-/// sensor, odometry, output and planner, in that order. Reading, the run
+/// sensor, odometry, output, planner, estimator and controller, then chapter 2's
+/// ("chapter2 plant", "chapter2 region", "chapter2 controller", "chapter2 estimator",
+/// "chapter2 planner"), in that order. Reading, the run
 /// metadata and these tables come from the same descriptions.
 std::vector<std::pair<std::string, std::string>> KeyTables();
 
-/// Builds the supervisor and runs the simulation.
+/// The supervisor the scenario's agent runs (its design, freshly reset).
+supervisor::Supervisor MakeSupervisor(const Scenario& scenario);
+
+/// Builds the supervisor (and for chapter 2 the base, seeded) and runs the simulation.
 sim::SimulationResult RunScenario(const Scenario& scenario);
 
 }  // namespace dwell::scenario

@@ -16,6 +16,7 @@
 /// before anything is reserved (Validate, CheckRunSize).
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -107,6 +108,9 @@ struct SimulationResult {
   std::vector<Cycle> cycles;
   Metrics metrics;
   Divergence divergence;  ///< diverged == false for a run that reached duration_s
+  /// Chapter 2's base: how often it limited the command (summary.json
+  /// "saturation"); absent for the holonomic plant, which has no limits.
+  std::optional<SaturationCounts> saturation;
 };
 
 /// Runs the closed loop from x(0) = x0 with the supervisor reset to x̂(0) = x_hat0,
