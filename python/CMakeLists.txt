@@ -34,6 +34,10 @@ target_link_libraries(_dwell PRIVATE dwell::scenario dwell::sim dwell::superviso
                                      dwell::estimation dwell::regions dwell::models dwell::theory
                                      nlohmann_json::nlohmann_json)
 target_compile_definitions(_dwell PRIVATE DWELL_VERSION="${PROJECT_VERSION}")
+# The bindings' own code at -O1 (a quarter less compile time than -O3, as the
+# tests): what they call runs in the layer libraries, built with the preset's
+# flags, and with -ffp-contract=off the level does not change a result.
+target_compile_options(_dwell PRIVATE $<$<CONFIG:Release>:-O1>)
 set_target_properties(_dwell PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python
   CXX_VISIBILITY_PRESET hidden

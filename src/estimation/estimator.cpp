@@ -4,6 +4,8 @@
 #include <cmath>
 #include <utility>
 
+#include <fmt/format.h>
+
 #include "dwell/estimation/update_laws.hpp"
 #include "dwell/math/validate.hpp"
 

@@ -1,5 +1,7 @@
 #include "dwell/estimation/robustifying_term.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include "dwell/math/validate.hpp"
 
 namespace dwell::estimation {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "dwell/math/roots.hpp"
 #include "dwell/math/validate.hpp"
 

@@ -2,12 +2,12 @@
 // Test-local drifts and a true-plant integrator for the estimation and control
 // tests. The plant is integrated independently of the code under test: an
 // adaptive Dormand–Prince 5(4) stepper (Boost.Odeint) at tight tolerances,
-// not the fixed-step RK4 the estimator uses.
+// not the fixed-step RK4 the estimator uses. The integrator and the
+// eigen-decompositions are compiled once (test_support.cpp, library
+// dwell_test_support): instantiated in each test they cost seconds of compile time.
 
-#include <Eigen/Eigenvalues>
-#include <boost/numeric/odeint.hpp>
-#include <boost/numeric/odeint/external/eigen/eigen.hpp>
 #include <cmath>
+#include <functional>
 #include <random>
 #include <string>
 #include <utility>
@@ -21,10 +21,7 @@ namespace dwell::testing {
 /// largest |eigenvalue|).
 class LinearTestDrift final : public models::Drift {
  public:
-  explicit LinearTestDrift(Mat A) : A_(std::move(A)) {
-    const Eigen::SelfAdjointEigenSolver<Mat> eig(A_, Eigen::EigenvaluesOnly);
-    lipschitz_ = eig.eigenvalues().cwiseAbs().maxCoeff();
-  }
+  explicit LinearTestDrift(Mat A);
   int dim() const override { return static_cast<int>(A_.rows()); }
   void Evaluate(const Vec& x, double /*t*/, Vec& f) const override { f = A_ * x; }
   double LipschitzConstant() const override { return lipschitz_; }
@@ -66,25 +63,14 @@ class ZeroTestDrift final : public models::Drift {
   int dim_;
 };
 
-namespace odeint = boost::numeric::odeint;
-using Dopri5 = odeint::runge_kutta_dopri5<Vec, double, Vec, double, odeint::vector_space_algebra>;
+/// The right-hand side ẋ = rhs(x, t) written into dxdt.
+using Rhs = std::function<void(const Vec& x, double t, Vec& dxdt)>;
 
 /// Integrates ẋ = rhs(x, t) over [t0, t1] adaptively (abs/rel tolerance 1e-12).
-template <class Rhs>
-void IntegrateAccurately(Rhs&& rhs, Vec& x, double t0, double t1) {
-  auto system = [&rhs](const Vec& state, Vec& dxdt, double t) { rhs(state, t, dxdt); };
-  odeint::integrate_adaptive(odeint::make_controlled(1e-12, 1e-12, Dopri5()), system, x, t0, t1, (t1 - t0) / 8.0);
-}
+void IntegrateAccurately(const Rhs& rhs, Vec& x, double t0, double t1);
 
 /// The true plant (3-1) over one tick: ẋ = f(x, t) + v + d with v and d held.
-inline void PlantTick(const models::Drift& plant, double t, double dt, const Vec& v, const Vec& d, Vec& x) {
-  IntegrateAccurately(
-      [&](const Vec& state, double time, Vec& dxdt) {
-        plant.Evaluate(state, time, dxdt);
-        dxdt += v + d;
-      },
-      x, t, t + dt);
-}
+void PlantTick(const models::Drift& plant, double t, double dt, const Vec& v, const Vec& d, Vec& x);
 
 /// A disturbance drawn uniformly from the ball ‖d‖ <= d_bar (seeded).
 inline Vec UniformInBall(std::mt19937_64& rng, int dim, double d_bar) {
@@ -104,11 +90,7 @@ inline Vec Adversarial(const Vec& e_tilde, double d_bar) {
 }
 
 /// exp(−K T) for symmetric K.
-inline Mat ExpNegative(const Mat& K, double T) {
-  const Eigen::SelfAdjointEigenSolver<Mat> eig(K);
-  const Vec decay = (-T * eig.eigenvalues()).array().exp().matrix();
-  return eig.eigenvectors() * decay.asDiagonal() * eig.eigenvectors().transpose();
-}
+Mat ExpNegative(const Mat& K, double T);
 
 inline Vec Vec3(double a, double b, double c) {
   Vec v(3);
