@@ -162,7 +162,7 @@ TEST(BudgetCli, ExampleCh5ExplorerGivesRemark51Time) {
   EXPECT_NEAR(j.at("max_outside_s").get<double>(), 29.850746268656716, 1e-12 * 29.850746268656716);
 }
 
-// Theorem 2.1, Section 2.5 gains with c = v_max = 0.7, d_bar = 0.05, V_M = 0.5, V_T = 0.005 (ch2-certified):
+// Theorem 2.1, Section 2.5 gains with c = v_max = 0.7, d_bar = 0.05, V_M = 0.5, V_T = 0.005:
 //   lambda_s = 2 min(0.2, 0.8, 1.2) = 0.4, lambda_u = 2.4, eps = 0.00125
 //   min inside  = ln(0.5/0.005)/0.4 = 11.512925464970228 s -> "11.513 s"
 //   max outside = ln((0.5 + 0.00125/2.4)/(0.005 + 0.00125/2.4))/2.4 = 1.8779668366051129 s -> "1.878 s"
@@ -186,13 +186,14 @@ TEST(BudgetCli, Thm21ExamplesMatchTheirHandValues) {
     double min_inside_s, max_outside_s, lambda_s, lambda_u, epsilon;
   };
   // ch2-sim: lambda_s = 2 min(10, 10, 20) = 20, lambda_u = 2 * 1 + 1 = 3, eps = 0.5 (1.5 sqrt 3)^2 = 3.375;
-  //   min = ln(100/1)/20 = 0.23025850929940457; max = ln((100 + 1.125)/(1 + 1.125))/3 = 1.2875285243340919.
+  //   min = ln(100/0.05)/20 = 0.38004512297710413; max = ln((100 + 1.125)/(0.05 + 1.125))/3 = 1.4850297425941779.
   // ch2-turtlebot: lambda_s = 0.4, lambda_u = 2.4, eps = 0.5 * 0.1^2 = 0.005;
   //   min = ln(1/0.01)/0.4 = 11.512925464970228; max = ln((1 + 0.005/2.4)/(0.01 + 0.005/2.4))/2.4 = 1.8408372302305781.
-  // ch2-certified: as kThm21Args.
-  for (const Example& e : {Example{"ch2-sim", 0.23025850929940457, 1.2875285243340919, 20.0, 3.0, 3.375},
+  // ch2-certified (the built-in scenario's k1 = k2 = 2, k3 = 4, c = 0.8): lambda_s = 4, lambda_u = 2.6, eps = 0.00125;
+  //   min = ln(0.5/0.005)/4 = 1.151292546497023; max = ln((0.5 + 0.00125/2.6)/(0.005 + 0.00125/2.6))/2.6 = 1.7362783512363533.
+  for (const Example& e : {Example{"ch2-sim", 0.38004512297710413, 1.4850297425941779, 20.0, 3.0, 3.375},
                            Example{"ch2-turtlebot", 11.512925464970228, 1.8408372302305781, 0.4, 2.4, 0.005},
-                           Example{"ch2-certified", 11.512925464970228, 1.8779668366051129, 0.4, 2.4, 0.00125}}) {
+                           Example{"ch2-certified", 1.151292546497023, 1.7362783512363533, 4.0, 2.6, 0.00125}}) {
     SCOPED_TRACE(e.name);
     const Result r = RunCli({"budget", "--example", e.name, "--json"});
     ASSERT_EQ(r.code, kOk) << r.err;
@@ -540,8 +541,8 @@ TEST(DwellBinary, Thm21ExampleCh2SimTable) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err, "");
   EXPECT_TRUE(Contains(r.out, "[thm2.1]")) << r.out;
-  EXPECT_TRUE(Contains(r.out, "0.230 s")) << r.out;  // ln(100)/20 = 0.23025850929940457
-  EXPECT_TRUE(Contains(r.out, "1.288 s")) << r.out;  // ln(101.125/2.125)/3 = 1.2875285243340919
+  EXPECT_TRUE(Contains(r.out, "0.380 s")) << r.out;  // ln(100/0.05)/20 = 0.38004512297710413
+  EXPECT_TRUE(Contains(r.out, "1.485 s")) << r.out;  // ln(101.125/1.175)/3 = 1.4850297425941779
 }
 
 TEST(DwellBinary, Thm21FlagsJson) {

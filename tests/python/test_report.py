@@ -166,6 +166,19 @@ def test_figures_follow_the_metadata_not_the_name(copy_run: Callable[..., Path])
     assert "camera-cone" in text
 
 
+def test_chapter2_draws_the_landmark_the_camera_and_the_bezier_path(reported: Callable[[str], Path]) -> None:
+    """Figs 2-2, 2-5: the top-down view of a unicycle run shows the landmark and the camera's cones,
+    the Bézier reference is drawn, and nothing of chapter 2 is left as a 'not drawn' note."""
+    directory = reported("ch2-certified")
+    text = (directory / "report.html").read_text()
+    assert "Star: the landmark" in text
+    assert "the reference q_d (2-6)" in text
+    assert "not drawn" not in text and "could not be drawn" not in text
+    summary = json.loads((directory / "summary.json").read_text())
+    assert summary["bounded_quantity"] == "V" and summary["threshold_quantity"] == "V"  # V_σ (2-32)
+    assert summary["saturation"]["ticks"] == 0
+
+
 def test_figures_are_skipped_not_failed_when_the_run_lacks_what_they_need(copy_run: Callable[..., Path]) -> None:
     directory = copy_run("ch3-sim")
     summary = json.loads((directory / "summary.json").read_text())

@@ -238,7 +238,7 @@ TEST(EveryCondition, CasesCoverEveryCondition) {
 // Theorem 2.1
 // ---------------------------------------------------------------------------
 
-/// The ch2-certified example: the Section 2.5 gains, c = v_max = 0.7 m/s, d_bar = 0.05, V_M = 0.5, V_T = 0.005.
+/// The Section 2.5 gains within Theorem 2.1, c = v_max = 0.7 m/s, d_bar = 0.05, V_M = 0.5, V_T = 0.005.
 const ParameterValues kThm21{{"k1", 0.2},     {"k2", 0.8},  {"k3", 1.2},   {"c", 0.7},
                              {"d_bar", 0.05}, {"V_M", 0.5}, {"V_T", 0.005}};
 

@@ -207,7 +207,7 @@ TEST(Thm21AgainstIntegration, MaxDwellIsTheCrossingOfVMAndTheBoundIsTheSolution)
   const std::vector<Thm21Case> cases = {
       {"ch2-sim", 10.0, 10.0, 20.0, 1.0, 1.5 * std::sqrt(3.0), 100.0, 1.0},
       {"ch2-turtlebot", 0.2, 0.8, 1.2, 0.7, 0.1, 1.0, 0.01},
-      {"ch2-certified", 0.2, 0.8, 1.2, 0.7, 0.05, 0.5, 0.005},
+      {"ch2.5-within-thm2.1", 0.2, 0.8, 1.2, 0.7, 0.05, 0.5, 0.005},
       {"no-disturbance", 1.0, 2.0, 3.0, 0.0, 0.0, 2.0, 0.1},
   };
   for (const Thm21Case& c : cases) {

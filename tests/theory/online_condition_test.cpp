@@ -22,7 +22,7 @@ namespace {
 
 const OnlineForm& Thm21() { return OnlineFormOf(DwellCondition::kThm21); }
 
-/// The ch2-certified robot: Section 2.5 gains, c = v_max = 0.7 m/s, d_bar = 0.05, V_M = 0.5, V_T = 0.005.
+/// The Section 2.5 robot within Theorem 2.1: its gains, c = v_max = 0.7 m/s, d_bar = 0.05, V_M = 0.5, V_T = 0.005.
 OnlineConstants CertifiedConstants() {
   OnlineConstants k;
   k.rates = Thm21().rates({0.2, 1.2, 0.7, 0.05, 0.8});  // k1, k3, c, d_bar, k2

@@ -262,8 +262,11 @@ def _trajectory_caption(run: Run) -> str:
         parts.append(f"Grey: the feedback region ({region}).")
     if path:
         parts.append(f"Dotted: the desired path ({path}).")
-    parts.append("Blue: the " + ("switching" if run.design.startswith("chapter3") else "auxiliary") +
-                 " trajectory; the agent's path is green while it has feedback and red while it has none "
+    reference = ("the switching trajectory" if run.design.startswith("chapter3")
+                 else "the reference q_d (2-6)" if run.design == "chapter2" else "the auxiliary trajectory")
+    if run.design == "chapter2":
+        parts.append("Star: the landmark; grey cones: the camera's view at nine poses.")
+    parts.append(f"Blue: {reference}; the agent's path is green while it has feedback and red while it has none "
                  "(mode as the supervisor knows it); circle: start, square: end.")
     return " ".join(parts)
 

@@ -165,6 +165,47 @@ def draw_polyline_path(ctx: LayerContext, g: Dict[str, Any]) -> bool:
     return True
 
 
+@register_region_shape("field_of_view")
+def draw_field_of_view(ctx: LayerContext, g: Dict[str, Any]) -> bool:
+    """Chapter 2 (Figs 2-2, 2-5): the landmark l, and the camera's cone (±φ/2 about the camera axis
+    θ + θ_cam) at a few poses of the agent; the region lives on the pose (x, y, θ), not in the plane."""
+    if list(ctx.plane) != [0, 1]:
+        return False
+    lx, ly = float(g["landmark_x_m"]), float(g["landmark_y_m"])
+    half = 0.5 * float(g["viewing_angle_rad"])
+    offset = float(g.get("camera_offset_rad", 0.0))
+    ctx.ax.plot(lx, ly, linestyle="none", marker="*", markersize=13, color=style.REGION_EDGE, zorder=6)
+    ctx.add_handle(Line2D([], [], linestyle="none", marker="*", markersize=11, color=style.REGION_EDGE, label="landmark $l$"))
+    ctx.extent.append(np.array([[lx, ly]]))
+    block = ctx.run.series.block("x")
+    if block is not None and block.shape[1] >= 3 and len(block):
+        poses = block[np.linspace(0, len(block) - 1, 9).astype(int)]
+        span = float(np.ptp(np.vstack((block[:, :2], [[lx, ly]])), axis=0).max()) or 1.0
+        reach = float(g.get("max_range_m", 0.0)) or 0.15 * span
+        for x, y, theta in poses[:, :3]:
+            axis = theta + offset
+            a = np.linspace(axis - half, axis + half, 25)
+            cone = np.vstack(([x, y], np.column_stack((x + reach * np.cos(a), y + reach * np.sin(a))), [x, y]))
+            ctx.ax.add_patch(Polygon(cone, closed=True, facecolor=style.REGION_FACE, edgecolor=style.REGION_EDGE,
+                                     linewidth=0.6, alpha=0.7, zorder=0.3))
+        ctx.add_handle(Patch(facecolor=style.REGION_FACE, edgecolor=style.REGION_EDGE, label="camera's view (sampled poses)"))
+    return False  # not a region patch in the plane: the caller's legend entry would mislead
+
+
+@register_path_shape("bezier")
+def draw_bezier_path(ctx: LayerContext, g: Dict[str, Any]) -> bool:
+    """Chapter 2's reference (2-6): cubic Bézier segments, with their control points."""
+    if list(ctx.plane) != [0, 1]:
+        return False
+    s = np.linspace(0.0, 1.0, 101)[:, None]
+    for seg in g["segments"]:
+        p0, p1, p2, p3 = (np.asarray(p, dtype=float) for p in seg["control_points"])
+        pts = (1 - s) ** 3 * p0 + 3 * (1 - s) ** 2 * s * p1 + 3 * (1 - s) * s ** 2 * p2 + s ** 3 * p3
+        ctx.ax.plot(pts[:, 0], pts[:, 1], zorder=2, **style.LINE["desired"])
+        ctx.extent.append(pts)
+    return True
+
+
 # --- the layers ----------------------------------------------------------------
 
 
@@ -198,9 +239,12 @@ def desired_path_layer(ctx: LayerContext) -> None:
 
 
 def reference_label(run: Run) -> str:
-    """Chapter 3 calls x_σ the switching trajectory x̄_d (3-24); chapter 4 the auxiliary trajectory (4-20)."""
+    """Chapter 3 calls x_σ the switching trajectory x̄_d (3-24); chapter 4 the auxiliary trajectory (4-20);
+    chapter 2's x_σ is the reference q_d of the path (2-6)."""
     if run.design.startswith("chapter3"):
         return r"switching trajectory $\bar{x}_d$"
+    if run.design == "chapter2":  # no switching trajectory: the reference is the path itself (2-6)
+        return r"reference $q_d$"
     return r"auxiliary trajectory $x_\sigma$"
 
 
