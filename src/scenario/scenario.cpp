@@ -344,7 +344,7 @@ Scenario ParseScenario(const std::string& text, const std::string& source, const
     SerializeEstimator(archive, sup, reset);
   }
   // k2 > c (Theorem 3.1) or k_ẽ > c (Section 4.5), with c = dwell.lipschitz read above.
-  if (auto error = supervisor::CheckObserverGain(sup.dwell.condition, sup.observer.gain, sup.dwell.lipschitz);
+  if (auto error = supervisor::CheckObserverGain(sup.dwell.condition, sup.observer.gain, sup.dwell.lipschitz, "estimator.gain");
       !reset && !error.empty()) {
     estimator.Fail("gain", error);
   }

@@ -250,14 +250,14 @@ TEST(Scenario, EachGainIsRejectedAtItsOwnKey) {
   // The observer gain must exceed the model's Lipschitz constant c = 0.5 (Theorem 3.1), at estimator.gain.
   EXPECT_EQ(ErrorWith({"estimator.gain=0.3"}, ch3),
             "ch3.yaml:" + std::to_string(LineIn(ch3, "estimator", "gain")) +
-                ": observer_gain = 0.3; expected > lipschitz constant c = 0.5 (Theorem 3.1)");
+                ": estimator.gain = 0.3; expected > lipschitz constant c = 0.5 (Theorem 3.1)");
   EXPECT_EQ(ErrorWith({"controller.gain=0"}, ch3),
             "ch3.yaml:" + std::to_string(LineIn(ch3, "controller", "gain")) + ": controller.gain = 0; expected > 0");
   // Chapter 4 (Section 4.5): c from dwell.lipschitz; and e_M >= 2 ê_T (Section 4.3) at dwell.e_M.
   const std::string ch4 = Builtin("ch4-observer");
   EXPECT_EQ(ErrorWith({"dwell.lipschitz=5"}, ch4),
             "ch3.yaml:" + std::to_string(LineIn(ch4, "estimator", "gain")) +
-                ": observer_gain = 4; expected > lipschitz constant c = 5 (Section 4.5)");
+                ": estimator.gain = 4; expected > lipschitz constant c = 5 (Section 4.5)");
   EXPECT_EQ(ErrorWith({"dwell.ehat_T=0.5"}, ch4),
             "ch3.yaml:" + std::to_string(LineIn(ch4, "dwell", "e_M")) +
                 ": e_M = 0.9; expected >= 2 ehat_T = 1 (Section 4.3)");
