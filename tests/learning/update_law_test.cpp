@@ -13,6 +13,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
+
 #include <cmath>
 
 #include "dwell/learning/learner.hpp"
