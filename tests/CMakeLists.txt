@@ -3,6 +3,14 @@ find_package(GTest REQUIRED)
 find_package(rapidcheck CONFIG QUIET)
 include(GoogleTest)
 
+# The precompiled header every test reuses (support/precompiled.hpp). REUSE_FROM
+# needs the same flags: the tests' (-O1 in release, dwell_options, GoogleTest's
+# and dwell::math's definitions), which dwell_add_test gives each test too.
+add_library(dwell_test_pch OBJECT support/precompiled.cpp)
+target_link_libraries(dwell_test_pch PRIVATE GTest::gtest dwell::math dwell_options)
+target_compile_options(dwell_test_pch PRIVATE $<$<CONFIG:Release>:-O1>)
+target_precompile_headers(dwell_test_pch PRIVATE support/precompiled.hpp)
+
 # dwell_add_test(<name> SOURCES ... DEPENDS ...): a GoogleTest executable whose
 # cases are registered with CTest one by one.
 function(dwell_add_test name)
@@ -14,7 +22,9 @@ function(dwell_add_test name)
   # -ffast-math and with -ffp-contract=off the optimisation level does not
   # change a floating-point result, so an inline library function compiled
   # here computes the same bits (golden_test holds it).
-  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1> -Winvalid-pch)
+  target_link_libraries(${name} PRIVATE dwell::math)  # the definitions the precompiled header was built with
+  target_precompile_headers(${name} REUSE_FROM dwell_test_pch)
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
 endfunction()
 

@@ -297,7 +297,9 @@ TEST(Controller, WaitsForTheFirstPoseThenSteps) {
       EXPECT_EQ(ValueOf(o.values, "mode"), "u") << k;
       EXPECT_EQ(ValueOf(o.values, "budget_kind"), "max_dwell_left") << k;
       const double left = std::stod(ValueOf(o.values, "budget_left_s"));
-      if (k > 4) EXPECT_NEAR(left, budget - 0.01, 1e-9) << k;
+      if (k > 4) {
+        EXPECT_NEAR(left, budget - 0.01, 1e-9) << k;
+      }
       budget = left;
     }
   }
