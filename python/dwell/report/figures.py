@@ -145,8 +145,11 @@ def draw_crossings(ax: Axes, run: Run) -> bool:
     return True
 
 
-def crossing_handle() -> Line2D:
-    return Line2D([], [], label=r"$x$ crosses $\partial\mathcal{F}$", **style.LINE["crossing"])
+def crossing_handle(run: Run) -> Line2D:
+    """The true state's crossings of ∂F: for chapter 2, the landmark entering or leaving the camera's view."""
+    label = ("landmark enters / leaves the view" if run.design == "chapter2"
+             else r"$x$ crosses $\partial\mathcal{F}$")
+    return Line2D([], [], label=label, **style.LINE["crossing"])
 
 
 def plot_signal(ax: Axes, t: np.ndarray, y: np.ndarray, max_points: int = DEFAULT_POINTS, **kwargs: Any):
@@ -336,7 +339,7 @@ def errors_figure(run: Run) -> Figure:
     axes[0].set_title(f"{run.title}: error norms")
     handles = mode_handles() if mode is not None else []
     if have_crossings:
-        handles.append(crossing_handle())
+        handles.append(crossing_handle(run))
     if "bound" in kinds:
         handles.append(Line2D([], [], label="upper bound", **style.LINE["bound"]))
     if "threshold" in kinds:
@@ -379,7 +382,7 @@ def bounded_figure(run: Run) -> Figure:
     shade_modes(ax, t, series.get("mode"))
     context = mode_handles() if "mode" in series else []
     if draw_crossings(ax, run):
-        context.append(crossing_handle())
+        context.append(crossing_handle(run))
     handles: List[Any] = []
     floor = None
     if log:
@@ -476,7 +479,7 @@ def budget_figure(run: Run) -> Figure:
     else:
         handles += ax.plot(t[idx], budget[idx], color="#333333", linewidth=1.2, label="budget left")
     if draw_crossings(ax, run):
-        handles.append(crossing_handle())
+        handles.append(crossing_handle(run))
     ax.axhline(0.0, color="#000000", linewidth=0.8, zorder=2)
     lo, hi = -finite_max(-budget), finite_max(budget)
     ax.set_ylim(min(0.0, lo) - 0.04 * max(hi - min(0.0, lo), 1e-9), hi * 1.08 if hi > 0 else 1.0)
