@@ -21,6 +21,23 @@ long WholeTicks(double period_s, double control_period_s) {
   return rounded >= 1.0 && std::abs(k - rounded) < 1e-9 * rounded ? static_cast<long>(rounded) : 0;
 }
 
+/// The result of a finished or stopped loop (either plant): the recorded table,
+/// the cycles and metrics, and the inputs the supervisor refused, never silent.
+SimulationResult FinishRun(CycleAnalysis& analysis, Recorder& recorder, const supervisor::Supervisor& supervisor,
+                           const Divergence& divergence) {
+  CycleReport report = analysis.Finish();
+  SimulationResult result;
+  result.series = recorder.TakeTable();
+  result.cycles = std::move(report.cycles);
+  result.metrics = report.metrics;
+  const supervisor::Status& last = supervisor.status();
+  result.metrics.rejected_measurements = last.rejected_measurements;
+  result.metrics.rejected_odometry = last.rejected_odometry;
+  result.metrics.invalid_ticks = last.invalid_ticks;
+  result.divergence = divergence;
+  return result;
+}
+
 }  // namespace
 
 std::string SimulationConfig::Validate() const {
@@ -174,17 +191,7 @@ SimulationResult Simulate(const SimulationConfig& config, const models::Drift& p
     }
   }
 
-  CycleReport report = analysis.Finish();
-  SimulationResult result;
-  result.series = recorder.TakeTable();
-  result.cycles = std::move(report.cycles);
-  result.metrics = report.metrics;
-  const supervisor::Status& last = supervisor.status();
-  result.metrics.rejected_measurements = last.rejected_measurements;
-  result.metrics.rejected_odometry = last.rejected_odometry;
-  result.metrics.invalid_ticks = last.invalid_ticks;
-  result.divergence = divergence;
-  return result;
+  return FinishRun(analysis, recorder, supervisor, divergence);
 }
 
 SimulationResult Simulate(const SimulationConfig& config, UnicyclePlant& plant, supervisor::Supervisor& supervisor,
@@ -281,16 +288,7 @@ SimulationResult Simulate(const SimulationConfig& config, UnicyclePlant& plant, 
     }
   }
 
-  CycleReport report = analysis.Finish();
-  SimulationResult result;
-  result.series = recorder.TakeTable();
-  result.cycles = std::move(report.cycles);
-  result.metrics = report.metrics;
-  const supervisor::Status& last = supervisor.status();
-  result.metrics.rejected_measurements = last.rejected_measurements;
-  result.metrics.rejected_odometry = last.rejected_odometry;
-  result.metrics.invalid_ticks = last.invalid_ticks;
-  result.divergence = divergence;
+  SimulationResult result = FinishRun(analysis, recorder, supervisor, divergence);
   result.saturation = plant.saturation();
   return result;
 }
