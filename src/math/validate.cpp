@@ -30,24 +30,9 @@ std::string FormatMatrix(const Mat& m) {
   return out + "]";
 }
 
-void RequireFinite(std::string_view where, std::string_view name, double value) {
-  if (!std::isfinite(value)) Fail(where, name, fmt::format("{}", value), "a finite number");
-}
-void RequirePositive(std::string_view where, std::string_view name, double value) {
-  RequireFinite(where, name, value);
-  if (!(value > 0.0)) Fail(where, name, fmt::format("{}", value), "> 0");
-}
-void RequireNonNegative(std::string_view where, std::string_view name, double value) {
-  RequireFinite(where, name, value);
-  if (!(value >= 0.0)) Fail(where, name, fmt::format("{}", value), ">= 0");
-}
-void RequireAtMost(std::string_view where, std::string_view name, double value, std::string_view limit_name,
-                   double limit) {
-  if (!(value <= limit)) Fail(where, name, value, fmt::format("<= {} = {}", limit_name, limit));
-}
-void RequireLess(std::string_view where, std::string_view name, double value, std::string_view limit_name,
-                 double limit) {
-  if (!(value < limit)) Fail(where, name, value, fmt::format("< {} = {}", limit_name, limit));
+void FailLimit(std::string_view where, std::string_view name, double value, std::string_view relation,
+               std::string_view limit_name, double limit) {
+  Fail(where, name, value, fmt::format("{} {} = {}", relation, limit_name, limit));
 }
 
 void RequireStateDim(std::string_view where, int dim, int min_dim) {

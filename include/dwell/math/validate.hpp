@@ -1,14 +1,14 @@
 #pragma once
-// Construction-time input checks shared by every layer (never on the per-tick
-// path). Each failure is one line naming where, the parameter, its value and
-// the rule, e.g.
+// Input checks shared by every layer. Each failure is one line naming where,
+// the parameter, its value and the rule, e.g.
 //   "Theorem 3.1 (3-17): V_M = -1 is invalid; expected > 0",
 //   "holonomic tracking controller (3-10): k1 = [[1, 0], [0, -1]] is invalid;
 //    expected symmetric positive definite (min eigenvalue -1)".
-// Compiled once in dwell_math (src/math/validate.cpp): the eigenvalue check
+// The rest is compiled once in dwell_math (src/math/validate.cpp): the eigenvalue check
 // instantiates Eigen's SelfAdjointEigenSolver, seconds of compile time in
 // every file that would include it inline.
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -24,14 +24,31 @@ namespace dwell::detail {
 /// "[[a, b], [c, d]]" with fmt's shortest round-trip form of each entry.
 std::string FormatMatrix(const Mat& m);
 
-void RequireFinite(std::string_view where, std::string_view name, double value);
-void RequirePositive(std::string_view where, std::string_view name, double value);
-void RequireNonNegative(std::string_view where, std::string_view name, double value);
+// The scalar checks are inline: the theory's bounds call them on every tick
+// (AffineGrowthBound, (2-40) and (3-22)), where a passing check must cost a
+// compare, not a call; only the failure (Fail, above) is out of line.
+inline void RequireFinite(std::string_view where, std::string_view name, double value) {
+  if (!std::isfinite(value)) [[unlikely]] Fail(where, name, value, "a finite number");
+}
+inline void RequirePositive(std::string_view where, std::string_view name, double value) {
+  RequireFinite(where, name, value);
+  if (!(value > 0.0)) [[unlikely]] Fail(where, name, value, "> 0");
+}
+inline void RequireNonNegative(std::string_view where, std::string_view name, double value) {
+  RequireFinite(where, name, value);
+  if (!(value >= 0.0)) [[unlikely]] Fail(where, name, value, ">= 0");
+}
 /// value <= limit, where limit is the parameter `limit_name`.
-void RequireAtMost(std::string_view where, std::string_view name, double value, std::string_view limit_name,
-                   double limit);
-void RequireLess(std::string_view where, std::string_view name, double value, std::string_view limit_name,
-                 double limit);
+[[noreturn]] void FailLimit(std::string_view where, std::string_view name, double value, std::string_view relation,
+                            std::string_view limit_name, double limit);
+inline void RequireAtMost(std::string_view where, std::string_view name, double value, std::string_view limit_name,
+                          double limit) {
+  if (!(value <= limit)) [[unlikely]] FailLimit(where, name, value, "<=", limit_name, limit);
+}
+inline void RequireLess(std::string_view where, std::string_view name, double value, std::string_view limit_name,
+                        double limit) {
+  if (!(value < limit)) [[unlikely]] FailLimit(where, name, value, "<", limit_name, limit);
+}
 
 /// Runs `check` (which throws InvalidParameter) and turns it into the
 /// IsValid(std::string* error) convention.
