@@ -26,6 +26,7 @@
 
 #include "budget_command.hpp"
 #include "cli.hpp"
+#include "dwell/scenario/scenario.hpp"
 #include "dwell/theory/budget.hpp"
 
 namespace dwell::cli {
@@ -152,6 +153,32 @@ TEST(BudgetCli, ExampleCh4ResetGives18Seconds) {
   const Result r = RunCli({"budget", "--example", "ch4-reset"});
   ASSERT_EQ(r.code, kOk) << r.err;
   EXPECT_TRUE(Contains(r.out, "18.000 s")) << r.out;
+}
+
+// The quick start's first output and the scenario it names must not give two
+// budgets for one vehicle: the example reads the bounds 0.9 and 0.14 as the
+// built-in scenario does (bound_mapping e: V_M = 0.2025, V_T = 0.0049), and
+// ch3-quadcopter-z is the other reading (V = ½b²: 0.405, 0.0098).
+TEST(BudgetCli, ExampleCh3QuadcopterReadsTheBoundsAsTheScenarioDoes) {
+  const dwell::scenario::Scenario s = dwell::scenario::LoadScenario("ch3-quadcopter");
+  const dwell::scenario::Scenario z = dwell::scenario::LoadScenario(
+      "ch3-quadcopter", {"dwell.bound_mapping=z", "planner.cushion_depth=1.0"});  // FIDELITY: its cushion does not fit
+  for (const auto& [example, scenario] : {std::pair{"ch3-quadcopter", &s}, std::pair{"ch3-quadcopter-z", &z}}) {
+    SCOPED_TRACE(example);
+    const Result r = RunCli({"budget", "--example", example, "--json"});
+    ASSERT_EQ(r.code, kOk) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j.at("condition").get<std::string>(), "rem3.1");
+    EXPECT_DOUBLE_EQ(j.at("inputs").at("V_M").get<double>(), scenario->supervisor.dwell.V_M);
+    EXPECT_DOUBLE_EQ(j.at("inputs").at("V_T").get<double>(), scenario->supervisor.dwell.V_T);
+  }
+  // Remark 3.1 worst case, e2_exit = sqrt(2 V_T) = 0.098994949366116658:
+  //   (sqrt(0.0098 + 2 (0.2025 - 0.0049)) - 0.098994949366116658)/0.035
+  //   = (0.6363961030678927 - 0.098994949366116658)/0.035 = 15.354318677193602 s;
+  //   Theorem 3.1: ln(0.2025/0.0049)/0.8 = 4.6518808517875161 s (the ratio V_M/V_T of the z reading).
+  const nlohmann::json j = nlohmann::json::parse(RunCli({"budget", "--example", "ch3-quadcopter", "--json"}).out);
+  EXPECT_NEAR(j.at("max_outside_s").get<double>(), 15.354318677193602, 1e-12 * 15.354318677193602);
+  EXPECT_NEAR(j.at("min_inside_s").get<double>(), 4.6518808517875161, 1e-12 * 4.6518808517875161);
 }
 
 TEST(BudgetCli, ExampleCh5ExplorerGivesRemark51Time) {
