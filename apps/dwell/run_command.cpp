@@ -44,7 +44,8 @@ void PrintSummary(std::ostream& out, const scenario::Scenario& s, const sim::Sim
                      policy.condition().name);
   out << fmt::format("  cycles completed            {}\n", m.cycles);
   out << fmt::format("  mean max dwell (planned)    {:.3f} s\n", m.mean_max_dwell_s);
-  out << fmt::format("  mean min dwell (planned)    {:.3f} s\n", m.mean_min_dwell_s);
+  out << fmt::format("  mean min dwell (planned)    {:.3f} s ({:.3f} s without the first cycle, from t = 0)\n",
+                     m.mean_min_dwell_s, m.mean_min_dwell_after_entry_s);
   out << fmt::format("  mean time outside / inside  {:.3f} s / {:.3f} s (ratio {:.2f})\n", m.mean_outside_s,
                      m.mean_inside_s, m.time_outside_inside_ratio);
   out << fmt::format("  share of max dwell on path  {:.1f} %\n", 100.0 * m.path_share_of_max_dwell);

@@ -202,6 +202,7 @@ void InitSim(py::module_& m) {
       .def_readonly("cycles", &Metrics::cycles)
       .def_readonly("mean_max_dwell_s", &Metrics::mean_max_dwell_s)
       .def_readonly("mean_min_dwell_s", &Metrics::mean_min_dwell_s)
+      .def_readonly("mean_min_dwell_after_entry_s", &Metrics::mean_min_dwell_after_entry_s)
       .def_readonly("time_outside_inside_ratio", &Metrics::time_outside_inside_ratio)
       .def_readonly("path_share_of_max_dwell", &Metrics::path_share_of_max_dwell)
       .def_readonly("peak_e", &Metrics::peak_e)

@@ -123,6 +123,11 @@ CycleReport CycleAnalysis::Finish() const {
     const auto n_planned = static_cast<double>(cycles.size());
     m.mean_max_dwell_s = sum_max / n_planned;
     m.mean_min_dwell_s = sum_min / n_planned;
+    if (cycles.size() > 1) {
+      double sum_after = 0.0;
+      for (std::size_t i = 1; i < cycles.size(); ++i) sum_after += cycles[i].planned_min_dwell_s;
+      m.mean_min_dwell_after_entry_s = sum_after / (n_planned - 1.0);
+    }
     m.planned_outside_inside_ratio = m.mean_min_dwell_s > 0 ? m.mean_max_dwell_s / m.mean_min_dwell_s : 0.0;
     m.path_share_of_max_dwell = sum_max_completed > 0 ? total_on_path / sum_max_completed : 0.0;
   }

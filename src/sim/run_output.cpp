@@ -60,6 +60,7 @@ nlohmann::json MetricsToJson(const Metrics& m) {
       {"cycles", m.cycles},
       {"mean_max_dwell_s", RealToJson(m.mean_max_dwell_s)},
       {"mean_min_dwell_s", RealToJson(m.mean_min_dwell_s)},
+      {"mean_min_dwell_after_entry_s", RealToJson(m.mean_min_dwell_after_entry_s)},
       {"planned_outside_inside_ratio", RealToJson(m.planned_outside_inside_ratio)},
       {"mean_outside_s", RealToJson(m.mean_outside_s)},
       {"mean_inside_s", RealToJson(m.mean_inside_s)},

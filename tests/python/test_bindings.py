@@ -159,7 +159,7 @@ def test_events_table_and_summary(ch3_result):
     assert summary["duration_s"] == 5.0 and summary["threshold"] == pytest.approx(2e-4)
     metrics = summary["metrics"]
     assert metrics == ch3_result.metrics
-    for key in ("cycles", "mean_max_dwell_s", "mean_min_dwell_s", "time_outside_inside_ratio",
+    for key in ("cycles", "mean_max_dwell_s", "mean_min_dwell_s", "mean_min_dwell_after_entry_s", "time_outside_inside_ratio",
                 "path_share_of_max_dwell", "peak_e", "rms_e", "peak_over_bound", "violations", "ticks"):
         assert key in metrics, key
     assert metrics["ticks"] == 5001

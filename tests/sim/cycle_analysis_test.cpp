@@ -143,7 +143,8 @@ TEST(CycleAnalysis, GivenAnExcursionThatNeverReturns_ThenItIsLateButNotAComplete
   EXPECT_EQ(m.min_dwell_shortfalls, 1);  // cycle 2: 1.6 s in F < Δt_a = 2 s
   EXPECT_EQ(m.violations(), 1 + 1 + 2);
   EXPECT_DOUBLE_EQ(m.mean_max_dwell_s, (3.0 + 2.0 + 1.0) / 3.0);
-  EXPECT_DOUBLE_EQ(m.mean_min_dwell_s, (0.5 + 0.5 + 2.0) / 3.0);
+  EXPECT_DOUBLE_EQ(m.mean_min_dwell_s, (0.5 + 0.5 + 2.0) / 3.0);            // Table 3-1's: cycle 0 included
+  EXPECT_DOUBLE_EQ(m.mean_min_dwell_after_entry_s, (0.5 + 2.0) / 2.0);  // the entries' only
   EXPECT_DOUBLE_EQ(m.mean_outside_s, ((3.5 - 1.33) + (7.6 - 5.1)) / 2.0);
   EXPECT_DOUBLE_EQ(m.mean_inside_s, (1.33 + (5.1 - 3.5)) / 2.0);
   EXPECT_DOUBLE_EQ(m.time_outside_inside_ratio, ((3.5 - 1.33) + (7.6 - 5.1)) / (1.33 + (5.1 - 3.5)));

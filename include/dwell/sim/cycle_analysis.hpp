@@ -50,7 +50,13 @@ struct Cycle {
 struct Metrics {
   int cycles = 0;                   ///< excursions that ended with a re-entry
   double mean_max_dwell_s = 0.0;    ///< average planned Δt_u
-  double mean_min_dwell_s = 0.0;    ///< average planned Δt_a
+  /// Average planned Δt_a over every cycle, the first (computed at t = 0 from
+  /// the initial condition, Assumption 3.2) included, as Table 3-1 averages.
+  double mean_min_dwell_s = 0.0;
+  /// Average planned Δt_a over the cycles after the first: each computed at a
+  /// physical entry t_i^a (3-16), so it is the figure an entry costs. 0
+  /// without a second cycle.
+  double mean_min_dwell_after_entry_s = 0.0;
   double planned_outside_inside_ratio = 0.0;  ///< mean Δt_u / mean Δt_a
   double mean_outside_s = 0.0, mean_inside_s = 0.0;  ///< physical
   double time_outside_inside_ratio = 0.0;            ///< physical

@@ -55,7 +55,8 @@ def _seconds(value: float) -> str:
 METRICS: List[tuple] = [
     ("cycles", "cycles completed", ""),
     ("mean_max_dwell_s", "mean maximum dwell time (planned)", "s"),
-    ("mean_min_dwell_s", "mean minimum dwell time (planned)", "s"),
+    ("mean_min_dwell_s", "mean minimum dwell time (planned, every cycle)", "s"),
+    ("mean_min_dwell_after_entry_s", "mean minimum dwell time (planned, cycles after the first)", "s"),
     ("planned_outside_inside_ratio", "planned max / min dwell ratio", ""),
     ("mean_outside_s", "mean time outside F", "s"),
     ("mean_inside_s", "mean time inside F", "s"),
