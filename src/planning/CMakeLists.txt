@@ -4,5 +4,5 @@
 # (dwell/regions/region.hpp) through its virtuals only, so it needs no link
 # dependency on dwell::regions.
 dwell_add_layer(planning
-  SOURCES path.cpp circle_path.cpp polyline_path.cpp bezier_path.cpp switching_trajectory.cpp
+  SOURCES path.cpp circle_path.cpp polyline_path.cpp bezier_path.cpp switching_trajectory.cpp visibility_plan.cpp
   DEPENDS dwell::math fmt::fmt)

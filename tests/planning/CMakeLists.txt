@@ -7,3 +7,4 @@ dwell_add_test(planning_path_test SOURCES path_test.cpp DEPENDS dwell::planning)
 dwell_add_test(planning_switching_trajectory_test SOURCES switching_trajectory_test.cpp
   DEPENDS dwell::planning dwell::regions)
 dwell_add_test(planning_bezier_path_test SOURCES bezier_path_test.cpp DEPENDS dwell::planning)
+dwell_add_test(planning_visibility_plan_test SOURCES visibility_plan_test.cpp DEPENDS dwell::planning dwell::regions)
