@@ -19,6 +19,9 @@ enum ExitCode : int {
   // 3: `dwell report` only, the report cannot be made here (report_command.hpp, kReportUnavailable)
   kDiverged = 4,  ///< a simulation diverged (x, x̂ or v not finite): `run` stopped at that tick and wrote what it
                   ///< had, or a `sweep` finished with diverged samples
+  /// `run --check-only` (chapter 2): a predicted loss of the landmark along the nominal path lasts longer than
+  /// Theorem 2.1's worst-case maximum loss dwell (2-36) (scenario/visibility_check.hpp)
+  kLossOverBudget = 5,
 };
 
 /// The transform of every seed and count option (--seed, --samples, --jobs):

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <ostream>
 
 #include "cli.hpp"
@@ -11,6 +12,7 @@
 #include "dwell/error.hpp"
 #include "dwell/scenario/output_directory.hpp"
 #include "dwell/scenario/scenario.hpp"
+#include "dwell/scenario/visibility_check.hpp"
 #include "dwell/sim/run_output.hpp"
 
 namespace dwell::cli {
@@ -24,6 +26,7 @@ struct RunOptions {
   std::optional<double> duration_s;
   bool quiet = false;
   bool no_report = false;
+  bool check_only = false;
 };
 
 void PrintSummary(std::ostream& out, const scenario::Scenario& s, const sim::SimulationResult& result,
@@ -71,7 +74,9 @@ std::function<int()> AddRunCommand(CLI::App& app, std::ostream& out, std::ostrea
   CLI::App* run = app.add_subcommand(
       "run",
       "Simulate a scenario (built-in name or YAML file) and write its run directory: timeseries.csv,\n"
-      "cycles.csv, summary.json and scenario.yaml. 'dwell list' shows the built-in scenarios.");
+      "cycles.csv, summary.json and scenario.yaml. 'dwell list' shows the built-in scenarios. A chapter 2\n"
+      "scenario first prints its visibility plan (the nominal path's losses of the landmark against\n"
+      "Theorem 2.1's worst-case budget, also in summary.json as \"visibility_plan\"); --check-only stops there.");
   run->add_option("scenario", o->scenario, "built-in scenario name or path to a YAML file")->required();
   CLI::Option* output = run->add_option("-o,--output", o->output, "run directory (default runs/<scenario>-seed<N>)");
   run->add_option("--seed", o->seed, "master seed (overrides the scenario's seed)")->transform(DecimalInteger());
@@ -79,12 +84,28 @@ std::function<int()> AddRunCommand(CLI::App& app, std::ostream& out, std::ostrea
   run->add_option("--set", o->overrides, "override a scenario key, e.g. --set dwell.V_T=2e-4 (repeatable)");
   run->add_flag("-q,--quiet", o->quiet, "print only the run directory");
   run->add_flag("--no-report", o->no_report, "do not make the figures and report.html (needs Python with matplotlib)");
+  run->add_flag("--check-only", o->check_only,
+                "chapter 2 only: print the visibility plan of the nominal path (each predicted loss of the landmark\n"
+                "against Theorem 2.1's worst-case max loss (2-36)) and stop before simulating; exit code 0 when every\n"
+                "loss is within budget, 5 when one is over, 2 for a holonomic scenario (nothing to check at load)");
   return [o, output, &out, &err]() -> int {
     if (output->count() > 0 && o->output.empty()) scenario::CheckOutputLocation("", "run directory");  // -o '' is no default
     std::vector<std::string> overrides = o->overrides;
     if (o->seed) overrides.push_back(fmt::format("seed={}", *o->seed));
     if (o->duration_s) overrides.push_back(fmt::format("duration_s={}", *o->duration_s));
     const scenario::Scenario s = scenario::LoadScenario(o->scenario, overrides);
+    // Chapter 2: the nominal path's visibility against Theorem 2.1, before anything is simulated or created.
+    const std::optional<scenario::VisibilityCheck> visibility = scenario::CheckVisibility(s);
+    if (o->check_only) {
+      if (!visibility) {
+        throw InvalidParameter("--check-only", fmt::format("--check-only: {} is a {} scenario; the check at load applies "
+                                                           "to chapter 2 scenarios (design chapter2), the holonomic "
+                                                           "designs plan their excursions online",
+                                                           s.name, s.design));
+      }
+      if (!o->quiet) out << scenario::FormatVisibilityCheck(*visibility);
+      return visibility->plan.AllLossesWithinBudget() ? kOk : kLossOverBudget;
+    }
     const std::string dir = o->output.empty() ? fmt::format("runs/{}-seed{}", s.name, s.simulation.seed) : o->output;
     // The size of the work, then the output, both before the simulation and before anything is created.
     if (auto error = sim::CheckRunSize(s.simulation, s.dim); !error.empty()) {
@@ -92,6 +113,7 @@ std::function<int()> AddRunCommand(CLI::App& app, std::ostream& out, std::ostrea
                              fmt::format("{}: {}", s.source, error));
     }
     scenario::PrepareOutputDirectory(dir, "run directory");  // before the simulation, not after it
+    if (visibility && !o->quiet) out << scenario::FormatVisibilityCheck(*visibility);
     const sim::SimulationResult result = scenario::RunScenario(s);
     sim::WriteRunDirectory(dir, result, s.metadata, s.yaml);
     if (o->quiet) {

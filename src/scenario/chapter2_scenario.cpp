@@ -11,6 +11,7 @@
 
 #include "dwell/planning/bezier_path.hpp"
 #include "dwell/regions/field_of_view.hpp"
+#include "dwell/scenario/visibility_check.hpp"
 #include "dwell/sim/run_output.hpp"
 #include "scenario_sections.hpp"
 
@@ -269,6 +270,8 @@ void ParseChapter2(YamlReader& r, Scenario& s) {
   // The design's identity, its condition, bounds, phases and budget kinds, as the design states them.
   const nlohmann::json facts = sim::DesignMetadata(MakeSupervisor(s));
   for (const auto& [key, value] : facts.items()) s.metadata[key] = value;
+  // The nominal q_d(t)'s visibility intervals against the worst-case (2-36) (visibility_check.hpp).
+  s.metadata["visibility_plan"] = VisibilityCheckJson(*CheckVisibility(s));
 }
 
 }  // namespace dwell::scenario::detail
