@@ -74,6 +74,20 @@ class ProgressBar {
   bool drawn_ = false;
 };
 
+/// One line when the base limited some sample's commands: those samples are not
+/// clean even without violations (the hypothesis c = v_max of (2-38) is broken).
+void PrintLimitedSamples(std::ostream& out, const scenario::SweepReport& r) {
+  std::size_t limited = 0, samples = 0;
+  for (const auto& p : r.summary) {
+    limited += p.limited_samples;
+    samples += p.samples;
+  }
+  if (limited == 0) return;
+  out << fmt::format("  {} of {} samples had commands limited by the base (limited_ticks > 0 in results.csv): "
+                     "c = v_max of (2-38) does not hold for them, their budgets are not certified\n",
+                     limited, samples);
+}
+
 void PrintReport(std::ostream& out, const scenario::SweepSpec& spec, const scenario::SweepReport& r,
                  const std::string& shard, const std::string& dir) {
   const double rate = r.wall_s > 0 ? static_cast<double>(r.computed) / r.wall_s : 0.0;
@@ -81,17 +95,21 @@ void PrintReport(std::ostream& out, const scenario::SweepSpec& spec, const scena
                      r.total, shard, r.computed, r.resumed, r.wall_s, rate);
   std::string keys;
   for (const auto& axis : spec.grid) keys += fmt::format("  {:>12}", axis.key);
-  out << fmt::format("  {:>5}{}  {:>7}  {:>8}  {:>9}  {:>10}  {:>9}  {:>12}  {:>9}  {:>9}\n", "point", keys, "samples",
-                     "diverged", "violating", "violations", "max peak/", "conservatism", "mean max", "mean min");
-  out << fmt::format("  {:>5}{}  {:>7}  {:>8}  {:>9}  {:>10}  {:>9}  {:>12}  {:>9}  {:>9}\n", "",
-                     std::string(keys.size(), ' '), "", "", "samples", "", "bound", "(mean peak/b)", "dwell s", "dwell s");
+  out << fmt::format("  {:>5}{}  {:>7}  {:>8}  {:>9}  {:>10}  {:>9}  {:>9}  {:>12}  {:>9}  {:>9}\n", "point", keys,
+                     "samples", "diverged", "violating", "violations", "limited", "max peak/", "conservatism", "mean max",
+                     "mean min");
+  out << fmt::format("  {:>5}{}  {:>7}  {:>8}  {:>9}  {:>10}  {:>9}  {:>9}  {:>12}  {:>9}  {:>9}\n", "",
+                     std::string(keys.size(), ' '), "", "", "samples", "", "samples", "bound", "(mean peak/b)", "dwell s",
+                     "dwell s");
   for (const auto& p : r.summary) {
     std::string values;
     for (const auto& v : p.grid_values) values += fmt::format("  {:>12}", v);
-    out << fmt::format("  {:>5}{}  {:>7}  {:>8}  {:>9}  {:>10}  {:>9.4f}  {:>12.4f}  {:>9.3f}  {:>9.3f}\n", p.grid_point,
-                       values, p.samples, p.diverged_samples, p.samples_with_violations, p.violations,
-                       p.max_peak_over_bound, p.mean_peak_over_bound, p.mean_max_dwell_s, p.mean_min_dwell_s);
+    out << fmt::format("  {:>5}{}  {:>7}  {:>8}  {:>9}  {:>10}  {:>9}  {:>9.4f}  {:>12.4f}  {:>9.3f}  {:>9.3f}\n",
+                       p.grid_point, values, p.samples, p.diverged_samples, p.samples_with_violations, p.violations,
+                       p.limited_samples, p.max_peak_over_bound, p.mean_peak_over_bound, p.mean_max_dwell_s,
+                       p.mean_min_dwell_s);
   }
+  PrintLimitedSamples(out, r);
   out << fmt::format("results in {}\n", dir);
 }
 
@@ -120,7 +138,8 @@ std::function<int()> AddSweepCommand(CLI::App& app, std::ostream& out, std::ostr
       "threads. Sample i has seed SplitMix64(master seed, i), so the results are the same for any\n"
       "--jobs or --shard. Each finished sample is appended to DIR/results.partial.csv; running the\n"
       "same command again resumes. At the end DIR holds results.csv (sorted by index), timings.csv,\n"
-      "summary.json and summary.csv (per grid point: samples, violations, peak/bound, dwell times).\n"
+      "summary.json and summary.csv (per grid point: samples, violations, samples whose base limited a\n"
+      "command, peak/bound, dwell times).\n"
       "'dwell sweep --merge DIR1 DIR2 ... -o OUT' joins the finished shards of one sweep.");
   sweep->add_option("scenario", o->scenario, "built-in scenario name or path to a YAML file");
   CLI::Option* samples =
@@ -155,6 +174,7 @@ std::function<int()> AddSweepCommand(CLI::App& app, std::ostream& out, std::ostr
         out << o->output << '\n';
       } else {
         out << fmt::format("merged {} shards: {} samples\n", dirs.size(), report.total);
+        PrintLimitedSamples(out, report);
         out << fmt::format("results in {}\n", o->output);
       }
       return DivergedSamples(err, report, o->output);

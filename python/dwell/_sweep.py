@@ -140,7 +140,10 @@ class SweepResult:
     ``to_pandas()`` the table as a DataFrame; ``summary()`` the per grid point
     statistics (summary.csv's content) as dicts; ``diverged`` the indices of
     the samples whose run diverged (column ``diverged`` = 1; the statistics
-    leave them out and count them in ``diverged_samples``).
+    leave them out and count them in ``diverged_samples``); ``limited`` the
+    indices of the samples whose base limited a command (column
+    ``limited_ticks`` > 0, counted in ``limited_samples``): not clean even
+    without violations, since c = v_max of (2-38) does not hold for them.
     """
 
     def __init__(self, spec: SweepSpec, lines: list[tuple[int, str]]):
@@ -165,6 +168,11 @@ class SweepResult:
     def diverged(self) -> list[int]:
         """Indices of the samples whose run diverged (x, x_hat or v not finite)."""
         return [row.index for row in self.rows if row.diverged]
+
+    @property
+    def limited(self) -> list[int]:
+        """Indices of the samples whose base limited at least one command (chapter 2's saturation)."""
+        return [row.index for row in self.rows if row.limited_ticks > 0]
 
     def summary(self) -> list[dict]:
         """Per grid point: samples, violations, worst and mean peak/bound, mean dwell times."""
@@ -203,6 +211,8 @@ def sweep(spec: Any, client: Any = None, *, jobs: int | None = None) -> SweepRes
     key or value raises InvalidParameter (a ValueError) in the caller. Samples
     that diverge are rows with ``diverged`` = 1 (``result.diverged``), and a
     RuntimeWarning names how many, as ``dwell sweep`` exits with code 4.
+    Samples whose base limited a command (``result.limited``) get a
+    RuntimeWarning too, as ``dwell sweep`` prints a line for them.
     """
     spec = make_spec(spec)
     _sw.check_spec(spec)
@@ -232,4 +242,10 @@ def sweep(spec: Any, client: Any = None, *, jobs: int | None = None) -> SweepRes
         warnings.warn(f"sweep: {len(diverged)} of {len(result)} samples diverged (x, x_hat or v not finite): "
                       f"sample(s) {shown}; their rows have diverged = 1 and the summary leaves them out",
                       RuntimeWarning, stacklevel=2)
+    limited = result.limited
+    if limited:
+        shown = ", ".join(map(str, limited[:10])) + (", ..." if len(limited) > 10 else "")
+        warnings.warn(f"sweep: {len(limited)} of {len(result)} samples had commands limited by the base: sample(s) "
+                      f"{shown}; c = v_max of (2-38) does not hold for them (limited_ticks > 0), their budgets are "
+                      "not certified", RuntimeWarning, stacklevel=2)
     return result

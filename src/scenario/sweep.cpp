@@ -85,6 +85,8 @@ SampleRow RunSample(const SweepSpec& spec, std::size_t index) {
   row.mean_min_dwell_s = m.mean_min_dwell_s;
   row.rms_e = m.rms_e;
   row.peak_e = m.peak_e;
+  // The base's limited commands (chapter 2); none for a plant without limits.
+  row.limited_ticks = result.saturation ? static_cast<int>(result.saturation->ticks) : 0;
   row.diverged = result.divergence.diverged ? 1 : 0;  // a finished sample, counted apart (Summarize)
   return row;
 }
@@ -227,6 +229,11 @@ SweepReport MergeSweeps(const std::vector<fs::path>& shards, const fs::path& out
     bool truncated = false;
     const auto lines = CompleteLines(ReadText(results), truncated);
     const auto indices = ShardIndices(*spec, shard);
+    if (!lines.empty() && IsHeaderWithoutLimitedTicks(lines.front(), *spec)) {
+      throw InvalidParameter("--merge", fmt::format("--merge {}: results.csv was written by an earlier dwell, without "
+                                                    "the column limited_ticks; rerun the shard into another directory",
+                                                    dir.string()));
+    }
     if (truncated || lines.empty() || lines.front() != FormatHeader(*spec) || lines.size() != indices.size() + 1) {
       throw InvalidParameter("--merge", fmt::format("--merge {}: results.csv does not hold the {} rows of shard {}",
                                                     dir.string(), indices.size(), shard.ToString()));

@@ -133,6 +133,15 @@ DirectoryLock::~DirectoryLock() {
   ::close(fd_);
 }
 
+bool IsHeaderWithoutLimitedTicks(const std::string& header, const SweepSpec& spec) {
+  std::string old = FormatHeader(spec);
+  const std::string column = ",limited_ticks";
+  const auto at = old.rfind(column);
+  if (at == std::string::npos) return false;
+  old.erase(at, column.size());
+  return header == old;
+}
+
 Journal ReadJournals(const fs::path& directory, const SweepSpec& spec, const std::vector<std::size_t>& indices) {
   Journal journal;
   const std::string header = FormatHeader(spec);
@@ -141,6 +150,12 @@ Journal ReadJournals(const fs::path& directory, const SweepSpec& spec, const std
   if (fs::exists(results)) {
     bool truncated = false;
     const auto lines = CompleteLines(ReadText(results), truncated);
+    if (!lines.empty() && IsHeaderWithoutLimitedTicks(lines.front(), spec)) {
+      throw InvalidParameter("-o", fmt::format("{}: written by an earlier dwell, without the column limited_ticks "
+                                               "(ticks the base limited the command); its rows cannot be resumed: "
+                                               "use another -o directory",
+                                               results.string()));
+    }
     if (!lines.empty() && lines.front() != header) {
       throw InvalidParameter("-o", fmt::format("{}: header does not match this sweep's columns ({}); "
                                                "use another -o directory",

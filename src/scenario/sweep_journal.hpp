@@ -72,6 +72,12 @@ class DirectoryLock {
   int fd_ = -1;
 };
 
+/// True when `header` is this sweep's results header as dwell wrote it before
+/// the column limited_ticks (a journal or shard of an earlier version: its
+/// chapter 2 rows do not say whether the base limited a command, so they are
+/// refused rather than read as clean).
+bool IsHeaderWithoutLimitedTicks(const std::string& header, const SweepSpec& spec);
+
 /// Reads DIR/results.partial.csv and DIR/timings.partial.csv, keeps the rows
 /// that belong to `indices` of `spec`, drops a truncated last line, and
 /// rewrites both files to exactly what was kept (so appending continues on a

@@ -208,6 +208,20 @@ def test_diverged_samples_are_rows_listed_warned_about_and_left_out_of_the_summa
     assert result.table.splitlines()[0].endswith(",diverged")
 
 
+def test_samples_whose_base_limited_the_commands_are_listed_warned_about_and_counted():
+    spec = {"scenario": "ch2-certified", "samples": 2, "duration_s": 6,
+            "grid": {"plant.max_linear_mps": ["0.5", "0.8"]}}
+    with pytest.warns(RuntimeWarning, match="2 of 4 samples had commands limited by the base"):
+        result = dsweep.sweep(spec, jobs=2)
+    assert result.limited == [0, 1]
+    assert all(row.limited_ticks > 0 for row in result.rows[:2])
+    assert [row.limited_ticks for row in result.rows[2:]] == [0, 0]
+    summary = result.summary()
+    assert [p["limited_samples"] for p in summary] == [2, 0]
+    assert [p["samples_with_violations"] for p in summary] == [0, 0]  # clean by violations alone
+    assert "limited_ticks" in result.table.splitlines()[0].split(",")
+
+
 def test_a_sweep_too_large_for_memory_raises_in_the_caller():
     with pytest.raises(_dwell.InvalidParameter, match="duration_s"):
         dsweep.sweep({"scenario": "ch4-reset", "samples": 1, "duration_s": 1e308})

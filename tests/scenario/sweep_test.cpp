@@ -164,15 +164,20 @@ TEST(SweepRow, FormatAndParseRoundTripWithQuotedGridValues) {
   r.mean_max_dwell_s = 18;
   r.rms_e = 1e-7;
   r.peak_e = 2.5;
+  r.limited_ticks = 42;
   const std::string line = FormatRow(r);
-  EXPECT_EQ(line, "12,18446744073709551615,2,\"[0,0.3,0.4,0.3]\",1,3,1,1,0,0,0.333333333333,0.3,0.9,18,0,1e-07,2.5,0");
+  EXPECT_EQ(line, "12,18446744073709551615,2,\"[0,0.3,0.4,0.3]\",1,3,1,1,0,0,0.333333333333,0.3,0.9,18,0,1e-07,2.5,42,0");
+  EXPECT_EQ(ParseRow(line, 2).limited_ticks, 42);
   EXPECT_EQ(FormatRow(ParseRow(line, 2)), line);
   EXPECT_THROW(ParseRow(line, 1), std::invalid_argument);
   EXPECT_THROW(ParseRow("12,1,2,x,1,3,1,1,0,0,0.33333333333333,0.3,0.9,18,0,1e-07,2.5", 2), std::invalid_argument);
+  // A row as dwell wrote it before limited_ticks (one field short) is not a row of this table.
+  EXPECT_THROW(ParseRow("12,18446744073709551615,2,\"[0,0.3,0.4,0.3]\",1,3,1,1,0,0,0.333333333333,0.3,0.9,18,0,1e-07,2.5,0", 2),
+               std::invalid_argument);
   EXPECT_EQ(FormatHeader(std::vector<std::string>{"planner.weights", "disturbance.scale"}),
             "index,seed,grid_point,planner.weights,disturbance.scale,cycles,violations,bound_violations,"
             "threshold_violations,late_reentries,peak_over_bound,peak_bounded_value,upper_bound,mean_max_dwell_s,"
-            "mean_min_dwell_s,rms_e,peak_e,diverged");
+            "mean_min_dwell_s,rms_e,peak_e,limited_ticks,diverged");
 }
 
 TEST(SweepRow, SummariesUseTheRowsAsWritten) {
@@ -557,6 +562,81 @@ struct Command {
 };
 
 /// `dwell sweep ...` through AddSweepCommand (cli.cpp's dispatch maps what it throws to exit codes).
+// ---- samples whose base limited the commands (chapter 2) ----------------------
+
+// GIVEN ch2-certified with the base's speed limit lowered to 0.5 m/s (below
+// the commands the design gives in the first swerve) and at its own 0.8 m/s
+// WHEN swept THEN the limited samples have limited_ticks > 0 in results.csv,
+// are counted in limited_samples (summary.csv, summary.json and the printed
+// report), and are not hidden by the absence of violations; a holonomic
+// scenario's rows say 0.
+TEST(Sweep, SamplesWhoseBaseLimitedTheCommandsAreCountedAndNotClean) {
+  SweepSpec spec;
+  spec.scenario = "ch2-certified";
+  spec.overrides = {"duration_s=6"};
+  spec.grid = {{"plant.max_linear_mps", {"0.5", "0.8"}}};
+  spec.samples_per_point = 2;
+  const fs::path dir = Scratch("limited");
+  const SweepReport r = RunSweep(spec, dir, Jobs(2));
+  ASSERT_EQ(r.summary.size(), 2u);
+  EXPECT_EQ(r.summary[0].limited_samples, 2u);
+  EXPECT_GT(r.summary[0].limited_ticks, 0);
+  EXPECT_EQ(r.summary[0].samples_with_violations, 0u);  // no violation: only limited_samples tells
+  EXPECT_EQ(r.summary[1].limited_samples, 0u);
+  EXPECT_EQ(r.summary[1].limited_ticks, 0);
+  const auto lines = Lines(Slurp(dir / "results.csv"));
+  ASSERT_EQ(lines.size(), 5u);
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const SampleRow row = ParseRow(lines[i], 1);
+    if (row.grid_point == 0) {
+      EXPECT_GT(row.limited_ticks, 0) << lines[i];
+      // The same count as the run's own summary.json "saturation".ticks.
+      const auto result = RunScenario(LoadScenario(spec.scenario, SampleOverrides(spec, row.index)));
+      ASSERT_TRUE(result.saturation.has_value());
+      EXPECT_EQ(row.limited_ticks, result.saturation->ticks);
+    } else {
+      EXPECT_EQ(row.limited_ticks, 0) << lines[i];
+    }
+  }
+  EXPECT_NE(Slurp(dir / "summary.json").find("\"limited_samples\": 2"), std::string::npos);
+  EXPECT_NE(Lines(Slurp(dir / "summary.csv")).at(0).find(",limited_samples,limited_ticks,"), std::string::npos);
+  EXPECT_EQ(RunSample(SmallSpec(), 0).limited_ticks, 0);  // ch4-reset: a plant without limits
+}
+
+// GIVEN a sweep directory whose journal dwell wrote before limited_ticks WHEN
+// resumed THEN it is refused on one line naming the column, before any
+// sample runs; a shard like that is refused by --merge the same way.
+TEST(Sweep, AJournalWithoutLimitedTicksIsRefusedOnOneLine) {
+  SweepSpec spec = SmallSpec();
+  spec.samples_per_point = 1;
+  const fs::path dir = Scratch("old-journal");
+  RunSweep(spec, dir, Jobs(1));
+  // The journal as an earlier dwell wrote it: no limited_ticks column, one sample missing.
+  const auto lines = Lines(Slurp(dir / "results.partial.csv"));
+  ASSERT_EQ(lines.size(), 3u);
+  const auto drop = [](std::string line, std::size_t from_end) {  // removes the field `from_end` fields before the end
+    std::size_t at = line.size();
+    for (std::size_t k = 0; k <= from_end; ++k) at = line.rfind(',', at - 1);
+    const std::size_t next = line.find(',', at + 1);
+    return line.erase(at, next - at);
+  };
+  const std::string old_header = drop(lines[0], 1), old_row = drop(lines[1], 1);
+  EXPECT_EQ(old_header.find("limited_ticks"), std::string::npos);
+  EXPECT_TRUE(old_header.ends_with(",peak_e,diverged")) << old_header;
+  Spit(dir / "results.partial.csv", old_header + "\n" + old_row + "\n");
+  const std::string message = dwell::testing::InvalidParameterMessage([&] { RunSweep(spec, dir, Jobs(1)); }, "-o");
+  EXPECT_NE(message.find("results.partial.csv: written by an earlier dwell, without the column limited_ticks"),
+            std::string::npos)
+      << message;
+  // A finished shard of an earlier dwell: its results.csv.
+  Spit(dir / "results.csv", old_header + "\n" + old_row + "\n" + drop(lines[2], 1) + "\n");
+  const std::string merge = dwell::testing::InvalidParameterMessage([&] { MergeSweeps({dir}, Scratch("old-merged")); },
+                                                                    "--merge");
+  EXPECT_NE(merge.find("results.csv was written by an earlier dwell, without the column limited_ticks"),
+            std::string::npos)
+      << merge;
+}
+
 Command RunCommand(std::vector<std::string> args) {
   CLI::App app{"dwell", "dwell"};
   std::stringstream out, err;
@@ -587,6 +667,21 @@ TEST(SweepCommand, SweepsShardsAndMergesAndIsQuietOffATerminal) {
   EXPECT_EQ(RunCommand({"--merge", s1.string(), s2.string(), "-o", merged.string()}).code, 0);
   EXPECT_EQ(Slurp(merged / "results.csv"), Slurp(whole / "results.csv"));
   EXPECT_EQ(Slurp(merged / "summary.json"), Slurp(whole / "summary.json"));
+  EXPECT_NE(c.out.find("  limited "), std::string::npos) << c.out;  // the column of the printed table
+  EXPECT_EQ(c.out.find("commands limited by the base"), std::string::npos) << c.out;  // ch4-reset: none
+}
+
+// GIVEN a chapter 2 sweep whose base limits the commands WHEN printed THEN
+// the report says how many samples were limited and why they are not clean.
+TEST(SweepCommand, TheReportNamesTheLimitedSamples) {
+  const fs::path dir = Scratch("cli-limited");
+  const Command c = RunCommand({"ch2-certified", "--samples", "2", "--duration", "6", "--set",
+                                "plant.max_linear_mps=0.5", "-j", "2", "-o", dir.string()});
+  EXPECT_EQ(c.code, 0) << c.err;
+  EXPECT_NE(c.out.find("  2 of 2 samples had commands limited by the base (limited_ticks > 0 in results.csv): "
+                       "c = v_max of (2-38) does not hold for them, their budgets are not certified\n"),
+            std::string::npos)
+      << c.out;
 }
 
 TEST(SweepCommand, BadArgumentsAreInvalidArgument) {

@@ -35,6 +35,13 @@ struct SampleRow {
   double mean_min_dwell_s = 0.0;         ///< average planned Δt_a
   double rms_e = 0.0;                    ///< RMS of ‖e‖ = ‖x − x_d‖ over the run
   double peak_e = 0.0;
+  /// Ticks whose command the base limited (chapter 2's saturation |v1| <= v_max,
+  /// |v2| <= ω_max or a wheel limit: SimulationResult::saturation, summary.json
+  /// "saturation"); 0 for the designs whose plant has no limits. A sample with
+  /// limited ticks broke a hypothesis of its condition (Theorem 2.1's
+  /// c = v_max of (2-38) and the design's own command applied), so it is not
+  /// clean even without violations. An int: a run has at most 10⁹ ticks (sim::kMaxTicks).
+  int limited_ticks = 0;
   /// 1 when the run stopped because x, x̂ or v was no longer finite
   /// (sim::Divergence): its metrics are those of the ticks up to there.
   int diverged = 0;
@@ -54,7 +61,7 @@ using SampleColumn = Column<SampleRow, int, double>;
 /// The metric columns of results.csv, in order, after index, seed,
 /// grid_point and the grid values. Integers are written as such, reals as
 /// {:.12g}.
-inline constexpr std::array<SampleColumn, 13> kSampleMetricColumns{{
+inline constexpr std::array<SampleColumn, 14> kSampleMetricColumns{{
     {"cycles", &SampleRow::cycles, "completed excursions"},
     {"violations", &SampleRow::violations, "bound + threshold + late"},
     {"bound_violations", &SampleRow::bound_violations, "excursions whose bound was exceeded (2-33)"},
@@ -67,13 +74,15 @@ inline constexpr std::array<SampleColumn, 13> kSampleMetricColumns{{
     {"mean_min_dwell_s", &SampleRow::mean_min_dwell_s, "average planned minimum dwell time"},
     {"rms_e", &SampleRow::rms_e, "RMS of the tracking error over the run"},
     {"peak_e", &SampleRow::peak_e, "peak tracking error"},
+    {"limited_ticks", &SampleRow::limited_ticks,
+     "ticks whose command the base limited (chapter 2); > 0: a hypothesis of the condition broken, not clean"},
     {"diverged", &SampleRow::diverged, "1: the run stopped where x, x_hat or v was not finite"},
 }};
 
 /// CSV header (no newline): index,seed,grid_point,<grid keys...>, then the
 /// names of kSampleMetricColumns: cycles,violations,bound_violations,
 /// threshold_violations,late_reentries,peak_over_bound,peak_bounded_value,
-/// upper_bound,mean_max_dwell_s,mean_min_dwell_s,rms_e,peak_e,diverged
+/// upper_bound,mean_max_dwell_s,mean_min_dwell_s,rms_e,peak_e,limited_ticks,diverged
 std::string FormatHeader(const std::vector<std::string>& grid_keys);
 std::string FormatHeader(const SweepSpec& spec);
 
@@ -99,6 +108,10 @@ struct PointSummary {
   std::size_t samples = 0;
   std::size_t diverged_samples = 0;  ///< samples whose run diverged (SampleRow::diverged)
   std::size_t samples_with_violations = 0;
+  /// Samples whose base limited at least one command (SampleRow::limited_ticks > 0), and their ticks:
+  /// counted apart from the violations, as the hypothesis they break is the condition's, not its bound.
+  std::size_t limited_samples = 0;
+  long long limited_ticks = 0;
   long long violations = 0, bound_violations = 0, threshold_violations = 0, late_reentries = 0;
   long long cycles = 0;
   double max_peak_over_bound = 0.0;   ///< worst sample: actual peak / theoretical bound
@@ -112,7 +125,7 @@ using SummaryColumn = Column<PointSummary, std::size_t, long long, double>;
 /// The statistics columns of summary.csv, in order, after grid_point and the
 /// grid values; summary.json has the same keys, and "conservatism" as
 /// another name of mean_peak_over_bound.
-inline constexpr std::array<SummaryColumn, 14> kPointSummaryColumns{{
+inline constexpr std::array<SummaryColumn, 16> kPointSummaryColumns{{
     {"samples", &PointSummary::samples, "samples of the grid point"},
     {"samples_with_violations", &PointSummary::samples_with_violations, "samples with at least one violation"},
     {"violations", &PointSummary::violations, "sum over the samples"},
@@ -126,6 +139,8 @@ inline constexpr std::array<SummaryColumn, 14> kPointSummaryColumns{{
     {"mean_min_dwell_s", &PointSummary::mean_min_dwell_s, "mean of the samples' mean_min_dwell_s"},
     {"mean_rms_e", &PointSummary::mean_rms_e, "mean of the samples' rms_e"},
     {"max_peak_e", &PointSummary::max_peak_e, "largest peak_e of the samples"},
+    {"limited_samples", &PointSummary::limited_samples, "samples whose base limited a command (not clean)"},
+    {"limited_ticks", &PointSummary::limited_ticks, "sum of the samples' limited_ticks"},
     {"diverged_samples", &PointSummary::diverged_samples, "samples that diverged (not in the other statistics)"},
 }};
 
