@@ -159,6 +159,8 @@ nlohmann::json RunSummary(const SimulationResult& result, const nlohmann::json& 
     const SaturationCounts& c = *result.saturation;
     summary["saturation"] = {{"ticks", c.ticks}, {"linear", c.linear}, {"angular", c.angular}, {"wheel", c.wheel}};
   }
+  // The chapter 5 relay: its excursions with the true weight error (relay_report.hpp).
+  if (result.relay) summary["relay"] = RelayReportToJson(*result.relay);
   return summary;
 }
 
@@ -172,6 +174,10 @@ void WriteRunDirectory(const std::filesystem::path& directory, const SimulationR
   WriteFileAtomically(directory / "timeseries.csv", TableToCsv(result.series));
   WriteFileAtomically(directory / "cycles.csv", CyclesToCsv(result.cycles));
   WriteFileAtomically(directory / "scenario.yaml", scenario_yaml);
+  if (result.relay) {
+    summary["files"]["relay_excursions"] = "relay_excursions.csv";
+    WriteFileAtomically(directory / "relay_excursions.csv", RelayReportToCsv(*result.relay));
+  }
   // summary.json last: its presence says the directory is complete.
   WriteFileAtomically(directory / "summary.json", summary.dump(2) + "\n");
 }

@@ -98,7 +98,7 @@ std::string Divergence::Message() const {
 
 SimulationResult Simulate(const SimulationConfig& config, const models::Drift& plant_drift,
                           const regions::Region& region, supervisor::Supervisor& supervisor, const Vec& x0,
-                          const Vec& x_hat0) {
+                          const Vec& x_hat0, TickObserver* observer) {
   if (auto error = config.Validate(); !error.empty()) throw std::invalid_argument("simulation: " + error);
   const int n = plant_drift.dim();
   if (auto error = CheckRunSize(config, n); !error.empty()) {
@@ -166,6 +166,7 @@ SimulationResult Simulate(const SimulationConfig& config, const models::Drift& p
     analysis.AddTick(errors, !inside, OnPath(s));
     const AgentTick tick{x, v, inside, s, errors};
     recorder.Record(t, tick);
+    if (observer != nullptr) observer->OnTick(t, tick, supervisor);
     // Once per tick, the signals that feed everything after: the run stops at
     // the first tick where one is NaN or infinite, and keeps that tick.
     const std::string_view bad = !AllFiniteEntries(x) ? "x" : !AllFiniteEntries(s.x_hat) ? "x_hat"

@@ -3,7 +3,8 @@
 /// tick), cycles.csv (per excursion: planned and actual dwell times, value at
 /// exit, peak outside, violations), summary.json (metrics and the run's
 /// metadata, which the report reads to draw regions, paths and bounds), and
-/// the scenario that produced it. Every file is written under a temporary
+/// the scenario that produced it; for the chapter 5 relay also
+/// relay_excursions.csv (relay_report.hpp). Every file is written under a temporary
 /// name in the same directory and renamed, so an interrupted run never
 /// leaves a half file that looks whole.
 
@@ -37,7 +38,8 @@ nlohmann::json MetricsToJson(const Metrics& metrics);
 /// with "diverged_at_s", "diverged_tick", "diverged_signal" and
 /// "diverged_message" from result.divergence), the provenance
 /// ("dwell_version", "source_commit", "scenario_sha256": SHA-256 of
-/// `scenario_yaml`, the text saved as scenario.yaml; provenance.hpp) and "metrics".
+/// `scenario_yaml`, the text saved as scenario.yaml; provenance.hpp) and "metrics"
+/// (and "saturation", "relay" when the result has them).
 nlohmann::json RunSummary(const SimulationResult& result, const nlohmann::json& metadata,
                           const std::string& scenario_yaml);
 

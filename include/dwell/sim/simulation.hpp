@@ -30,6 +30,7 @@
 #include "dwell/sim/disturbance.hpp"
 #include "dwell/sim/plant.hpp"
 #include "dwell/sim/recorder.hpp"
+#include "dwell/sim/relay_report.hpp"
 #include "dwell/sim/sensor.hpp"
 #include "dwell/sim/unicycle_plant.hpp"
 #include "dwell/supervisor/supervisor.hpp"
@@ -111,15 +112,32 @@ struct SimulationResult {
   /// Chapter 2's base: how often it limited the command (summary.json
   /// "saturation"); absent for the holonomic plant, which has no limits.
   std::optional<SaturationCounts> saturation;
+  /// The chapter 5 relay's excursions with the true weight error (summary.json
+  /// "relay", relay_excursions.csv); set by whoever ran the loop with a
+  /// RelayObserver (relay_observer.hpp), absent otherwise.
+  std::optional<RelayReport> relay;
+};
+
+/// What only the simulator knows, read once per tick: the holonomic loop calls
+/// OnTick after the supervisor's step and the recorder, with the true state
+/// at t (before the plant advances), the tick as recorded and the supervisor
+/// (its per-tick state included). It must not change the run: the loop's
+/// arithmetic is the same with or without an observer.
+class TickObserver {
+ public:
+  virtual ~TickObserver() = default;
+  virtual void OnTick(double t, const AgentTick& tick, const supervisor::Supervisor& supervisor) = 0;
 };
 
 /// Runs the closed loop from x(0) = x0 with the supervisor reset to x̂(0) = x_hat0,
-/// until duration_s or the first tick where x, x̂ or v is not finite (Divergence).
+/// until duration_s or the first tick where x, x̂ or v is not finite (Divergence);
+/// `observer`, when given, sees every tick (TickObserver).
 /// Throws std::invalid_argument for an invalid configuration or mismatched
 /// dimensions, InvalidParameter for a run larger than CheckRunSize allows,
 /// std::runtime_error when the memory it needs cannot be reserved.
 SimulationResult Simulate(const SimulationConfig& config, const models::Drift& plant, const regions::Region& region,
-                          supervisor::Supervisor& supervisor, const Vec& x0, const Vec& x_hat0);
+                          supervisor::Supervisor& supervisor, const Vec& x0, const Vec& x_hat0,
+                          TickObserver* observer = nullptr);
 
 /// Chapter 2's loop: the same, with a differential-drive plant (its state the
 /// pose, plus the wheel velocities with a lag) whose pose the sensor samples
