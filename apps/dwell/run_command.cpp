@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -28,6 +29,28 @@ struct RunOptions {
   bool no_report = false;
   bool check_only = false;
 };
+
+/// The chapter 5 relay's excursions (sim/relay_report.hpp) in a few lines.
+void PrintRelay(std::ostream& out, const sim::RelayReport& r) {
+  std::size_t back = 0;
+  for (const auto& e : r.excursions) back += e.back() ? 1 : 0;
+  out << fmt::format("  relay excursions            {} ({} back in F); T (lambda_min >= lambda_bar) {}\n",
+                     r.excursions.size(), back,
+                     r.excited ? fmt::format("at {:.2f} s", r.excitation_time_s) : std::string("not reached"));
+  if (!r.excursions.empty()) {
+    const sim::RelayExcursionReport& first = r.excursions.front();
+    const sim::RelayExcursionReport& last = r.excursions.back();
+    out << fmt::format("  budgets at exit, first/last to target {:.2f} / {:.2f} s, back in F {:.2f} / {:.2f} s\n",
+                       first.budgets.to_target_s, last.budgets.to_target_s, first.budgets.in_F_by_s,
+                       last.budgets.in_F_by_s);
+    out << fmt::format("  |W_tilde| at exit, first/last true {:.3g} / {:.3g}, bound {:.3g} / {:.3g}\n",
+                       first.weight_error_at_exit, last.weight_error_at_exit, first.weight_error_bound,
+                       last.weight_error_bound);
+  }
+  out << fmt::format("  relay violations            {} (|e_tilde| > {} at target {}, > {} before F {}, late {}); "
+                     "relay_excursions.csv\n",
+                     r.Violations(), r.etilde_I, r.TargetViolations(), r.etilde_M, r.BoundViolations(), r.LateReturns());
+}
 
 void PrintSummary(std::ostream& out, const scenario::Scenario& s, const sim::SimulationResult& result,
                   const std::string& dir) {
@@ -64,6 +87,7 @@ void PrintSummary(std::ostream& out, const scenario::Scenario& s, const sim::Sim
     out << fmt::format("  commands limited by the base {} ticks (|v1| {}, |v2| {}, wheels {})\n", result.saturation->ticks,
                        result.saturation->linear, result.saturation->angular, result.saturation->wheel);
   }
+  if (result.relay) PrintRelay(out, *result.relay);
   out << fmt::format("results in {}\n", dir);
 }
 
@@ -141,9 +165,11 @@ std::function<int()> AddRunCommand(CLI::App& app, std::ostream& out, std::ostrea
 std::function<int()> AddListCommand(CLI::App& app, std::ostream& out) {
   app.add_subcommand("list", "List the built-in scenarios, one line each.");
   return [&out]() -> int {
+    std::size_t width = 16;  // the names in one column
+    for (const auto& b : scenario::BuiltinScenarios()) width = std::max(width, b.name.size());
     for (const auto& b : scenario::BuiltinScenarios()) {
       const scenario::Scenario s = scenario::ParseScenario(std::string(b.text), std::string(b.name) + ".yaml");
-      out << fmt::format("{:<16} {}\n", b.name, s.description);
+      out << fmt::format("{:<{}} {}\n", b.name, width, s.description);
     }
     return kOk;
   };

@@ -4,5 +4,5 @@ list(SORT builtin_scenarios)
 dwell_embed_files(${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp
   NAMESPACE dwell::scenario FUNCTION BuiltinScenarios FILES ${builtin_scenarios})
 dwell_add_layer(scenario
-  SOURCES yaml_reader.cpp output_directory.cpp scenario.cpp chapter2_scenario.cpp sweep_text.cpp sweep_spec.cpp sweep_table.cpp sweep_journal.cpp sweep.cpp visibility_check.cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp
-  DEPENDS dwell::sim dwell::supervisor dwell::planning dwell::regions dwell::models yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
+  SOURCES yaml_reader.cpp output_directory.cpp scenario.cpp chapter2_scenario.cpp chapter5_scenario.cpp sweep_text.cpp sweep_spec.cpp sweep_table.cpp sweep_journal.cpp sweep.cpp visibility_check.cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp
+  DEPENDS dwell::sim dwell::supervisor dwell::learning dwell::planning dwell::regions dwell::models yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)

@@ -19,6 +19,7 @@
 #include "field_archive.hpp"
 #include "scenario_sections.hpp"
 #include "dwell/sim/disturbance.hpp"
+#include "dwell/sim/relay_observer.hpp"
 #include "dwell/sim/run_output.hpp"
 
 namespace dwell::scenario {
@@ -202,7 +203,8 @@ planning::PathPtr ReadPath(YamlReader r, int n, nlohmann::json& geometry) {
 /// The designs the loader builds: the holonomic ones here (supervisor/designs/holonomic_design.hpp),
 /// chapter 2's unicycle in chapter2_scenario.cpp (IsChapter2).
 bool LoaderBuildsDesign(std::string_view design) {
-  return design == "chapter3" || design == "chapter4-observer" || design == "chapter4-reset" || design == "chapter2";
+  return design == "chapter3" || design == "chapter4-observer" || design == "chapter4-reset" || design == "chapter2" ||
+         design == "chapter5-relay";
 }
 
 /// `design: chapter2`, or no design and `dwell.condition: thm2.1`: chapter 2's
@@ -215,6 +217,17 @@ bool IsChapter2(const YAML::Node& root) {
   if (root["design"]) return scalar_is(root["design"], "chapter2");
   const YAML::Node dwell = root["dwell"];
   return dwell && dwell.IsMap() && scalar_is(dwell["condition"], "thm2.1");
+}
+
+/// `design: chapter5-relay`, or no design and `dwell.condition: thm5.1`: the
+/// chapter 5 relay's sections (chapter5_scenario.cpp), read as IsChapter2.
+bool IsChapter5Relay(const YAML::Node& root) {
+  const auto scalar_is = [](const YAML::Node& node, const char* value) {
+    return node && node.IsScalar() && node.Scalar() == value;
+  };
+  if (root["design"]) return scalar_is(root["design"], "chapter5-relay");
+  const YAML::Node dwell = root["dwell"];
+  return dwell && dwell.IsMap() && scalar_is(dwell["condition"], "thm5.1");
 }
 
 /// The designs the registry's online conditions belong to, in the registry's order.
@@ -238,6 +251,19 @@ nlohmann::json RegionJson(const regions::ShapedRegion& region, const nlohmann::j
 
 }  // namespace
 
+// The readers chapter5_scenario.cpp shares with the holonomic designs (scenario_sections.hpp).
+namespace detail {
+regions::ShapedRegionPtr ReadRegionSection(YamlReader r, int n, nlohmann::json& geometry) {
+  return ReadRegion(std::move(r), n, geometry);
+}
+planning::PathPtr ReadPathSection(YamlReader r, int n, nlohmann::json& geometry) {
+  return ReadPath(std::move(r), n, geometry);
+}
+nlohmann::json RegionMetadata(const regions::ShapedRegion& region, const nlohmann::json& geometry) {
+  return RegionJson(region, geometry);
+}
+}  // namespace detail
+
 Scenario ParseScenario(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
   YAML::Node root = LoadYaml(text, source);  // rejects duplicate and non-scalar keys
   if (!root.IsMap()) throw InvalidParameter("", fmt::format("{}: expected a mapping of sections (plant, region, ...)", source));
@@ -251,6 +277,10 @@ Scenario ParseScenario(const std::string& text, const std::string& source, const
   s.description = r.String("description", "");
   if (IsChapter2(root)) {
     detail::ParseChapter2(r, s);
+    return s;
+  }
+  if (IsChapter5Relay(root)) {
+    detail::ParseChapter5(r, s);
     return s;
   }
   const int n = s.dim = r.Integer("state_dim", std::nullopt, ">= 1");
@@ -426,6 +456,7 @@ std::vector<std::pair<std::string, std::string>> KeyTables() {
       {"controller", table([&](auto& a) { SerializeController(a, supervisor); })},
   };
   for (auto& entry : detail::Chapter2KeyTables()) tables.push_back(std::move(entry));
+  for (auto& entry : detail::Chapter5KeyTables()) tables.push_back(std::move(entry));
   return tables;
 }
 
@@ -450,6 +481,9 @@ Scenario LoadScenario(const std::string& name_or_path, const std::vector<std::st
 }
 
 supervisor::Supervisor MakeSupervisor(const Scenario& scenario) {
+  if (scenario.relay) {
+    return supervisor::Supervisor(supervisor::MakeRelayDesign(scenario.relay->design), scenario.relay->feedback_timeout_s);
+  }
   if (scenario.unicycle) {
     return supervisor::Supervisor(supervisor::MakeUnicycleDesign(scenario.unicycle->design),
                                   scenario.unicycle->feedback_timeout_s);
@@ -464,6 +498,14 @@ sim::SimulationResult RunScenario(const Scenario& scenario) {
     const auto base = sim::MakeUnicyclePlant(scenario.unicycle->base, scenario.region, scenario.simulation.plant,
                                              scenario.simulation.seed);
     return sim::Simulate(scenario.simulation, *base, supervisor, scenario.x0, scenario.x_hat0);
+  }
+  if (scenario.relay) {
+    // The relay's report needs W, the true drift's weights, which only the simulator knows.
+    sim::RelayObserver observer(supervisor, scenario.relay->true_weights, *scenario.region);
+    sim::SimulationResult result = sim::Simulate(scenario.simulation, *scenario.plant, *scenario.region, supervisor,
+                                                 scenario.x0, scenario.x_hat0, &observer);
+    result.relay = observer.report();
+    return result;
   }
   return sim::Simulate(scenario.simulation, *scenario.plant, *scenario.region, supervisor, scenario.x0, scenario.x_hat0);
 }

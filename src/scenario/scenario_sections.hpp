@@ -4,7 +4,8 @@
 // disturbance) and the helpers that read a section of field descriptions,
 // record it as run metadata and name the key at fault when a constructor
 // refuses a value. scenario.cpp reads the holonomic designs (chapters 3, 4),
-// chapter2_scenario.cpp chapter 2's unicycle.
+// chapter2_scenario.cpp chapter 2's unicycle, chapter5_scenario.cpp the
+// chapter 5 relay.
 
 #include <fmt/format.h>
 
@@ -95,5 +96,17 @@ sim::DisturbanceConfig ReadDisturbance(YamlReader r, int n, double control_perio
 void ParseChapter2(YamlReader& r, Scenario& s);
 /// KeyTables' entries for chapter 2's sections read from field descriptions.
 std::vector<std::pair<std::string, std::string>> Chapter2KeyTables();
+
+/// The holonomic designs' region and path sections (scenario.cpp), for the relay.
+regions::ShapedRegionPtr ReadRegionSection(YamlReader r, int n, nlohmann::json& geometry);
+planning::PathPtr ReadPathSection(YamlReader r, int n, nlohmann::json& geometry);
+/// summary.json's "region": the description, the geometry and the inscribed ball.
+nlohmann::json RegionMetadata(const regions::ShapedRegion& region, const nlohmann::json& geometry);
+
+/// The chapter 5 relay (design: chapter5-relay): everything after the name and
+/// the description, read from `r` into `s` (chapter5_scenario.cpp).
+void ParseChapter5(YamlReader& r, Scenario& s);
+/// KeyTables' entries for the relay's sections read from field descriptions.
+std::vector<std::pair<std::string, std::string>> Chapter5KeyTables();
 
 }  // namespace dwell::scenario::detail

@@ -57,8 +57,9 @@ std::size_t Lines(const std::string& s) { return static_cast<std::size_t>(std::c
 TEST(DwellList, ShowsEachBuiltinScenarioOnOneLine) {
   const Result r = RunBinary({"list"});
   EXPECT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(Lines(r.out), 6u) << r.out;
-  for (const char* name : {"ch2-certified ", "ch2-sim ", "ch3-sim ", "ch3-quadcopter ", "ch4-observer ", "ch4-reset "}) {
+  EXPECT_EQ(Lines(r.out), 8u) << r.out;
+  for (const char* name : {"ch2-certified ", "ch2-sim ", "ch3-sim ", "ch3-quadcopter ", "ch4-observer ", "ch4-reset ",
+                           "ch5-relay-learning ", "ch5-relay-learning-out-of-span "}) {
     EXPECT_NE(r.out.find(name), std::string::npos) << name;
   }
 }

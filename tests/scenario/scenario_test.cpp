@@ -34,7 +34,7 @@ std::string ErrorWith(const std::vector<std::string>& overrides, const std::stri
 }
 
 TEST(Scenario, EveryBuiltinLoadsWithItsDocumentedDesign) {
-  ASSERT_EQ(BuiltinScenarios().size(), 6u);
+  ASSERT_EQ(BuiltinScenarios().size(), 8u);
   for (const auto& b : BuiltinScenarios()) {
     SCOPED_TRACE(std::string(b.name));
     const Scenario s = ParseScenario(std::string(b.text), std::string(b.name) + ".yaml");
@@ -46,7 +46,13 @@ TEST(Scenario, EveryBuiltinLoadsWithItsDocumentedDesign) {
       EXPECT_TRUE(s.unicycle.has_value());
       continue;
     }
+    if (s.design == "chapter5-relay") {  // tests/scenario/chapter5_scenario_test.cpp
+      ASSERT_TRUE(s.relay.has_value());
+      EXPECT_EQ(s.relay->design.trajectory->dim(), s.dim);
+      continue;
+    }
     EXPECT_FALSE(s.unicycle.has_value());
+    EXPECT_FALSE(s.relay.has_value());
     EXPECT_EQ(s.supervisor.trajectory->dim(), s.dim);
   }
 }

@@ -15,4 +15,4 @@ dwell_add_test(sim_unicycle_plant_test SOURCES unicycle_plant_test.cpp DEPENDS d
 dwell_add_test(sim_unicycle_simulation_test SOURCES unicycle_simulation_test.cpp DEPENDS dwell::sim dwell::supervisor dwell::regions dwell::planning)
 # chapter 5's relay design through the loop (its setup compiled with it)
 dwell_add_test(sim_relay_simulation_test SOURCES relay_simulation_test.cpp ../support/relay_setup.cpp
-  DEPENDS dwell::sim dwell::supervisor dwell::learning dwell::regions dwell::planning)
+  DEPENDS dwell::sim dwell::scenario dwell::supervisor dwell::learning dwell::regions dwell::planning)
