@@ -1,6 +1,7 @@
 // Golden outputs of every built-in scenario (seeds 1 and 2): the whole
 // cycles.csv, the metrics of summary.json and the first and last 2 s of
-// timeseries.csv, compared with tests/golden/data/ cell for cell, as text.
+// timeseries.csv (and for the chapter 5 relay the whole relay_excursions.csv),
+// compared with tests/golden/data/ cell for cell, as text.
 // They catch any change of behaviour, on purpose or not: a refactor must keep
 // them. Outputs may gain columns and metrics (a new signal is not a change of
 // the old ones), never lose or change one.
@@ -31,6 +32,7 @@ constexpr double kWindowS = 2.0;  ///< seconds of timeseries.csv kept at each en
 
 struct GoldenFiles {
   std::string cycles, metrics, head, tail;
+  std::string relay;  ///< relay_excursions.csv; empty for the designs without a relay report
 };
 
 /// The four golden texts of one run, made exactly as `dwell run` writes them.
@@ -40,6 +42,7 @@ GoldenFiles MakeGolden(const std::string& scenario_name, int seed) {
   GoldenFiles g;
   g.cycles = sim::CyclesToCsv(result.cycles);
   g.metrics = sim::MetricsToJson(result.metrics).dump(2) + "\n";
+  if (result.relay) g.relay = sim::RelayReportToCsv(*result.relay);
   std::istringstream csv(sim::TableToCsv(result.series));
   std::string header, line;
   std::getline(csv, header);
@@ -131,12 +134,16 @@ TEST_P(Golden, FreshRunMatchesTheCommittedOutputs) {
     WriteText(dir / "metrics.json", now.metrics);
     WriteText(dir / "timeseries_head.csv", now.head);
     WriteText(dir / "timeseries_tail.csv", now.tail);
+    if (!now.relay.empty()) WriteText(dir / "relay_excursions.csv", now.relay);
     GTEST_SKIP() << "regenerated " << dir;
   }
   ExpectSameColumns(ReadText(dir / "cycles.csv"), now.cycles, dir / "cycles.csv");
   ExpectMetricsKept(ReadText(dir / "metrics.json"), now.metrics, dir / "metrics.json");
   ExpectSameColumns(ReadText(dir / "timeseries_head.csv"), now.head, dir / "timeseries_head.csv");
   ExpectSameColumns(ReadText(dir / "timeseries_tail.csv"), now.tail, dir / "timeseries_tail.csv");
+  if (!now.relay.empty() || fs::exists(dir / "relay_excursions.csv")) {
+    ExpectSameColumns(ReadText(dir / "relay_excursions.csv"), now.relay, dir / "relay_excursions.csv");
+  }
 }
 
 std::vector<std::tuple<std::string, int>> EveryBuiltinAndSeed() {
