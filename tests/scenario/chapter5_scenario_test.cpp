@@ -287,8 +287,15 @@ TEST(Chapter5Scenario, GivenEitherVariantWithOnlineRatesThenTheorem51HoldsOnEver
         EXPECT_LE(e.peak_etilde, report.etilde_M);
         EXPECT_LE(e.max_weight_error, e.weight_error_bound) << "the bound on |W_tilde| (5-45)";
       }
-      // The budgets grow as the bound on ‖W̃‖ shrinks.
-      EXPECT_GT(report.excursions.back().budgets.in_F_by_s, 1.2 * report.excursions.front().budgets.in_F_by_s);
+      // The budgets grow as the bound on ‖W̃‖ shrinks: the first exit waits for min_excursion_s, each later
+      // one gets at least about as long, the last one much longer.
+      const std::vector<sim::RelayExcursionReport>& xs = report.excursions;
+      EXPECT_GE(xs.front().budgets.in_F_by_s, 2.0);  // planner.min_excursion_s
+      for (std::size_t i = 1; i < xs.size(); ++i) {
+        EXPECT_GE(xs[i].budgets.in_F_by_s, xs[i - 1].budgets.in_F_by_s - 0.05) << "excursion " << i + 1;
+      }
+      EXPECT_GT(xs.back().budgets.in_F_by_s, 1.2 * xs.front().budgets.in_F_by_s);
+      EXPECT_LT(xs.back().weight_error_bound, xs.front().weight_error_bound);
       EXPECT_EQ(r.metrics.violations(), 0);
     }
   }

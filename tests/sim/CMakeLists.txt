@@ -13,6 +13,6 @@ dwell_add_test(sim_recorder_test SOURCES recorder_test.cpp DEPENDS dwell::sim dw
 dwell_add_test(sim_cycle_analysis_test SOURCES cycle_analysis_test.cpp DEPENDS dwell::sim)
 dwell_add_test(sim_unicycle_plant_test SOURCES unicycle_plant_test.cpp DEPENDS dwell::sim dwell::models dwell::regions)
 dwell_add_test(sim_unicycle_simulation_test SOURCES unicycle_simulation_test.cpp DEPENDS dwell::sim dwell::supervisor dwell::regions dwell::planning)
-# chapter 5's relay design through the loop (its setup compiled with it)
-dwell_add_test(sim_relay_simulation_test SOURCES relay_simulation_test.cpp ../support/relay_setup.cpp
-  DEPENDS dwell::sim dwell::scenario dwell::supervisor dwell::learning dwell::regions dwell::planning)
+# chapter 5's relay through the loop, loaded from its built-in scenarios
+dwell_add_test(sim_relay_simulation_test SOURCES relay_simulation_test.cpp
+  DEPENDS dwell::sim dwell::scenario dwell::supervisor dwell::learning)

@@ -1,5 +1,9 @@
 #pragma once
-// The §5.5 relay for tests (declarations; definitions in relay_setup.cpp, compiled once per test).
+// The §5.5 relay for the design's own tests (declarations; definitions in relay_setup.cpp, compiled
+// once per test). The built-in scenarios ch5-relay-learning and ch5-relay-learning-out-of-span
+// (scenarios/, src/scenario/chapter5_scenario.cpp) are this setup with its true drifts, and the
+// simulator's runs of it load them (tests/scenario/chapter5_scenario_test.cpp checks that the two
+// agree, field by field and for W).
 //
 // Given by §5.5: F a disc of radius 0.6 m at the origin in (x, y) of x_r = (x, y, θ), the
 // target a point on the explorer's path (the circle of radius 1.8 m), d̄_r = 0.01, k_r = 0.8 I3,
@@ -19,19 +23,14 @@
 //    waits for its budgets the relay circles inside F on a radius of 0.48 m.
 //  - min_excursion_s = 2 s (leave as soon as the budgets allow 2 s), min_inside_s = 3 s.
 //
-// The true drifts (models::Drift for the plant):
+// The true drifts (the scenarios' `plant` section):
 //  - in the span: f = Wᵀσ(x) with σ the design's own basis and W = TrueWeights(L + 1, norm),
 //    ‖W‖_F = kTrueWeightNorm = 0.015 unless a test asks otherwise, so ε̄ = 0;
 //  - outside it: the same plus 0.01 [sin(3y), sin(3x), 0], with ε̄ = 0.01√2 (the ideal W of
 //    (5-23) is taken to be W, the residual is bounded by ε̄).
 
 #include <Eigen/Core>
-#include <cstdint>
-#include <memory>
-#include <vector>
 
-#include "dwell/models/drift.hpp"
-#include "dwell/sim/simulation.hpp"
 #include "dwell/supervisor/designs/relay_design.hpp"
 
 namespace dwell::testing {
@@ -45,37 +44,4 @@ inline constexpr double kRelayFeedbackTimeoutS = 0.015;
 /// A fixed (L+1)×3 matrix scaled to Frobenius norm `norm`.
 Eigen::MatrixXd TrueWeights(int basis_size, double norm = kTrueWeightNorm);
 supervisor::RelayDesignConfig RelayConfig(bool out_of_span);
-/// f = Wᵀσ(x) (+ the out-of-span sines), σ the basis of `config`.
-std::shared_ptr<const models::Drift> TrueDrift(const supervisor::RelayDesignConfig& config,
-                                               const Eigen::MatrixXd& W, bool out_of_span);
-/// The simulation settings of every relay test: 100 Hz, norm-bounded d_r (d̄_r), RK4 plant.
-sim::SimulationConfig RelaySimulationConfig(const supervisor::RelayDesignConfig& config, std::uint64_t seed,
-                                            double duration_s);
-
-/// One excursion as the simulator (which knows W and x_r) sees it.
-struct RelayExcursion {
-  double exit_s = 0.0;                   ///< t_u
-  theory::RelayRates rates;              ///< (5-46) at t_u, as the design computed them
-  theory::RelayBudgets budgets;          ///< (5-15) at t_u
-  double weight_error_bound = 0.0;       ///< the design's bound on ‖W̃(t_u)‖
-  double weight_error_at_exit = 0.0;     ///< the true ‖W − Ŵ(t_u)‖_F
-  double max_weight_error = 0.0;         ///< the true ‖W − Ŵ‖_F, largest from t_u until back in F
-  double ehat_at_exit = 0.0;             ///< ‖x̂_r − x_aux‖ at t_u
-  double target_s = -1.0;                ///< the first tick of u2 (the target reached), -1: never
-  double etilde_at_target = -1.0;        ///< the true ‖x_r − x̂_r‖ then
-  double peak_etilde = 0.0;              ///< the true ‖x_r − x̂_r‖, largest from t_u until back in F
-  double back_s = -1.0;                  ///< the first tick with x_r in F after it left F, -1: never
-};
-
-struct RelayFlight {
-  std::vector<RelayExcursion> excursions;
-  std::vector<double> x;  ///< x_r per tick, row-major (ticks × 3)
-};
-
-/// The closed loop of sim::Simulate (the same plant, disturbance and sensor streams, in the same
-/// order, so x is bit-identical to Simulate's for the same seed), with the design's learning
-/// state read at every tick to report the true weight error per excursion.
-RelayFlight FlyRelay(const supervisor::RelayDesignConfig& config, const models::Drift& drift,
-                     const Eigen::MatrixXd& W, std::uint64_t seed, double duration_s);
-
 }  // namespace dwell::testing
