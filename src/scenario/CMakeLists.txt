@@ -1,6 +1,16 @@
 include(${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake)
-file(GLOB builtin_scenarios CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.yaml)
-list(SORT builtin_scenarios)
+file(GLOB builtin_scenario_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.yaml)
+# Sorted by name (BuiltinScenarios() promises it), not by path: "a-b.yaml" sorts before "a.yaml".
+set(builtin_scenario_names "")
+foreach(file IN LISTS builtin_scenario_files)
+  get_filename_component(stem "${file}" NAME_WE)
+  list(APPEND builtin_scenario_names "${stem}")
+endforeach()
+list(SORT builtin_scenario_names)
+set(builtin_scenarios "")
+foreach(stem IN LISTS builtin_scenario_names)
+  list(APPEND builtin_scenarios "${PROJECT_SOURCE_DIR}/scenarios/${stem}.yaml")
+endforeach()
 dwell_embed_files(${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp
   NAMESPACE dwell::scenario FUNCTION BuiltinScenarios FILES ${builtin_scenarios})
 dwell_add_layer(scenario

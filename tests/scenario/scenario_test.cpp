@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -35,6 +37,9 @@ std::string ErrorWith(const std::vector<std::string>& overrides, const std::stri
 
 TEST(Scenario, EveryBuiltinLoadsWithItsDocumentedDesign) {
   ASSERT_EQ(BuiltinScenarios().size(), 8u);
+  // Sorted by name, not by file path ("ch5-relay-learning" before "ch5-relay-learning-out-of-span").
+  EXPECT_TRUE(std::is_sorted(BuiltinScenarios().begin(), BuiltinScenarios().end(),
+                             [](const auto& a, const auto& b) { return a.name < b.name; }));
   for (const auto& b : BuiltinScenarios()) {
     SCOPED_TRACE(std::string(b.name));
     const Scenario s = ParseScenario(std::string(b.text), std::string(b.name) + ".yaml");
