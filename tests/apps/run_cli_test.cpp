@@ -64,6 +64,19 @@ TEST(DwellList, ShowsEachBuiltinScenarioOnOneLine) {
   }
 }
 
+TEST(DwellRun, TheRelayScenarioWritesItsExcursionsAndPrintsThem) {
+  const fs::path dir = ScratchDir("ch5-relay");
+  const Result r = RunBinary({"run", "ch5-relay-learning", "--duration", "40", "--no-report", "-o", dir.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("ch5-relay-learning (seed 1, 40 s simulated, condition thm5.1)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("relay excursions"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("relay violations            0"), std::string::npos) << r.out;
+  EXPECT_GT(fs::file_size(dir / "relay_excursions.csv"), 0u);
+  const auto summary = nlohmann::json::parse(Slurp(dir / "summary.json"));
+  EXPECT_EQ(summary.at("design"), "chapter5-relay");
+  EXPECT_GE(summary.at("relay").at("excursions").get<int>(), 1);
+}
+
 TEST(DwellRun, WritesTheRunDirectoryAndASummary) {
   const fs::path dir = ScratchDir("ch4-reset");
   const Result r = RunBinary({"run", "ch4-reset", "--duration", "40", "--seed", "3", "--no-report", "-o", dir.string()});
