@@ -88,6 +88,11 @@ void PrintSummary(std::ostream& out, const scenario::Scenario& s, const sim::Sim
                        result.saturation->linear, result.saturation->angular, result.saturation->wheel);
   }
   if (result.relay) PrintRelay(out, *result.relay);
+  if (result.planner && (result.planner->holds > 0 || result.planner->budget_exhausted_turns > 0)) {
+    out << fmt::format("  planner: held {} times ({:.3f} s) before a predicted loss, turned to the landmark {} times "
+                       "({:.3f} s) after a budget ran out\n", result.planner->holds, result.planner->held_s,
+                       result.planner->budget_exhausted_turns, result.planner->turn_s);
+  }
   out << fmt::format("results in {}\n", dir);
 }
 

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -115,12 +116,37 @@ std::optional<math::ComponentBox> ReadProjection(YamlReader& estimator, nlohmann
   return WithinSection(p, "components", [&] { return math::ComponentBox(components, lower, upper, margin); });
 }
 
-/// planner: chapter 2 plans nothing online yet (the reference is the path at
-/// all times); only the supervisor's feedback timeout.
+/// planner: the supervisor's feedback timeout and the design's online planner
+/// (supervisor/designs/unicycle_design.hpp: hold before a predicted loss, what
+/// to do when a loss's budget runs out; both off by default, the text).
 template <class Archive>
 void SerializeChapter2Planner(Archive& a, UnicycleParts& parts) {
   a.In("UnicycleParts").Visit(MakeField("feedback_timeout_s", &parts.feedback_timeout_s).Rule("> 0").Auto(
       "1.5 sensor periods").Meaning("feedback counts as lost when the newest measurement is older"));
+  parts.design.planner.Serialize(&a.In("UnicyclePlannerConfig"));
+}
+
+/// The facts the online planner takes from the rest of the scenario: the
+/// predicted losses of the nominal path (the visibility plan of the check at
+/// load, visibility_check.hpp, over [0, duration_s]), the landmark and camera
+/// axis of the region, the base's ω_max.
+void FillPlannerFacts(const Scenario& s, const regions::FieldOfViewConfig& view, const sim::UnicycleBaseConfig& base,
+                      supervisor::UnicyclePlannerConfig& planner) {
+  planner.landmark_x_m = view.landmark_x_m;
+  planner.landmark_y_m = view.landmark_y_m;
+  planner.camera_offset_rad = view.camera_offset_rad;
+  planner.max_angular_radps = base.max_angular_radps;
+  planner.predicted_losses_s.clear();
+  if (!planner.hold_before_loss) return;
+  planning::VisibilityPlanOptions options;
+  options.start_s = 0.0;
+  options.end_s = s.simulation.duration_s;
+  options.grid_step_s = kVisibilityGridStepS;
+  const planning::VisibilityPlan plan =
+      planning::PlanVisibility(*s.path, *s.region, std::numeric_limits<double>::infinity(), options);
+  for (const planning::VisibilityInterval& i : plan.intervals) {
+    if (!i.visible && !i.from_start) planner.predicted_losses_s.push_back(i.start_s);
+  }
 }
 
 /// dwell: Theorem 2.1's constants. c of λ_u = 2c + 1 (2-38) bounds
@@ -230,6 +256,7 @@ void ParseChapter2(YamlReader& r, Scenario& s) {
 
   parts.feedback_timeout_s = 1.5 * s.simulation.sensor.period_s;  // auto
   ReadSection(r.Child("planner", true), n, [&](auto& a) { SerializeChapter2Planner(a, parts); });
+  FillPlannerFacts(s, view, parts.base, design.planner);
   if (auto error = design.Validate(); !error.empty()) r.Fail("controller", "supervisor: " + error);
   r.RejectUnknownKeys();
   if (!s.region->Contains(s.x0)) {

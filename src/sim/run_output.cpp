@@ -161,6 +161,14 @@ nlohmann::json RunSummary(const SimulationResult& result, const nlohmann::json& 
   }
   // The chapter 5 relay: its excursions with the true weight error (relay_report.hpp).
   if (result.relay) summary["relay"] = RelayReportToJson(*result.relay);
+  if (result.planner) {
+    // Chapter 2's online planner (supervisor/designs/unicycle_design.hpp); a late regain stays in cycles.csv.
+    const supervisor::UnicyclePlannerCounts& p = *result.planner;
+    summary["planner_events"] = {{"holds", p.holds},
+                                 {"held_s", RealToJson(p.held_s)},
+                                 {"budget_exhausted_turns", p.budget_exhausted_turns},
+                                 {"turn_s", RealToJson(p.turn_s)}};
+  }
   return summary;
 }
 

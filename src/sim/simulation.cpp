@@ -291,6 +291,9 @@ SimulationResult Simulate(const SimulationConfig& config, UnicyclePlant& plant, 
 
   SimulationResult result = FinishRun(analysis, recorder, supervisor, divergence);
   result.saturation = plant.saturation();
+  if (const auto* u = dynamic_cast<const supervisor::UnicycleState*>(supervisor.state().design.get())) {
+    result.planner = u->planner_counts;
+  }
   return result;
 }
 

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -134,6 +135,42 @@ TEST(DwellRunCheckOnly, HelpDocumentsTheFlagAndItsExitCodes) {
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("--check-only"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("5 when one is over"), std::string::npos) << r.out;
+}
+
+// The online planner's keys (planner.hold_before_loss, planner.on_budget_exhausted):
+// a bad value is a usage error, exit 2, one line on stderr naming the key and the value, before anything runs.
+TEST(DwellRunPlanner, BadPlannerValuesExitTwoWithOneLine) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"planner.hold_before_loss=maybe", "planner.hold_before_loss = maybe; expected true or false"},
+      {"planner.on_budget_exhausted=spin", "planner.on_budget_exhausted = spin; expected one of: continue, face_landmark"},
+  };
+  for (const auto& [set, expected] : cases) {
+    SCOPED_TRACE(set);
+    const fs::path dir = ScratchDir("bad-planner");
+    const Result r = RunBinary({"run", "ch2-certified", "--set", set, "-o", dir.string()});
+    EXPECT_EQ(r.code, 2) << r.out << r.err;
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(Count(r.err, "\n"), 1u) << r.err;
+    EXPECT_EQ(r.err.find("dwell: error: "), 0u) << r.err;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir));
+  }
+}
+
+// face_landmark on the negative control (a 0.9 rad camera): summary.json counts the turns, and the late
+// regain stays late in the metrics.
+TEST(DwellRunPlanner, FacingTheLandmarkIsCountedInTheSummary) {
+  const fs::path dir = ScratchDir("face");
+  const Result r = RunBinary({"run", "ch2-certified", "--duration", "6", "--no-report", "--set",
+                              "region.viewing_angle_rad=0.9", "--set", "planner.on_budget_exhausted=face_landmark",
+                              "-o", dir.string()});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const auto summary = nlohmann::json::parse(Slurp(dir / "summary.json"));
+  EXPECT_EQ(summary.at("planner_events").at("budget_exhausted_turns"), 1);
+  EXPECT_GT(summary.at("planner_events").at("turn_s").get<double>(), 0.0);
+  EXPECT_EQ(summary.at("metrics").at("late_reentries"), 1);
+  EXPECT_NE(r.out.find("turned to the landmark 1 times"), std::string::npos) << r.out;
+  fs::remove_all(dir);
 }
 
 }  // namespace

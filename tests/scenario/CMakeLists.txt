@@ -5,3 +5,4 @@ dwell_add_test(scenario_chapter2_test SOURCES chapter2_scenario_test.cpp DEPENDS
 # chapter 5's relay scenarios (the §5.5 test setup compiled with it, to check the built-ins keep it)
 dwell_add_test(scenario_chapter5_test SOURCES chapter5_scenario_test.cpp ../support/relay_setup.cpp
   DEPENDS dwell::scenario dwell::learning)
+dwell_add_test(scenario_chapter2_planner_test SOURCES chapter2_planner_test.cpp DEPENDS dwell::scenario)

@@ -33,6 +33,7 @@
 #include "dwell/sim/relay_report.hpp"
 #include "dwell/sim/sensor.hpp"
 #include "dwell/sim/unicycle_plant.hpp"
+#include "dwell/supervisor/designs/unicycle_design.hpp"
 #include "dwell/supervisor/supervisor.hpp"
 
 namespace dwell::sim {
@@ -112,6 +113,10 @@ struct SimulationResult {
   /// Chapter 2's base: how often it limited the command (summary.json
   /// "saturation"); absent for the holonomic plant, which has no limits.
   std::optional<SaturationCounts> saturation;
+  /// Chapter 2's online planner: its pauses and its turns toward the landmark
+  /// once a loss's budget ran out (summary.json "planner_events"); absent for
+  /// the other designs.
+  std::optional<supervisor::UnicyclePlannerCounts> planner;
   /// The chapter 5 relay's excursions with the true weight error (summary.json
   /// "relay", relay_excursions.csv); set by whoever ran the loop with a
   /// RelayObserver (relay_observer.hpp), absent otherwise.

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 #include <utility>
 
@@ -49,6 +50,20 @@ std::string UnicycleDesignConfig::Validate() const {
   }
   if (observer.substeps < 1) return fmt::format("estimator.substeps = {}; expected >= 1", observer.substeps);
   if (auto e = PolicyConfig().Validate(); !e.empty()) return "dwell." + e;
+  const std::vector<double>& losses = planner.predicted_losses_s;
+  for (std::size_t i = 0; i < losses.size(); ++i) {
+    if (!std::isfinite(losses[i]) || (i > 0 && !(losses[i] > losses[i - 1]))) {
+      return fmt::format("planner: predicted loss {} at {} s; expected finite and after the one before", i, losses[i]);
+    }
+  }
+  if (!(planner.max_angular_radps >= 0.0) || !std::isfinite(planner.max_angular_radps)) {
+    return fmt::format("planner: max_angular_radps = {}; expected > 0 or 0 (no limit)", planner.max_angular_radps);
+  }
+  if (!std::isfinite(planner.landmark_x_m) || !std::isfinite(planner.landmark_y_m) ||
+      !std::isfinite(planner.camera_offset_rad)) {
+    return fmt::format("planner: landmark ({}, {}) or camera offset {}; expected finite", planner.landmark_x_m,
+                       planner.landmark_y_m, planner.camera_offset_rad);
+  }
   return {};
 }
 
@@ -128,6 +143,14 @@ void UnicycleDesign::Reset(double t0, const Vec& x_hat0, DesignState& state) con
   s.seen_once = false;
   s.lost = false;
   s.phase = SwitchingPhase::kIdle;
+  s.path_time_s = t0;
+  s.paused_s = 0.0;
+  s.last_act_s = t0;
+  s.acted = false;
+  s.holding = false;
+  s.turning = false;
+  s.next_loss = 0;
+  s.planner_counts = {};
 }
 
 void UnicycleDesign::Estimate(double t, const Vec& held_command, const Vec* odometry, const Vec* measurement,
@@ -162,9 +185,27 @@ void UnicycleDesign::Act(const TickEvents& tick, const BudgetClock& clock, Budge
                          Vec& command, DesignReport& report) const {
   auto& s = static_cast<UnicycleState&>(state);
   const double t = tick.t;
+  const UnicyclePlannerConfig& planner = config_.planner;
 
-  // The reference (2-6) at t.
-  config_.path->EvaluateReference(t, s.planar);
+  // The path clock s(t): it stood over the last period if that period was
+  // paused (a hold or a turn); else s = t − the time paused so far (s = t
+  // exactly while nothing was ever paused: the text).
+  const double period_s = s.acted ? t - s.last_act_s : 0.0;
+  if (s.holding) s.planner_counts.held_s += period_s;
+  if (s.turning) s.planner_counts.turn_s += period_s;
+  double path_t = t;
+  if (s.holding || s.turning) {
+    path_t = s.path_time_s;
+    s.paused_s = t - path_t;
+  } else if (s.paused_s > 0.0) {
+    path_t = t - s.paused_s;
+  }
+  s.path_time_s = path_t;
+  s.last_act_s = t;
+  s.acted = true;
+
+  // The reference (2-6) at s(t).
+  config_.path->EvaluateReference(path_t, s.planar);
   ForEachEntry(3, [&](Eigen::Index i) {
     s.reference.q_d[i] = s.planar.q_d[i];
     s.q_d_dot[i] = s.planar.q_d_dot[i];
@@ -175,20 +216,11 @@ void UnicycleDesign::Act(const TickEvents& tick, const BudgetClock& clock, Budge
   s.reference.v_d_dot[1] = s.planar.v_d_dot[1];
 
   // The controller (2-9)-(2-21) on q̂ with the R the observer applies this tick (zero in (2-8)).
-  const control::UnicycleTrackingStatus status =
+  control::UnicycleTrackingStatus status =
       controller_.Compute(s.control, t, s.estimate.x_hat, s.reference, s.estimate.v_r, s.out);
-  if (status.ok()) {
-    CopyVec(s.out.v, command);  // (2-17)
-    s.have_output = true;
-  } else {
-    // Nothing was computed (a non-finite q̂ or reference): the robot is told
-    // to stop, z_d is not advanced, and the next Estimate counts the tick.
-    command.setZero(2);
-    s.have_output = false;
-    s.control_invalid = true;
-  }
 
-  // V_σ = V1 + V2 (2-30)-(2-32); V2 from the newest measured e2.
+  // V_σ = V1 + V2 (2-30)-(2-32); V2 from the newest measured e2. V1 and e1
+  // depend on q̂, q_d and z_d, not on v_d: a pause below leaves them as they are.
   s.V1 = s.out.V1;
   s.V2 = 0.5 * s.e2_norm * s.e2_norm;
   s.V_sigma = s.V1 + s.V2;
@@ -210,7 +242,59 @@ void UnicycleDesign::Act(const TickEvents& tick, const BudgetClock& clock, Budge
     s.lost = true;
   }
 
+  // The planner. face_landmark: Δt_u (2-36) of the loss under way has run
+  // out (its budget left, as the clock counts it, is <= 0) and the landmark
+  // is still lost.
+  const bool turn = planner.on_budget_exhausted == BudgetExhaustedAction::kFaceLandmark && s.lost && !tick.feedback &&
+                    cs.max_dwell_s - (t - cs.excursion_start_s) <= 0.0;
+  bool hold = false;
+  if (planner.hold_before_loss && tick.feedback && !turn) {
+    // The next predicted loss in path time: at t_u + (the pause so far) in t.
+    const std::vector<double>& losses = planner.predicted_losses_s;
+    while (s.next_loss < losses.size() && losses[s.next_loss] <= path_t) ++s.next_loss;
+    const bool loss_within_tick = s.next_loss < losses.size() && losses[s.next_loss] - path_t <= period_s;
+    // (2-34) V_σ <= V_T and (2-35) Δt_a since the last regain: both must hold to go on.
+    const bool threshold_met = s.V_sigma <= config_.dwell.V_T;
+    const bool min_dwell_served = t - monitor.last_entry_s >= cs.min_dwell_s;
+    hold = loss_within_tick && !(threshold_met && min_dwell_served);
+  }
+  if (hold || turn) {
+    // The path stands: regulation to the frozen q_d(s) (v_d = 0), which
+    // (2-9)-(2-25) cover; V1 and e1 are those computed above.
+    ForEachEntry(3, [&](Eigen::Index i) { s.q_d_dot[i] = 0.0; });
+    s.reference.v_d.setZero(2);
+    s.reference.v_d_dot.setZero(2);
+    status = controller_.Compute(s.control, t, s.estimate.x_hat, s.reference, s.estimate.v_r, s.out);
+  }
+  if (hold && !s.holding) ++s.planner_counts.holds;
+  if (turn && !s.turning) ++s.planner_counts.budget_exhausted_turns;
+  s.holding = hold;
+  s.turning = turn;
+
+  if (status.ok()) {
+    CopyVec(s.out.v, command);  // (2-17)
+    s.have_output = true;
+    if (turn) {
+      // Stop and turn toward the landmark: v2 = k2 β, β its signed bearing from the camera axis at q̂.
+      const Vec& q = s.estimate.x_hat;
+      const double bearing = std::remainder(
+          std::atan2(planner.landmark_y_m - q[1], planner.landmark_x_m - q[0]) - q[2] - planner.camera_offset_rad,
+          2.0 * std::numbers::pi);
+      double rate = config_.controller.k2 * bearing;
+      if (planner.max_angular_radps > 0.0) rate = std::clamp(rate, -planner.max_angular_radps, planner.max_angular_radps);
+      command[0] = 0.0;
+      command[1] = rate;
+    }
+  } else {
+    // Nothing was computed (a non-finite q̂ or reference): the robot is told
+    // to stop, z_d is not advanced, and the next Estimate counts the tick.
+    command.setZero(2);
+    s.have_output = false;
+    s.control_invalid = true;
+  }
+
   s.phase = tick.feedback ? SwitchingPhase::kInside : (s.seen_once ? SwitchingPhase::kU2 : SwitchingPhase::kIdle);
+  if (turn) s.phase = SwitchingPhase::kAtCushion;  // budget used up, off the path
   report.phase = s.phase;
   report.excursion_under_way = s.lost;
   report.errors = errors;

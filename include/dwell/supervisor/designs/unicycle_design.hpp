@@ -37,9 +37,25 @@
 /// The report's errors: e_hat = ‖e1‖ = ‖q̂ − q_d‖ (2-9), e_tilde = ‖e2‖,
 /// e = ‖y − q_d‖ when measured (else ‖e1‖); its x_σ is q_d and ẋ_σ is q̇_d.
 ///
-/// Not for a holonomic agent (HolonomicDesign), nor for a path that must be
-/// re-timed online (holding before a predicted loss is a planner this design
-/// does not have yet). Estimate and Act never allocate and never throw; a
+/// Planner (UnicyclePlannerConfig; both off by default, the text). The
+/// reference is read at the path clock s(t) = t − (time paused so far), so a
+/// pause re-times the rest of the path. hold_before_loss: while the landmark
+/// is seen and the next predicted loss of the nominal path (the visibility
+/// plan's t_u, in path time, i.e. at t_u + the pause so far) is within one
+/// tick of s, the path clock stops (v_d = v̇_d = 0: the controller regulates
+/// to the frozen q_d(s)) until V_σ <= V_T (2-34) and the minimum dwell Δt_a
+/// (2-35) since the last regain are both met. on_budget_exhausted:
+/// face_landmark: once Δt_u (2-36) of the loss under way has run out with the
+/// landmark still lost, the command is v1 = 0 and v2 = k2 β (β the signed
+/// bearing of the landmark from the camera axis at q̂, saturated at the
+/// base's ω_max when it has one) until the landmark is seen again; the path
+/// clock stands meanwhile, and the phase is SwitchingPhase::kAtCushion
+/// ("budget used up; holding"). Each such turn is counted
+/// (UnicyclePlannerCounts); its regain is late and stays late in the run's
+/// cycles (the budget clock is not restarted).
+///
+/// Not for a holonomic agent (HolonomicDesign), nor for a path re-planned
+/// online beyond pausing it. Estimate and Act never allocate and never throw; a
 /// tick whose inputs the controller or the estimator refuse is counted in
 /// DesignFaults::invalid_ticks (a run that overflows shows there and in its
 /// non-finite values, nothing saturates the commands).
@@ -48,6 +64,9 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
 
 #include "dwell/config_field.hpp"
 #include "dwell/control/unicycle_tracking.hpp"
@@ -75,6 +94,41 @@ struct UnicycleObserverConfig {
   }
 };
 
+/// What the planner does when a loss's maximum dwell Δt_u (2-36) runs out
+/// with the landmark still lost.
+enum class BudgetExhaustedAction {
+  kContinue,      ///< keep tracking the path (the text); "continue"
+  kFaceLandmark,  ///< stop (v1 = 0) and turn toward the landmark until it is seen; "face_landmark"
+};
+inline constexpr std::array<std::pair<BudgetExhaustedAction, std::string_view>, 2> kBudgetExhaustedActionNames{
+    {{BudgetExhaustedAction::kContinue, "continue"}, {BudgetExhaustedAction::kFaceLandmark, "face_landmark"}}};
+
+/// The online planner of the design (a scenario's `planner:` section, with
+/// the facts the loader adds from the plan at load, the region and the base).
+struct UnicyclePlannerConfig {
+  bool hold_before_loss = false;  ///< pause the path before a predicted loss until (2-34), (2-35) hold
+  BudgetExhaustedAction on_budget_exhausted = BudgetExhaustedAction::kContinue;
+  /// The predicted losses t_u of the nominal path q_d(t), in path time (s),
+  /// ascending: the starts of the visibility plan's lost intervals
+  /// (scenario/visibility_check.hpp). Read by hold_before_loss only.
+  std::vector<double> predicted_losses_s;
+  /// The landmark and the camera axis θ_cam (the region's), for face_landmark's bearing.
+  double landmark_x_m = 0.0, landmark_y_m = 0.0, camera_offset_rad = 0.0;
+  /// ω_max of the base (> 0), or 0: face_landmark's turn is not saturated.
+  double max_angular_radps = 0.0;
+
+  /// The scenario keys (`planner.hold_before_loss`, `planner.on_budget_exhausted`).
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(DWELL_FIELD(hold_before_loss).Meaning(
+        "before a predicted loss of the nominal path (shifted by the pause so far), pause the path (v_d = 0) while the "
+        "landmark is seen until V_sigma <= V_T (2-34) and the min dwell (2-35) hold; false: the text"));
+    a->Visit(DWELL_FIELD(on_budget_exhausted).Names(kBudgetExhaustedActionNames).Meaning(
+        "when the max loss dwell (2-36) runs out with the landmark lost: `continue` on the path (the text) or "
+        "`face_landmark` (v1 = 0, turn toward it at k2 x bearing, saturated at the base's ω_max; counted, still late)"));
+  }
+};
+
 /// What the unicycle design is made of.
 struct UnicycleDesignConfig {
   std::shared_ptr<const planning::BezierPath> path;  ///< the desired trajectory (2-6), over the pose
@@ -86,11 +140,20 @@ struct UnicycleDesignConfig {
   DwellConditionConfig dwell;
   /// The proj of (2-8): a box on chosen components of q̂ (e.g. x, y); none: the identity.
   std::optional<math::ComponentBox> predictor_projection;
+  UnicyclePlannerConfig planner;  ///< hold_before_loss, on_budget_exhausted (both off: the text)
 
   /// The dwell policy's config: `dwell` with the gains of Theorem 2.1.
   DwellPolicyConfig PolicyConfig() const;
   /// Empty when valid, else a one-line reason naming the field, its value and the rule.
   std::string Validate() const;
+};
+
+/// What the planner did over a run (UnicycleState::planner_counts).
+struct UnicyclePlannerCounts {
+  int holds = 0;                   ///< pauses begun before a predicted loss (hold_before_loss)
+  double held_s = 0.0;             ///< time the path stood in them
+  int budget_exhausted_turns = 0;  ///< losses whose Δt_u ran out, met by a turn toward the landmark
+  double turn_s = 0.0;             ///< time spent turning (the path stood)
 };
 
 /// The per-tick values of the unicycle design.
@@ -112,6 +175,15 @@ struct UnicycleState final : DesignState {
   bool seen_once = false;                ///< a measurement has arrived since Reset
   bool lost = false;                     ///< the landmark is lost: the excursion (and its Δt_u) is under way
   planning::SwitchingPhase phase = planning::SwitchingPhase::kIdle;
+  // The planner (UnicyclePlannerConfig).
+  double path_time_s = 0.0;        ///< s(t): the path's time at the last Act
+  double paused_s = 0.0;           ///< t − s(t) once the last pause has ended
+  double last_act_s = 0.0;         ///< t of the last Act
+  bool acted = false;              ///< an Act has run since Reset
+  bool holding = false;            ///< the last Act paused the path before a predicted loss
+  bool turning = false;            ///< the last Act turned toward the landmark (budget exhausted)
+  std::size_t next_loss = 0;       ///< index of the next predicted loss in path time
+  UnicyclePlannerCounts planner_counts;
   std::unique_ptr<DesignState> Clone() const override { return std::make_unique<UnicycleState>(*this); }
 };
 
