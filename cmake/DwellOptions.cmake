@@ -7,8 +7,15 @@ target_compile_options(dwell_options INTERFACE
   $<BUILD_INTERFACE:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>
   -ffp-contract=off)
 if(DWELL_SANITIZE)
+  # AddressSanitizer everywhere; UndefinedBehaviorSanitizer on every target but
+  # those with the property DWELL_ADDRESS_SANITIZER_ONLY (the tests' own code,
+  # tests/CMakeLists.txt): it doubles their compile time and checks test code.
+  set(ubsan $<NOT:$<BOOL:$<TARGET_PROPERTY:DWELL_ADDRESS_SANITIZER_ONLY>>>)
   target_compile_options(dwell_options INTERFACE
-    $<BUILD_INTERFACE:-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer>)
+    $<BUILD_INTERFACE:-fsanitize=address>
+    $<BUILD_INTERFACE:$<${ubsan}:-fsanitize=undefined>>
+    $<BUILD_INTERFACE:$<${ubsan}:-fno-sanitize-recover=all>>
+    $<BUILD_INTERFACE:-fno-omit-frame-pointer>)
   target_link_options(dwell_options INTERFACE
     $<BUILD_INTERFACE:-fsanitize=address,undefined>)
 endif()

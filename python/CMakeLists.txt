@@ -38,6 +38,10 @@ target_compile_definitions(_dwell PRIVATE DWELL_VERSION="${PROJECT_VERSION}")
 # tests): what they call runs in the layer libraries, built with the preset's
 # flags, and with -ffp-contract=off the level does not change a result.
 target_compile_options(_dwell PRIVATE $<$<CONFIG:Release>:-O1>)
+# Every binding file includes common.hpp (pybind11, its numpy and STL casters,
+# nlohmann/json, Eigen through dwell/math/vector.hpp) and most include fields.hpp:
+# parsed once, as a precompiled header (7 s of each file's 20 s of compile time).
+target_precompile_headers(_dwell PRIVATE src/common.hpp src/fields.hpp)
 set_target_properties(_dwell PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python
   CXX_VISIBILITY_PRESET hidden

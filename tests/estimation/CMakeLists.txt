@@ -3,7 +3,8 @@
 # once for the estimation and control tests.
 add_library(dwell_test_support STATIC test_support.cpp)
 target_link_libraries(dwell_test_support PUBLIC dwell::models Boost::headers dwell_options)
-target_compile_options(dwell_test_support PRIVATE $<$<CONFIG:Release>:-O1>)
+target_compile_options(dwell_test_support PRIVATE ${DWELL_TEST_OPT})
+set_target_properties(dwell_test_support PROPERTIES DWELL_ADDRESS_SANITIZER_ONLY ON)  # as the tests
 dwell_add_test(estimation_robustifying_term_test
   SOURCES robustifying_term_test.cpp
   DEPENDS dwell::estimation)
