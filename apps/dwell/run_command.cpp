@@ -75,10 +75,13 @@ void PrintSummary(std::ostream& out, const scenario::Scenario& s, const sim::Sim
   out << fmt::format("  mean time outside / inside  {:.3f} s / {:.3f} s (ratio {:.2f})\n", m.mean_outside_s,
                      m.mean_inside_s, m.time_outside_inside_ratio);
   out << fmt::format("  share of max dwell on path  {:.1f} %\n", 100.0 * m.path_share_of_max_dwell);
-  const bool lyapunov = form.bounded != theory::BoundedQuantity::kTrackingError;  // V_σ (ch. 3, ch. 2) or ‖e‖ (ch. 4)
-  const char* unit = lyapunov ? "" : " m";  // V_σ in m², printed bare as the text does; ‖e‖ in m
+  // V_σ (ch. 3, ch. 2), or a norm in metres named by the condition: ‖e‖ (ch. 4), ‖ẽ_r‖ (ch. 5's relay).
+  const bool lyapunov = form.bounded == theory::BoundedQuantity::kLyapunovValue ||
+                        form.bounded == theory::BoundedQuantity::kDesignLyapunovValue;
+  const char* unit = lyapunov ? "" : " m";  // V_σ in m², printed bare as the text does
   out << fmt::format("  peak {:<23}{:.4g}{} ({} = {:.4g}{}, {:.1f} % of it)\n",
-                     fmt::format("{} outside F", lyapunov ? "V" : "|e|"), m.peak_bounded_value, unit,
+                     fmt::format("{} outside F", lyapunov ? std::string_view("V") : form.bounded_symbol),
+                     m.peak_bounded_value, unit,
                      form.upper_bound_name, m.upper_bound, unit, 100.0 * m.peak_over_bound);
   out << fmt::format("  peak / RMS |e|              {:.4g} / {:.4g} m\n", m.peak_e, m.rms_e);
   out << fmt::format("  violations                  {} (bound {}, threshold {}, late re-entry {})\n", m.violations(),

@@ -70,6 +70,9 @@ TEST(DwellRun, TheRelayScenarioWritesItsExcursionsAndPrintsThem) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("ch5-relay-learning (seed 1, 40 s simulated, condition thm5.1)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("relay excursions"), std::string::npos) << r.out;
+  // Theorem 5.1 bounds ‖ẽ_r‖ (5-37), in metres: the peak is named as the condition names it, not "V".
+  EXPECT_NE(r.out.find("peak |e_tilde_r| outside F"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" m (e_M = 0.6 m,"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("relay violations            0"), std::string::npos) << r.out;
   EXPECT_GT(fs::file_size(dir / "relay_excursions.csv"), 0u);
   const auto summary = nlohmann::json::parse(Slurp(dir / "summary.json"));
