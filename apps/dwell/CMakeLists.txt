@@ -14,7 +14,17 @@ install(TARGETS dwell RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 include(${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake)
 file(GLOB budget_examples CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/budget/*.yaml)
-list(SORT budget_examples)
+# Sorted by name, as the scenarios (src/scenario/CMakeLists.txt): "a-z.yaml" sorts before "a.yaml" as a path.
+set(budget_example_names "")
+foreach(file IN LISTS budget_examples)
+  get_filename_component(stem "${file}" NAME_WE)
+  list(APPEND budget_example_names "${stem}")
+endforeach()
+list(SORT budget_example_names)
+set(budget_examples "")
+foreach(stem IN LISTS budget_example_names)
+  list(APPEND budget_examples "${PROJECT_SOURCE_DIR}/examples/budget/${stem}.yaml")
+endforeach()
 dwell_embed_files(${CMAKE_CURRENT_BINARY_DIR}/budget_examples.cpp
   NAMESPACE dwell::cli FUNCTION BudgetExamples FILES ${budget_examples})
 target_sources(dwell_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/budget_examples.cpp)

@@ -261,6 +261,11 @@ TEST(BudgetCli, ListExamplesNamesEachBuiltInExample) {
   ASSERT_EQ(r.code, kOk) << r.err;
   for (const auto& e : BudgetExamples()) EXPECT_TRUE(Contains(r.out, std::string(e.name))) << r.out;
   EXPECT_TRUE(Contains(r.out, "ch4-reset")) << r.out;
+  // By name: ch3-quadcopter before ch3-quadcopter-z (as file paths, "-z.yaml" sorts before ".yaml").
+  std::vector<std::string> names;
+  for (const auto& e : BudgetExamples()) names.emplace_back(e.name);
+  EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
+  EXPECT_LT(r.out.find("ch3-quadcopter "), r.out.find("ch3-quadcopter-z")) << r.out;
 }
 
 TEST(BudgetCli, HelpListsTheConditions) {
