@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace dwell {
 
@@ -33,13 +34,14 @@ inline void ForEachEntry(Eigen::Index n, Body&& body) {
 
 /// dst = src for per-tick code: the same values as Eigen's assignment, which
 /// for a runtime size sets up a vectorised loop or calls memmove (~25-40
-/// instructions at n = 3 against ~8 here). dst may be src.
+/// instructions at n = 3). Both storages are kMaxStateDim doubles inline, so
+/// copying all of them (the entries past n are never read as values) is a
+/// few branch-free vector moves, against a compare per entry for a loop to n.
+/// dst may be src.
 inline void CopyVec(const Vec& src, Vec& dst) {
-  const Eigen::Index n = src.size();
-  dst.resize(n);
-  const double* from = src.data();
-  double* to = dst.data();
-  ForEachEntry(n, [&](Eigen::Index i) { to[i] = from[i]; });
+  static_assert(Vec::MaxSizeAtCompileTime == kMaxStateDim);
+  dst.resize(src.size());
+  if (&src != &dst) std::memcpy(dst.data(), src.data(), sizeof(double) * kMaxStateDim);
 }
 
 /// ‖a − b‖ (a and b of the same size), without a temporary vector.
