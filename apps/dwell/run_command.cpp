@@ -31,6 +31,19 @@ struct RunOptions {
 };
 
 /// The chapter 5 relay's excursions (sim/relay_report.hpp) in a few lines.
+/// The design's own counters (e.g. chapter 2's planner_events), when any is non-zero.
+void PrintDesignCounters(std::ostream& out, const sim::SimulationResult& result) {
+  bool any = false;
+  for (const supervisor::RunCounter& c : result.design_counters) any = any || c.value != 0.0;
+  if (!any) return;
+  std::string line = fmt::format("  {}:", result.design_counters_name);
+  for (const supervisor::RunCounter& c : result.design_counters) {
+    line += c.integral ? fmt::format(" {} {},", c.name, c.value) : fmt::format(" {} {:.3f} {},", c.name, c.value, c.unit);
+  }
+  line.back() = '\n';
+  out << line;
+}
+
 void PrintRelay(std::ostream& out, const sim::RelayReport& r) {
   std::size_t back = 0;
   for (const auto& e : r.excursions) back += e.back() ? 1 : 0;
@@ -91,11 +104,7 @@ void PrintSummary(std::ostream& out, const scenario::Scenario& s, const sim::Sim
                        result.saturation->linear, result.saturation->angular, result.saturation->wheel);
   }
   if (result.relay) PrintRelay(out, *result.relay);
-  if (result.planner && (result.planner->holds > 0 || result.planner->budget_exhausted_turns > 0)) {
-    out << fmt::format("  planner: held {} times ({:.3f} s) before a predicted loss, turned to the landmark {} times "
-                       "({:.3f} s) after a budget ran out\n", result.planner->holds, result.planner->held_s,
-                       result.planner->budget_exhausted_turns, result.planner->turn_s);
-  }
+  PrintDesignCounters(out, result);
   out << fmt::format("results in {}\n", dir);
 }
 

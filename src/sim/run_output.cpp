@@ -161,13 +161,12 @@ nlohmann::json RunSummary(const SimulationResult& result, const nlohmann::json& 
   }
   // The chapter 5 relay: its excursions with the true weight error (relay_report.hpp).
   if (result.relay) summary["relay"] = RelayReportToJson(*result.relay);
-  if (result.planner) {
-    // Chapter 2's online planner (supervisor/designs/unicycle_design.hpp); a late regain stays in cycles.csv.
-    const supervisor::UnicyclePlannerCounts& p = *result.planner;
-    summary["planner_events"] = {{"holds", p.holds},
-                                 {"held_s", RealToJson(p.held_s)},
-                                 {"budget_exhausted_turns", p.budget_exhausted_turns},
-                                 {"turn_s", RealToJson(p.turn_s)}};
+  if (!result.design_counters_name.empty()) {
+    // The design's own counts (Design::RunCounters), e.g. chapter 2's "planner_events".
+    nlohmann::json& counters = summary[result.design_counters_name] = nlohmann::json::object();
+    for (const supervisor::RunCounter& c : result.design_counters) {
+      counters[c.name] = c.integral ? nlohmann::json(static_cast<std::int64_t>(c.value)) : RealToJson(c.value);
+    }
   }
   return summary;
 }

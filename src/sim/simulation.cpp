@@ -35,10 +35,21 @@ SimulationResult FinishRun(CycleAnalysis& analysis, Recorder& recorder, const su
   result.metrics.rejected_odometry = last.rejected_odometry;
   result.metrics.invalid_ticks = last.invalid_ticks;
   result.divergence = divergence;
+  result.design_counters_name = supervisor.design().info().run_counters_name;
+  if (!result.design_counters_name.empty()) {
+    result.design_counters = supervisor.design().RunCounters(*supervisor.state().design);
+  }
   return result;
 }
 
 }  // namespace
+
+std::optional<double> SimulationResult::DesignCounter(std::string_view name) const {
+  for (const supervisor::RunCounter& c : design_counters) {
+    if (c.name == name) return c.value;
+  }
+  return std::nullopt;
+}
 
 std::string SimulationConfig::Validate() const {
   if (!(duration_s > 0.0) || !std::isfinite(duration_s)) return fmt::format("duration_s = {}; expected > 0", duration_s);
@@ -291,9 +302,6 @@ SimulationResult Simulate(const SimulationConfig& config, UnicyclePlant& plant, 
 
   SimulationResult result = FinishRun(analysis, recorder, supervisor, divergence);
   result.saturation = plant.saturation();
-  if (const auto* u = dynamic_cast<const supervisor::UnicycleState*>(supervisor.state().design.get())) {
-    result.planner = u->planner_counts;
-  }
   return result;
 }
 

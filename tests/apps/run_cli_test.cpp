@@ -1,6 +1,7 @@
 // `dwell run` and `dwell list`, end to end through the real binary: the run
 // directory, exit codes, one-line errors, and byte-identical output for the
 // same scenario and seed.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -78,6 +79,29 @@ TEST(DwellRun, TheRelayScenarioWritesItsExcursionsAndPrintsThem) {
   const auto summary = nlohmann::json::parse(Slurp(dir / "summary.json"));
   EXPECT_EQ(summary.at("design"), "chapter5-relay");
   EXPECT_GE(summary.at("relay").at("excursions").get<int>(), 1);
+}
+
+TEST(DwellRun, TheDesignsOwnCountersArePrintedAndInTheSummary) {
+  // GIVEN ch2-certified whose online planner holds before each predicted loss
+  // until V_sigma <= V_T (2-34), with a V_T it meets only by holding.
+  const fs::path dir = ScratchDir("ch2-counters");
+  const Result r = RunBinary({"run", "ch2-certified", "--duration", "12", "--set", "planner.hold_before_loss=true",
+                              "--set", "dwell.V_T=1e-5", "--no-report", "-o", dir.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  // THEN summary.json has the design's counters (Design::RunCounters) and dwell run prints them.
+  const auto events = nlohmann::json::parse(Slurp(dir / "summary.json")).at("planner_events");
+  ASSERT_TRUE(events.at("holds").is_number_integer()) << events;
+  EXPECT_GE(events.at("holds").get<int>(), 1);
+  EXPECT_GT(events.at("held_s").get<double>(), 0.0);
+  EXPECT_EQ(events.at("budget_exhausted_turns"), 0);
+  EXPECT_NE(r.out.find(fmt::format("  planner_events: holds {},", events.at("holds").get<int>())), std::string::npos)
+      << r.out;
+  // The holonomic designs keep none: no object, no line.
+  const fs::path holonomic = ScratchDir("ch3-no-counters");
+  const Result h = RunBinary({"run", "ch3-sim", "--duration", "2", "--no-report", "-o", holonomic.string()});
+  ASSERT_EQ(h.code, 0) << h.err;
+  EXPECT_FALSE(nlohmann::json::parse(Slurp(holonomic / "summary.json")).contains("planner_events"));
+  EXPECT_EQ(h.out.find("planner_events"), std::string::npos) << h.out;
 }
 
 TEST(DwellRun, WritesTheRunDirectoryAndASummary) {

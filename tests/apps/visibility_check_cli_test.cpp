@@ -169,7 +169,7 @@ TEST(DwellRunPlanner, FacingTheLandmarkIsCountedInTheSummary) {
   EXPECT_EQ(summary.at("planner_events").at("budget_exhausted_turns"), 1);
   EXPECT_GT(summary.at("planner_events").at("turn_s").get<double>(), 0.0);
   EXPECT_EQ(summary.at("metrics").at("late_reentries"), 1);
-  EXPECT_NE(r.out.find("turned to the landmark 1 times"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("planner_events: holds 0, held_s 0.000 s, budget_exhausted_turns 1,"), std::string::npos) << r.out;
   fs::remove_all(dir);
 }
 

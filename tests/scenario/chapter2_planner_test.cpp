@@ -59,10 +59,10 @@ TEST(Chapter2Planner, TheDefaultsAreTheText) {
   }
   // The golden outputs (golden_test) are the defaults' byte-identity check; here, nothing is paused or turned.
   const sim::SimulationResult r = RunScenario(Certified({"duration_s=5"}));
-  ASSERT_TRUE(r.planner.has_value());
-  EXPECT_EQ(r.planner->holds, 0);
-  EXPECT_EQ(r.planner->budget_exhausted_turns, 0);
-  EXPECT_EQ(r.planner->held_s, 0.0);
+  EXPECT_EQ(r.design_counters_name, "planner_events");
+  EXPECT_EQ(r.DesignCounter("holds"), 0.0);
+  EXPECT_EQ(r.DesignCounter("budget_exhausted_turns"), 0.0);
+  EXPECT_EQ(r.DesignCounter("held_s"), 0.0);
 }
 
 TEST(Chapter2Planner, TheLoaderGivesThePlannerThePredictedLossesTheLandmarkAndTheTurnLimit) {
@@ -93,9 +93,9 @@ TEST(Chapter2Planner, GivenALossThatStartsAboveVT_WhenHeldBeforeIt_ThenEveryLoss
 
     const sim::SimulationResult held = RunScenario(Certified({"dwell.V_T=1e-5", "planner.hold_before_loss=true"}, seed));
     ASSERT_FALSE(held.divergence.diverged);
-    ASSERT_TRUE(held.planner.has_value());
-    EXPECT_GE(held.planner->holds, 1);
-    EXPECT_GT(held.planner->held_s, 0.0);
+    ASSERT_TRUE(held.DesignCounter("holds").has_value());
+    EXPECT_GE(*held.DesignCounter("holds"), 1.0);
+    EXPECT_GT(*held.DesignCounter("held_s"), 0.0);
     EXPECT_EQ(held.metrics.cycles, 4);
     EXPECT_EQ(held.metrics.threshold_violations, 0);
     EXPECT_EQ(held.metrics.late_reentries, 0);
@@ -116,15 +116,15 @@ TEST(Chapter2Planner, GivenLossesOverBudget_WhenFacingTheLandmark_ThenItIsRegain
   const std::vector<std::string> narrow = {"region.viewing_angle_rad=0.9", "output.record_every=1"};
   const sim::SimulationResult text = RunScenario(Certified(narrow));
   ASSERT_EQ(text.metrics.late_reentries, 4);
-  EXPECT_EQ(text.planner->budget_exhausted_turns, 0);
+  EXPECT_EQ(text.DesignCounter("budget_exhausted_turns"), 0.0);
 
   std::vector<std::string> face = narrow;
   face.push_back("planner.on_budget_exhausted=face_landmark");
   const sim::SimulationResult r = RunScenario(Certified(face));
   ASSERT_FALSE(r.divergence.diverged);
-  ASSERT_TRUE(r.planner.has_value());
-  EXPECT_EQ(r.planner->budget_exhausted_turns, 4);
-  EXPECT_GT(r.planner->turn_s, 0.0);
+  ASSERT_TRUE(r.DesignCounter("turn_s").has_value());
+  EXPECT_EQ(r.DesignCounter("budget_exhausted_turns"), 4.0);
+  EXPECT_GT(*r.DesignCounter("turn_s"), 0.0);
   EXPECT_GE(r.metrics.late_reentries, 4);  // never hidden
   int late_regained = 0;
   for (const sim::Cycle& c : r.cycles) {

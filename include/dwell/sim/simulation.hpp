@@ -33,7 +33,6 @@
 #include "dwell/sim/relay_report.hpp"
 #include "dwell/sim/sensor.hpp"
 #include "dwell/sim/unicycle_plant.hpp"
-#include "dwell/supervisor/designs/unicycle_design.hpp"
 #include "dwell/supervisor/supervisor.hpp"
 
 namespace dwell::sim {
@@ -113,10 +112,13 @@ struct SimulationResult {
   /// Chapter 2's base: how often it limited the command (summary.json
   /// "saturation"); absent for the holonomic plant, which has no limits.
   std::optional<SaturationCounts> saturation;
-  /// Chapter 2's online planner: its pauses and its turns toward the landmark
-  /// once a loss's budget ran out (summary.json "planner_events"); absent for
-  /// the other designs.
-  std::optional<supervisor::UnicyclePlannerCounts> planner;
+  /// The design's own counts over the run (Design::RunCounters), e.g. chapter
+  /// 2's online planner's pauses and turns; summary.json writes them as the
+  /// object design_counters_name (DesignInfo::run_counters_name), absent when empty.
+  std::string design_counters_name;
+  std::vector<supervisor::RunCounter> design_counters;
+  /// The counter `name`, or nullopt when the design keeps none of that name.
+  std::optional<double> DesignCounter(std::string_view name) const;
   /// The chapter 5 relay's excursions with the true weight error (summary.json
   /// "relay", relay_excursions.csv); set by whoever ran the loop with a
   /// RelayObserver (relay_observer.hpp), absent otherwise.

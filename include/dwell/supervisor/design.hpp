@@ -41,6 +41,18 @@ struct DesignInfo {
   std::string name;         ///< e.g. "chapter3", "chapter4-observer", "chapter4-reset"
   std::string description;  ///< one line: estimator, controller, trajectory, with equation numbers
   std::vector<std::string> value_names;  ///< Status::design_values[i] is value_names[i] (<= kMaxDesignValues)
+  /// The run summary's object for Design::RunCounters (summary.json), e.g.
+  /// "planner_events"; empty when the design keeps none.
+  std::string run_counters_name = {};
+};
+
+/// A count or a total a design keeps over a run (e.g. how often chapter 2's
+/// online planner paused the path), read once after the run for its summary.
+struct RunCounter {
+  std::string name;        ///< e.g. "holds", "held_s"
+  double value = 0.0;
+  bool integral = false;   ///< a count (written as an integer), else a total in `unit`
+  std::string unit;        ///< e.g. "s"; empty for a count
 };
 
 /// The per-tick values of a design. Made by Design::MakeState.
@@ -106,6 +118,9 @@ class Design {
   virtual void Act(const TickEvents& tick, const BudgetClock& clock, BudgetClockState& clock_state,
                    DesignState& state, Vec& command, DesignReport& report) const = 0;
 
+  /// The design's counters over the run so far (DesignInfo::run_counters_name);
+  /// not per tick (it allocates). None unless a design keeps some.
+  virtual std::vector<RunCounter> RunCounters(const DesignState&) const { return {}; }
 };
 
 using DesignPtr = std::shared_ptr<const Design>;

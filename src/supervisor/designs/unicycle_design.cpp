@@ -107,7 +107,16 @@ UnicycleDesign::UnicycleDesign(const UnicycleDesignConfig& config)
       info_{"chapter2",
             "observer (2-7)/(2-28) while the landmark is seen, predictor (2-8) otherwise, Dixon controller "
             "(2-9)-(2-25), Bezier path (2-6); budgets (2-35), (2-36), (2-40) on V_sigma (2-32)",
-            {"V1", "V2", "V_sigma", "w", "z_tilde_norm", "delta_d", "omega_zd", "zd_radius_error"}} {}
+            {"V1", "V2", "V_sigma", "w", "z_tilde_norm", "delta_d", "omega_zd", "zd_radius_error"},
+            "planner_events"} {}
+
+std::vector<RunCounter> UnicycleDesign::RunCounters(const DesignState& state) const {
+  const UnicyclePlannerCounts& p = static_cast<const UnicycleState&>(state).planner_counts;
+  return {{"holds", static_cast<double>(p.holds), true, ""},
+          {"held_s", p.held_s, false, "s"},
+          {"budget_exhausted_turns", static_cast<double>(p.budget_exhausted_turns), true, ""},
+          {"turn_s", p.turn_s, false, "s"}};
+}
 
 std::unique_ptr<DesignState> UnicycleDesign::MakeState() const {
   auto s = std::make_unique<UnicycleState>();

@@ -211,6 +211,9 @@ class UnicycleDesign final : public Design {
                 DesignFaults& faults) const override;
   void Act(const TickEvents& tick, const BudgetClock& clock, BudgetClockState& clock_state, DesignState& state,
            Vec& command, DesignReport& report) const override;
+  /// The planner's counts (UnicyclePlannerCounts) as "planner_events": holds,
+  /// held_s, budget_exhausted_turns, turn_s.
+  std::vector<RunCounter> RunCounters(const DesignState& state) const override;
 
   /// The errors Theorem 2.1's policy reads, from V1 (2-30), ‖e1‖, ‖e2‖ and
   /// ‖y − q_d‖: the one place the design's values meet the condition (its
