@@ -54,3 +54,6 @@ endif()
 message(STATUS "dwell ${PROJECT_VERSION}, source commit: ${DWELL_SOURCE_COMMIT}")
 set_source_files_properties(provenance.cpp PROPERTIES COMPILE_DEFINITIONS
   "DWELL_VERSION=\"${PROJECT_VERSION}\";DWELL_SOURCE_COMMIT=\"${DWELL_SOURCE_COMMIT}\"")
+# The run's files (JSON and CSV writers) at -O0 under the sanitizers, as the
+# scenario layer's; the per-tick code of this layer keeps the preset's flags.
+set_source_files_properties(run_output.cpp relay_report.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Debug>:-O0>")
