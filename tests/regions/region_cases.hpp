@@ -20,6 +20,7 @@
 
 #include "dwell/math/vector.hpp"
 #include "dwell/regions/ball.hpp"
+#include "dwell/regions/communication_range.hpp"
 #include "dwell/regions/field_of_view.hpp"
 #include "dwell/regions/polygon.hpp"
 #include "dwell/regions/region.hpp"
@@ -309,13 +310,16 @@ inline RegionCase SectorCase(std::string name, int dim, int heading, double cent
   return c;
 }
 
-/// The chapter 5 joint state [relay x, y, z; explorer x, y, θ] (dim 6), range R on the planar difference.
-inline RegionCase RangeCase(std::string name, double range_m) {
+/// The chapter 5 communication range (communication_range.hpp) over the joint state
+/// [x_r (relay_dim); x_e (explorer_dim)], R on the planar difference; the oracle compares the
+/// constrained components in the order relay x, relay y, explorer x, explorer y.
+inline RegionCase RangeCase(std::string name, const CommunicationRangeConfig& config) {
   RegionCase c;
   c.name = std::move(name);
-  c.region = std::make_shared<dwell::testing::CommunicationRange>(6, std::array<int, 2>{0, 1},
-                                                                  std::array<int, 2>{3, 4}, range_m);
-  c.components = {0, 1, 3, 4};
+  c.region = std::make_shared<CommunicationRangeRegion>(config);
+  const int e0 = config.relay_dim;
+  c.components = {config.relay_x, config.relay_y, e0 + config.explorer_x, e0 + config.explorer_y};
+  const double range_m = config.range_m;
   c.inside = [range_m](const Point& y) {
     const double dx = y(0) - y(2), dy = y(1) - y(3);
     return dx * dx + dy * dy <= range_m * range_m;
@@ -323,6 +327,21 @@ inline RegionCase RangeCase(std::string name, double range_m) {
   c.box_center = Point::Zero(4);
   c.box_half_width = 1.5 * range_m;
   return c;
+}
+
+/// [relay x, y, yaw; explorer x, y, θ] (dim 6, §5.4), and a relay of (yaw, x, y) beside an
+/// explorer of (θ, y, x): the planar components anywhere in their blocks.
+inline std::vector<RegionCase> RangeCases() {
+  std::vector<RegionCase> cases;
+  cases.push_back(RangeCase("CommunicationRange_Joint6", dwell::testing::JointRange(3, 3, 1.5)));
+  CommunicationRangeConfig shuffled = dwell::testing::JointRange(3, 3, 0.6);
+  shuffled.relay_x = 1;
+  shuffled.relay_y = 2;
+  shuffled.explorer_x = 2;
+  shuffled.explorer_y = 1;
+  cases.push_back(RangeCase("CommunicationRange_Shuffled", shuffled));
+  cases.push_back(RangeCase("CommunicationRange_Planar2And2", dwell::testing::JointRange(2, 2, 0.6)));
+  return cases;
 }
 
 /// Two landmarks seen by heading alone, and a disc united with a sector: unions with a
@@ -426,7 +445,7 @@ inline std::vector<RegionCase> AllMembershipCases() {
   std::vector<RegionCase> cases = AllShapedCases();
   cases.push_back(SectorCase("HeadingSector_Pose", 3, 2, 0.5, 0.6));
   cases.push_back(SectorCase("HeadingSector_AcrossPi", 4, 1, std::numbers::pi, 1.0));
-  cases.push_back(RangeCase("CommunicationRange_Joint6", 1.5));
+  for (RegionCase& c : RangeCases()) cases.push_back(std::move(c));
   cases.push_back(TwoSectorsCase());
   cases.push_back(DiscOrSectorCase());
   for (RegionCase& c : FieldOfViewCases()) cases.push_back(std::move(c));

@@ -588,7 +588,7 @@ TEST(PlantMembershipRegion, CrossesACommunicationRangeOfTheJointState) {
   // explorer drives along y = 0.3 at −1 m/s: in range 1 at the line–circle times of the
   // difference, whose rate is the explorer's velocity.
   const models::ZeroDrift drift(4);
-  const dwell::testing::CommunicationRange range(4, {0, 1}, {2, 3}, 1.0);
+  const regions::CommunicationRangeRegion range(dwell::testing::JointRange(2, 2, 1.0));
   const Plant plant(drift, range);
   const std::vector<double> expected =
       LineCircleTimes(MakeVec({3.0, 0.3}), MakeVec({-1.0, 0.0}), MakeVec({0.0, 0.0}), 1.0);

@@ -80,8 +80,8 @@ TEST(SensorGate, NoisyButGatedOnTheTruthNotOnTheMeasurement) {
 
 TEST(SensorGate, AMembershipOnlyRegionOverTheJointStateGatesTheSensor) {
   // The relay's communication range over [relay x, y, z; explorer x, y, θ] (dim 6): a region
-  // without a shape (testing::CommunicationRange); the sensor needs its witness only.
-  const dwell::testing::CommunicationRange range(6, {0, 1}, {3, 4}, 2.5);
+  // without a shape (regions::CommunicationRangeRegion); the sensor needs its witness only.
+  const regions::CommunicationRangeRegion range(dwell::testing::JointRange(3, 3, 2.5));
   Sensor sensor(Config(0.0, 0.0), range, 3);
   const Vec near = MakeVec({1.0, 1.0, 5.0, 2.0, -0.5, 0.3});  // 1.80 m apart (z and θ are not compared)
   const Vec rim = MakeVec({0.0, 0.0, 0.0, 1.5, 2.0, 0.0});    // exactly 2.5 m: F is closed

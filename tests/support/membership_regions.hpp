@@ -2,11 +2,10 @@
 // Membership-only feedback regions for tests: they implement regions::Region
 // (witness, Lipschitz constant, Describe) and nothing of ShapedRegion, to
 // show that the region laws, sim::Plant and sim::Sensor need no more than
-// membership. Both are the two shapes region.hpp describes:
-//   * HeadingSector: a region of a pose, |θ − θ₀| <= α on the circle (the
-//     bearing part of a camera's field of view);
-//   * CommunicationRange: a region of two agents' joint state
-//     x = [x_r; x_e], ‖P_r x_r − P_e x_e‖ <= R (Assumption 5.4).
+// membership. HeadingSector is a region of a pose, |θ − θ₀| <= α on the
+// circle (the bearing part of a camera's field of view). The region of two
+// agents' joint state, ‖P_r x_r − P_e x_e‖ <= R (Assumption 5.4), is the
+// library's regions::CommunicationRangeRegion; JointRange builds its config.
 
 #include <array>
 #include <cmath>
@@ -17,6 +16,7 @@
 #include <fmt/format.h>
 
 #include "dwell/math/vector.hpp"
+#include "dwell/regions/communication_range.hpp"
 #include "dwell/regions/region.hpp"
 
 namespace dwell::testing {
@@ -46,29 +46,15 @@ class HeadingSector final : public regions::Region {
   double center_rad_, half_width_rad_;
 };
 
-/// F = {x = [x_r; x_e] : ‖(x_a − x_c, x_b − x_d)‖ <= R} with (a, b) the relay's
-/// and (c, d) the explorer's planar components of the stacked state. The
-/// witness is 1-Lipschitz in the difference, so √2-Lipschitz in x.
-class CommunicationRange final : public regions::Region {
- public:
-  CommunicationRange(int dim, std::array<int, 2> relay_xy, std::array<int, 2> explorer_xy, double range_m)
-      : dim_(dim), relay_xy_(relay_xy), explorer_xy_(explorer_xy), range_m_(range_m) {
-    if (!(range_m > 0.0)) throw std::invalid_argument("CommunicationRange: bad range");
-  }
-  int dim() const override { return dim_; }
-  double Witness(const Vec& x) const override {
-    return std::hypot(x(relay_xy_[0]) - x(explorer_xy_[0]), x(relay_xy_[1]) - x(explorer_xy_[1])) - range_m_;
-  }
-  double WitnessLipschitz() const override { return std::numbers::sqrt2; }
-  std::string Describe() const override {
-    return fmt::format("communication range {} m between components [{}, {}] and [{}, {}]", range_m_, relay_xy_[0],
-                       relay_xy_[1], explorer_xy_[0], explorer_xy_[1]);
-  }
-
- private:
-  int dim_;
-  std::array<int, 2> relay_xy_, explorer_xy_;
-  double range_m_;
-};
+/// The chapter 5 communication range (regions/communication_range.hpp) over the
+/// joint state [x_r (relay_dim); x_e (explorer_dim)], planar components 0, 1 of
+/// each block: the region itself, not a copy, is what the sim tests use.
+inline regions::CommunicationRangeConfig JointRange(int relay_dim, int explorer_dim, double range_m) {
+  regions::CommunicationRangeConfig c;
+  c.relay_dim = relay_dim;
+  c.explorer_dim = explorer_dim;
+  c.range_m = range_m;
+  return c;
+}
 
 }  // namespace dwell::testing
