@@ -16,3 +16,7 @@ dwell_add_test(control_no_allocation_test
 dwell_add_test(control_unicycle_stiffness_test
   SOURCES unicycle_stiffness_test.cpp
   DEPENDS dwell::control dwell::estimation dwell::sim Boost::headers)
+# The chapter 5 explorer's law; the closed loop on §5.5's circle (planning::CirclePath) by Boost.Odeint.
+dwell_add_test(control_explorer_tracking_test
+  SOURCES explorer_tracking_test.cpp
+  DEPENDS dwell::control dwell::planning Boost::headers)
