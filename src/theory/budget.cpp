@@ -197,6 +197,15 @@ Budget ComputeRem51(BudgetInputs& in) {
   return Make(in, c, std::nullopt, Rem51ExplorerMaxTimeBetweenUpdates(in("delta_e_u"), in("V_eM"), in("V_rI")), {});
 }
 
+Budget ComputeThm53(BudgetInputs& in) {
+  const auto& c = Self("thm5.3");
+  const double V_eM = in("V_eM"), V_rI = in("V_rI");
+  const double limit = Thm53LimitOfEstimatedTrackingValue(in("lambda_e_a"), in("dt_e_u"), V_eM, V_rI);
+  return Make(in, c, std::nullopt, std::nullopt,
+              {{"V_hat_limit", "limit of V_e_hat at the updates, (V_eM - V_rI)/(1 - exp(-lambda_e_a dt_e_u))", limit},
+               {"e_eM_least", "least e_e,M of (5-22) with V = ||.||: e_tilde_e,M + V_hat_limit", V_eM + limit}});
+}
+
 Budget ComputeThm54(BudgetInputs& in) {
   const auto& c = Self("thm5.4");
   const double gain = Thm54MinExplorerGain(in("dt_e_u"), in("V_hat_bound"), in("V_rI"), in("V_eM"));
@@ -250,12 +259,18 @@ std::vector<BudgetCondition> MakeConditions() {
         Required("delta_e_u", "delta_e^u, constant term of (5-14)"),
         Required("V_eM", "V_e_tilde,M, bound on V_e_tilde"),
         Required("V_rI", "V_r_tilde,I, bound on V_r_tilde when the relay updates the explorer")},
-       ComputeThm52},
+       ComputeThm52, &OnlineFormOf(DwellCondition::kThm52)},
       {"rem5.1", "explorer without drift (lambda_e^u = 0)", "Remark 5.1",
        {Required("delta_e_u", "delta_e^u, constant term of (5-14)"),
         Required("V_eM", "V_e_tilde,M, bound on V_e_tilde"),
         Required("V_rI", "V_r_tilde,I, bound on V_r_tilde when the relay updates the explorer")},
-       ComputeRem51},
+       ComputeRem51, &OnlineFormOf(DwellCondition::kRem51)},
+      {"thm5.3", "explorer, ultimate bound on the estimated tracking error", "Theorem 5.3 (sign corrected)",
+       {Required("lambda_e_a", "lambda_e^a, convergence rate of V_e_hat (5-20)"),
+        Required("dt_e_u", "Delta t_e^u, time between the explorer's updates [s]"),
+        Required("V_eM", "V_e_tilde,M, bound on V_e_tilde"),
+        Required("V_rI", "V_r_tilde,I, bound on V_r_tilde when the relay updates the explorer")},
+       ComputeThm53},
       {"thm5.4", "explorer gain selection rule", "Theorem 5.4, (5-22)",
        {Required("dt_e_u", "Delta t_e^u, time between the explorer's updates [s]"),
         Required("V_hat_bound", "V_e_hat(e_e,M - e_tilde_e,M)"),

@@ -310,6 +310,17 @@ double Rem51ExplorerMaxTimeBetweenUpdates(double delta_e_u, double V_eM, double 
   return MaxDwellUnchecked(0.0, delta_e_u, V_eM, V_rI);  // Remark 5.1: (V_eM - V_rI)/δ_e^u
 }
 
+double Thm53LimitOfEstimatedTrackingValue(double lambda_e_a, double dt_e_u, double V_eM, double V_rI) {
+  constexpr std::string_view where = "Theorem 5.3";
+  RequirePositive(where, "lambda_e_a", lambda_e_a);
+  RequirePositive(where, "dt_e_u", dt_e_u);
+  RequirePositive(where, "V_eM", V_eM);
+  RequireNonNegative(where, "V_rI", V_rI);
+  RequireAtMost(where, "V_rI", V_rI, "V_eM", V_eM);
+  // Fixed point of V <- V e^{-λΔt} + V_eM - V_rI: (V_eM - V_rI)/(1 - e^{-λΔt}); -expm1 keeps small λΔt exact.
+  return (V_eM - V_rI) / -std::expm1(-lambda_e_a * dt_e_u);
+}
+
 double Thm54MinExplorerGain(double dt_e_u, double V_hat_bound, double V_rI, double V_eM) {
   constexpr std::string_view where = "Theorem 5.4 (5-22)";
   RequirePositive(where, "dt_e_u", dt_e_u);
@@ -322,6 +333,20 @@ double Thm54MinExplorerGain(double dt_e_u, double V_hat_bound, double V_rI, doub
   }
   // (5-22): λ_e^a >= -(1/Δt) ln((W + V_rI - V_eM)/W) = -(1/Δt) ln(1 - (V_eM - V_rI)/W).
   return -std::log1p(-(V_eM - V_rI) / V_hat_bound) / dt_e_u;
+}
+
+std::string CheckThm54GainRule(double lambda_e_a, double dt_e_u, double V_hat_bound, double V_rI, double V_eM) {
+  constexpr std::string_view where = "Theorem 5.4 (5-22)";
+  RequireFinite(where, "lambda_e_a", lambda_e_a);
+  const double least = Thm54MinExplorerGain(dt_e_u, V_hat_bound, V_rI, V_eM);
+  if (lambda_e_a >= least) return {};
+  return fmt::format("{}: lambda_e_a = {} is too small; expected >= {} = -(1/{}) ln(({} + {} - {})/{})", where,
+                     lambda_e_a, least, dt_e_u, V_hat_bound, V_rI, V_eM, V_hat_bound);
+}
+
+double Thm54LeastTrackingBound(double lambda_e_a, double dt_e_u, double etilde_eM, double etilde_rI) {
+  // (5-22) with V = ||.||: e_e,M - e_tilde_e,M >= Theorem 5.3's limit.
+  return etilde_eM + Thm53LimitOfEstimatedTrackingValue(lambda_e_a, dt_e_u, etilde_eM, etilde_rI);
 }
 
 }  // namespace dwell::theory

@@ -28,6 +28,11 @@ Thm41Rates Chapter2Rates(const OnlineGains& g) {
   return {r.lambda_s, r.lambda_s, r.lambda_u, r.epsilon};
 }
 
+/// Theorem 5.2's λ_e^u and δ_e^u of (5-14) in lambda_u and delta (the others unused).
+Thm41Rates ExplorerRates(const OnlineGains& g) { return {0.0, 0.0, g.lipschitz, g.d_bar}; }
+/// Remark 5.1: λ_e^u = 0 (the heading is measured, Assumption 5.8), δ_e^u = d̄_e.
+Thm41Rates ExplorerRatesWithoutDrift(const OnlineGains& g) { return {0.0, 0.0, 0.0, g.d_bar}; }
+
 /// Theorem 5.1's rates are per exit (ErrorNorms::relay_lambda_u, relay_delta_u): none from gains.
 Thm41Rates NoFixedRates(const OnlineGains&) { return {}; }
 
@@ -67,6 +72,15 @@ double Thm21MaxDwell(const OnlineConstants& k, const ErrorNorms& x) {
 RelayRates RelayRatesOf(const ErrorNorms& x) { return {x.relay_lambda_u, x.relay_delta_u}; }
 double Thm51MaxDwell(const OnlineConstants& k, const ErrorNorms& x) {
   return RelayMaxDwell(RelayRatesOf(x), k.upper_bound, x.e_tilde);  // (5-15) to ẽ_r,M; 0 if ‖ẽ_r(t_u)‖ >= ẽ_r,M
+}
+
+/// (5-18) from the actual reset error ‖ẽ_e(t_a)‖ in place of V_r̃,I (V = ‖·‖, §5.4.2); 0 once it
+/// reaches ẽ_e,M, and for a non-finite error (never served). Remark 5.1 is its λ_e^u = 0 case
+/// (MaxDwellAffineGrowth is continuous there).
+double ExplorerMaxDwell(const OnlineConstants& k, const ErrorNorms& x) {
+  const double V = x.e_tilde;
+  if (!(V >= 0.0) || !(V < k.upper_bound)) return 0.0;
+  return MaxDwellAffineGrowth(k.rates.lambda_u, k.rates.delta, k.upper_bound, V);  // (5-18), Remark 5.1
 }
 
 /// The exit state of (4-11); ‖ê(t_u)‖ = 0 after a reset (x_σ restarts at x(t_a)).
@@ -126,11 +140,16 @@ double Thm51WorstCase(const OnlineConstants&, const ErrorNorms& x, double tau) {
   return RelayWorstCase(RelayRatesOf(x), x.e_tilde, tau);  // (5-17)
 }
 
+double ExplorerWorstCase(const OnlineConstants& k, const ErrorNorms& x, double tau) {
+  if (!(x.e_tilde >= 0.0) || !(tau >= 0.0)) return kUnbounded;  // never throws: nothing is bounded then
+  return AffineGrowthBound(k.rates.lambda_u, k.rates.delta, x.e_tilde, tau);  // (5-19); Remark 5.1 at λ_e^u = 0
+}
+
 constexpr BoundedQuantity kV = BoundedQuantity::kLyapunovValue;
 constexpr BoundedQuantity kE = BoundedQuantity::kTrackingError;
 constexpr BoundedQuantity kV2 = BoundedQuantity::kDesignLyapunovValue;
 
-constexpr std::array<OnlineForm, 9> kForms{{
+constexpr std::array<OnlineForm, 11> kForms{{
     {DwellCondition::kThm31, kV, ThresholdQuantity::kLyapunovValue, "V_sigma", "V_M", "V_T", false, "chapter3",
      Chapter3Rates, Chapter3MinDwell, Thm31MaxDwell, Thm31WorstCase},
     {DwellCondition::kRem31, kV, ThresholdQuantity::kLyapunovValue, "V_sigma", "V_M", "V_T", false, "chapter3",
@@ -149,6 +168,10 @@ constexpr std::array<OnlineForm, 9> kForms{{
      Chapter2Rates, Chapter2MinDwell, Thm21MaxDwell, Thm21WorstCase},
     {DwellCondition::kThm51, BoundedQuantity::kEstimationError, ThresholdQuantity::kNone, "|e_tilde_r|", "e_M", "",
      true, "chapter5-relay", NoFixedRates, NoMinDwell, Thm51MaxDwell, Thm51WorstCase},
+    {DwellCondition::kThm52, BoundedQuantity::kEstimationError, ThresholdQuantity::kNone, "|e_tilde_e|", "e_M", "",
+     true, "chapter5-explorer", ExplorerRates, NoMinDwell, ExplorerMaxDwell, ExplorerWorstCase},
+    {DwellCondition::kRem51, BoundedQuantity::kEstimationError, ThresholdQuantity::kNone, "|e_tilde_e|", "e_M", "",
+     true, "chapter5-explorer", ExplorerRatesWithoutDrift, NoMinDwell, ExplorerMaxDwell, ExplorerWorstCase},
 }};
 
 constexpr bool FormsInIdOrder() {

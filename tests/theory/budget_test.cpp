@@ -64,7 +64,8 @@ TEST(BudgetConditions, ListsEveryConditionInTheDissertationsOrder) {
   std::vector<std::string> names;
   for (const auto& c : BudgetConditions()) names.push_back(c.name);
   EXPECT_EQ(names, (std::vector<std::string>{"thm2.1", "thm3.1", "rem3.1", "thm4.1", "rem4.1", "rem4.2", "thm4.1-reset",
-                                             "rem4.2-reset", "thm5.1", "thm5.2", "rem5.1", "thm5.4"}));
+                                             "rem4.2-reset", "thm5.1", "thm5.2", "rem5.1", "thm5.3",
+                                             "thm5.4"}));
 }
 
 TEST(BudgetConditions, ParametersAreDocumentedAndDefaultsResolve) {
@@ -210,6 +211,12 @@ std::vector<BudgetCase> Cases() {
        {}},
       // Remark 5.1, Section 5.5: 0.2/0.0067 = 29.850746268656716
       {"rem5.1", {{"delta_e_u", 0.0067}, {"V_eM", 0.4}, {"V_rI", 0.2}}, std::nullopt, 29.850746268656716, {}},
+      // Theorem 5.3, §5.5 with V = ||.||: 0.2/(1 - exp(-0.18 * 30)) = 0.200907414600012; + 0.4 = 0.6009 m
+      {"thm5.3",
+       {{"lambda_e_a", 0.18}, {"dt_e_u", 30.0}, {"V_eM", 0.4}, {"V_rI", 0.2}},
+       std::nullopt,
+       std::nullopt,
+       {{"V_hat_limit", 0.200907414600012}, {"e_eM_least", 0.600907414600012}}},
       // (5-22): -(1/30) ln((0.5 + 0.2 - 0.4)/0.5) = 0.017027520792199689
       {"thm5.4",
        {{"dt_e_u", 30.0}, {"V_hat_bound", 0.5}, {"V_rI", 0.2}, {"V_eM", 0.4}},

@@ -386,6 +386,42 @@ TEST(Thm54MinExplorerGain, MatchesHandValue) {
   EXPECT_EQ(Thm54MinExplorerGain(30.0, 0.5, 0.4, 0.4), 0.0);  // V_eM = V_rI: ln(1) = 0, any gain
 }
 
+TEST(Thm53LimitOfEstimatedTrackingValue, IsTheFixedPointOfTheCycleWithTheSignCorrected) {
+  // §5.5, V = ||.||: (0.4 - 0.2)/(1 - e^{-0.18 * 30}) = 0.2/(1 - 0.0045165809426126675) = 0.200907414600012.
+  const double limit = Thm53LimitOfEstimatedTrackingValue(0.18, 30.0, 0.4, 0.2);
+  EXPECT_NEAR(limit, 0.200907414600012, 1e-15);
+  // The printed (V_rI - V_eM)/(1 - e^{-λΔt}) is its negative: no bound on a norm.
+  EXPECT_LT((0.2 - 0.4) / (1.0 - std::exp(-0.18 * 30.0)), 0.0);
+  // Iterating the cycle's bound V <- V e^{-λΔt} + V_eM - V_rI (Theorem 5.3's proof) from above
+  // and from below lands on it.
+  for (double V : {0.0, 5.0}) {
+    for (int cycle = 0; cycle < 50; ++cycle) V = V * std::exp(-0.18 * 30.0) + (0.4 - 0.2);
+    EXPECT_NEAR(V, limit, 1e-14);
+  }
+}
+
+TEST(Thm54LeastTrackingBound, Section55NeedsAnEeMOfAtLeast0601) {
+  // The text gives no e_e,M. With V = ||.||, lambda_e^a = 0.18 and Delta t_e^u = 30 s, (5-22) holds
+  // for e_e,M >= 0.4 + 0.200907 = 0.600907 m, i.e. 0.601 m.
+  const double least = Thm54LeastTrackingBound(0.18, 30.0, 0.4, 0.2);
+  EXPECT_NEAR(least, 0.601, 5e-4);
+  EXPECT_NEAR(least, 0.600907414600012, 1e-15);
+  // At that e_e,M the least gain of (5-22) is lambda_e^a itself; above it less is needed, below it more.
+  EXPECT_NEAR(Thm54MinExplorerGain(30.0, least - 0.4, 0.2, 0.4), 0.18, 1e-12);
+  EXPECT_LT(Thm54MinExplorerGain(30.0, 0.61 - 0.4, 0.2, 0.4), 0.18);
+  EXPECT_GT(Thm54MinExplorerGain(30.0, 0.6005 - 0.4, 0.2, 0.4), 0.18);
+}
+
+TEST(CheckThm54GainRule, PassesAtOrAboveTheLeastGainAndNamesTheShortfallBelow) {
+  EXPECT_EQ(CheckThm54GainRule(0.18, 30.0, 0.21, 0.2, 0.4), "");  // e_e,M = 0.61 m
+  EXPECT_EQ(CheckThm54GainRule(0.0171, 30.0, 0.5, 0.2, 0.4), "");  // the least is 0.0170275
+  EXPECT_EQ(CheckThm54GainRule(0.18, 30.0, 0.2005, 0.2, 0.4),  // e_e,M = 0.6005 m < 0.6009 m
+            "Theorem 5.4 (5-22): lambda_e_a = 0.18 is too small; expected >= 0.19979871424355292 = -(1/30) "
+            "ln((0.2005 + 0.2 - 0.4)/0.2005)");
+  EXPECT_THROW(CheckThm54GainRule(0.18, 30.0, 0.2, 0.2, 0.4), std::invalid_argument);  // e_e,M = 0.6: W = V_eM - V_rI
+  EXPECT_THROW(CheckThm54GainRule(kNaN, 30.0, 0.5, 0.2, 0.4), std::invalid_argument);
+}
+
 // ===========================================================================
 // 2. Limits
 // ===========================================================================

@@ -185,5 +185,68 @@ TEST(Thm21Policy, ValidatesTheoremTwoOnesRulesInOneLine) {
   EXPECT_EQ(slow_observer.Validate(), "");
 }
 
+// The explorer's Theorem 5.2 and Remark 5.1 (§5.3.2, §5.4.2): V_e_tilde = |e_tilde_e| bounded by
+// e_tilde_e,M from the actual reset error at each update, not only the worst case V_r_tilde,I.
+
+supervisor::DwellPolicy ExplorerPolicy(DwellCondition condition, double lambda_e_u) {
+  supervisor::DwellPolicyConfig c;
+  c.condition = condition;
+  c.lipschitz = lambda_e_u;
+  c.d_bar = 0.0067;  // §5.5
+  c.e_M = 0.4;
+  return supervisor::DwellPolicy(c);
+}
+
+TEST(ExplorerOnlineForms, DescribeTheExplorer) {
+  for (DwellCondition id : {DwellCondition::kThm52, DwellCondition::kRem51}) {
+    const OnlineForm& f = OnlineFormOf(id);
+    EXPECT_EQ(f.id, id);
+    EXPECT_EQ(f.bounded, BoundedQuantity::kEstimationError);
+    EXPECT_EQ(f.threshold_quantity, ThresholdQuantity::kNone);
+    EXPECT_EQ(f.bounded_symbol, "|e_tilde_e|");
+    EXPECT_TRUE(f.reset_map);
+    EXPECT_EQ(f.design, "chapter5-explorer");
+    EXPECT_EQ(ConditionOf(id).online, &f);
+  }
+  EXPECT_EQ(ConditionOf(DwellCondition::kThm52).name, "thm5.2");
+  EXPECT_EQ(ConditionOf(DwellCondition::kRem51).name, "rem5.1");
+  EXPECT_EQ(supervisor::ParseDwellCondition("rem5.1"), DwellCondition::kRem51);
+  EXPECT_EQ(FindBudgetCondition("thm5.3").online, nullptr);  // a bound on |e_e|, not a dwell
+  EXPECT_EQ(FindBudgetCondition("thm5.4").online, nullptr);  // a gain rule
+}
+
+TEST(ExplorerOnlineForms, MaxDwellIsRemark51FromTheActualResetError) {
+  const supervisor::DwellPolicy rem51 = ExplorerPolicy(DwellCondition::kRem51, 0.0);
+  ErrorNorms at_update;
+  at_update.e_tilde = 0.2;  // the worst case V_r_tilde,I: §5.5's 29.85 s
+  EXPECT_EQ(rem51.MaxDwell(at_update), Rem51ExplorerMaxTimeBetweenUpdates(0.0067, 0.4, 0.2));
+  EXPECT_NEAR(rem51.MaxDwell(at_update), 29.850746268656716, 1e-12);
+  at_update.e_tilde = 0.05;  // a relay that knew itself to 5 cm at contact: (0.4 - 0.05)/0.0067
+  EXPECT_NEAR(rem51.MaxDwell(at_update), 0.35 / 0.0067, 1e-12);
+  at_update.e_tilde = 0.4;  // nothing left
+  EXPECT_EQ(rem51.MaxDwell(at_update), 0.0);
+  at_update.e_tilde = std::nan("");
+  EXPECT_EQ(rem51.MaxDwell(at_update), 0.0);
+  // Worst case (5-19) at lambda_e^u = 0: |e_tilde_e(t_a)| + d_bar_e tau, reaching e_tilde_e,M at the budget.
+  at_update.e_tilde = 0.05;
+  EXPECT_NEAR(rem51.WorstCaseBound(at_update, 10.0), 0.05 + 0.067, 1e-15);
+  EXPECT_NEAR(rem51.WorstCaseBound(at_update, rem51.MaxDwell(at_update)), 0.4, 1e-14);
+  EXPECT_EQ(rem51.MinDwell(at_update), 0.0);
+  EXPECT_EQ(rem51.BoundedValue(at_update), 0.05);
+}
+
+TEST(ExplorerOnlineForms, Thm52IsTheGeneralFormAndRemark51ItsLimit) {
+  ErrorNorms at_update;
+  for (double e : {0.0, 0.1, 0.2, 0.35}) {
+    at_update.e_tilde = e;
+    const supervisor::DwellPolicy thm52 = ExplorerPolicy(DwellCondition::kThm52, 0.1);
+    EXPECT_NEAR(thm52.MaxDwell(at_update), Thm52ExplorerMaxTimeBetweenUpdates(0.1, 0.0067, 0.4, e), 1e-12) << e;
+    EXPECT_NEAR(thm52.WorstCaseBound(at_update, thm52.MaxDwell(at_update)), 0.4, 1e-12) << e;
+    const supervisor::DwellPolicy no_drift = ExplorerPolicy(DwellCondition::kThm52, 0.0);
+    EXPECT_EQ(no_drift.MaxDwell(at_update), ExplorerPolicy(DwellCondition::kRem51, 0.5).MaxDwell(at_update)) << e;
+  }
+}
+
 }  // namespace
 }  // namespace dwell::theory
+

@@ -71,8 +71,8 @@ struct BudgetCondition {
   std::vector<BudgetParameter> parameters;
   Budget (*compute)(BudgetInputs& inputs);
   /// How a supervisor evaluates it online (its form names the design it
-  /// belongs to: thm2.1's is chapter 2's, thm5.1's the relay's); null for the explorers' chapter 5 conditions,
-  /// which come with their own designs, and for thm5.4, a gain rule.
+  /// belongs to: thm2.1's is chapter 2's, thm5.1's the relay's, thm5.2's and
+  /// rem5.1's the explorer's); null for thm5.3, a bound on ‖e_e‖, and thm5.4, a gain rule.
   const OnlineForm* online = nullptr;
 };
 

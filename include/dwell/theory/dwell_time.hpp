@@ -17,6 +17,7 @@
 /// - a maximum dwell may be +infinity (no growth: nothing limits the excursion).
 
 #include <limits>
+#include <string>
 
 namespace dwell::theory {
 
@@ -170,9 +171,33 @@ double Thm52ExplorerMaxTimeBetweenUpdates(double lambda_e_u, double delta_e_u, d
 /// (V_ẽ,M - V_r̃,I)/δ_e^u.
 double Rem51ExplorerMaxTimeBetweenUpdates(double delta_e_u, double V_eM, double V_rI);
 
+/// The value V_ê(ê_e(t_e,j^a)) approaches over the explorer's update cycles;
+/// Theorem 5.3's proof, with the sign corrected:
+///   (V_ẽ,M − V_r̃,I)/(1 − e^{−λ_e^a Δt_e^u}),
+/// the fixed point of V ← V e^{−λ_e^a Δt} + V_ẽ,M − V_r̃,I (the change of (5-21)
+/// over a cycle). The text prints (V_r̃,I − V_ẽ,M)/(1 − e^{−λΔt}), which is
+/// negative (V_r̃,I < V_ẽ,M), see FIDELITY.md. λ_e^a > 0, Δt_e^u > 0,
+/// 0 <= V_r̃,I <= V_ẽ,M.
+double Thm53LimitOfEstimatedTrackingValue(double lambda_e_a, double dt_e_u, double V_eM, double V_rI);
+
 /// Least explorer convergence rate λ_e^a for which ‖e_e‖ is ultimately bounded
 /// by e_e,M; Theorem 5.4, (5-22). V_hat_bound = V_ê(e_e,M - ẽ_e,M). Requires
 /// V_hat_bound > V_ẽ,M - V_r̃,I (see FIDELITY.md for the sign in the text).
 double Thm54MinExplorerGain(double dt_e_u, double V_hat_bound, double V_rI, double V_eM);
+
+/// Theorem 5.4's gain rule (5-22) as a check of a design's λ_e^a: empty when
+/// λ_e^a >= Thm54MinExplorerGain(...), else one line naming lambda_e_a, its
+/// value, the least value and the equation. Invalid inputs throw as
+/// Thm54MinExplorerGain does (a V_hat_bound at or below V_ẽ,M − V_r̃,I is no
+/// e_e,M any gain can keep).
+std::string CheckThm54GainRule(double lambda_e_a, double dt_e_u, double V_hat_bound, double V_rI, double V_eM);
+
+/// The least e_e,M that (5-22) admits at a given λ_e^a when every Lyapunov
+/// function is the norm (V_ê = ‖ê_e‖, V_ẽ = ‖ẽ_e‖ (§5.4.2), V_r̃ = ‖ẽ_r‖ (5-37)):
+/// (5-22) holds iff e_e,M − ẽ_e,M >= (ẽ_e,M − ẽ_r,I)/(1 − e^{−λ_e^a Δt_e^u}),
+/// Theorem 5.3's limit, so e_e,M >= ẽ_e,M + Thm53LimitOfEstimatedTrackingValue.
+/// §5.5 (λ_e^a = 0.18, Δt_e^u = 30 s, ẽ_e,M = 0.4, ẽ_r,I = 0.2): 0.601 m; the
+/// text gives no e_e,M.
+double Thm54LeastTrackingBound(double lambda_e_a, double dt_e_u, double etilde_eM, double etilde_rI);
 
 }  // namespace dwell::theory

@@ -13,8 +13,10 @@
 /// which no norm gives, so ErrorNorms carries that value too.
 ///
 /// Not for offline budgets from named parameters (that is BudgetCondition's
-/// compute). Of chapter 5 only the relay's Theorem 5.1 has an online form here
-/// (its rates come with the errors at exit); the explorers' come with their designs.
+/// compute). Of chapter 5 the relay's Theorem 5.1 (its rates come with the
+/// errors at exit) and the explorer's Theorem 5.2 and Remark 5.1 (the time
+/// between updates from the relay, from the actual reset error) have online
+/// forms here; Theorems 5.3 and 5.4 bound ‖e_e‖ and select gains and have none.
 ///
 /// Every function is pure, allocation-free and never throws.
 
@@ -48,12 +50,15 @@ struct ErrorNorms {
 };
 
 /// The id of an online condition (a compact handle; the registry holds its name).
-/// (kThm21 and kThm51 come last so that the ids of the others keep their values.)
-enum class DwellCondition { kThm31, kRem31, kThm41, kRem41, kRem42, kThm41Reset, kRem42Reset, kThm21, kThm51 };
+/// (kThm21, kThm51, kThm52 and kRem51 come last, in the order they were added,
+/// so that the ids of the others keep their values.)
+enum class DwellCondition {
+  kThm31, kRem31, kThm41, kRem41, kRem42, kThm41Reset, kRem42Reset, kThm21, kThm51, kThm52, kRem51
+};
 
 /// What the condition bounds: V_σ of the norms (chapter 3), ‖e‖ (chapter 4),
 /// or V_σ with the design's V1 (chapter 2, ErrorNorms::DesignLyapunovValue),
-/// or V_r̃ = ‖ẽ‖ (5-37) (chapter 5's relay).
+/// or V_r̃ = ‖ẽ‖ (5-37) (chapter 5's relay) and V_ẽ = ‖ẽ_e‖ (§5.4.2, the explorer).
 enum class BoundedQuantity { kLyapunovValue, kTrackingError, kDesignLyapunovValue, kEstimationError };
 /// What must reach the threshold before leaving F (2-34): V_σ, ‖ê‖, nothing
 /// (reset maps), or V_σ with the design's V1 (chapter 2).
@@ -118,13 +123,24 @@ struct OnlineForm {
   }
 };
 
-/// The online forms of thm3.1, rem3.1, thm4.1, rem4.1, rem4.2, thm4.1-reset, rem4.2-reset, thm2.1, thm5.1.
+/// The online forms of thm3.1, rem3.1, thm4.1, rem4.1, rem4.2, thm4.1-reset, rem4.2-reset, thm2.1, thm5.1,
+/// thm5.2, rem5.1.
 ///
 /// thm5.1 (the relay, §5.4.1): bounds V_r̃ = ‖ẽ_r‖ (5-37) by e_M = ẽ_r,M;
 /// x̂_r is reset in F, so there is no minimum dwell and no threshold; its
 /// rates are per exit, read from ErrorNorms::relay_lambda_u, relay_delta_u
 /// (the design fills them, theory/relay_budget.hpp); max_dwell is (5-15) to
 /// ẽ_r,M from ‖ẽ_r(t_u)‖, worst_case is (5-17).
+///
+/// thm5.2 and rem5.1 (the explorer, §5.3.2, §5.4.2): bound V_ẽ = ‖ẽ_e‖ by
+/// e_M = ẽ_e,M between the relay's updates. The "exit" is the update t_e,j^a
+/// (φ_e, (5-18)'s start), at_exit.e_tilde the reset error ‖ẽ_e(t_e,j^a)‖ =
+/// ‖ẽ_r(t_e,j^a)‖ <= ẽ_r,I (the relay's bound at contact: the actual value,
+/// not only the worst case V_r̃,I). Rates from gains: λ_e^u = `lipschitz`,
+/// δ_e^u = `d_bar` (thm5.2); λ_e^u = 0, δ_e^u = `d_bar` (rem5.1: the heading is
+/// measured, Assumption 5.8). No minimum dwell, no threshold; max_dwell is
+/// (5-18) / Remark 5.1 with V_r̃,I replaced by ‖ẽ_e(t_e,j^a)‖ (0 when it is
+/// already >= ẽ_e,M), worst_case is (5-19) (V_ẽ(t_a) + δ_e^u τ at λ_e^u = 0).
 const OnlineForm& OnlineFormOf(DwellCondition id);
 
 }  // namespace dwell::theory
