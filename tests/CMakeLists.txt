@@ -47,6 +47,7 @@ add_subdirectory(estimation)
 add_subdirectory(control)
 add_subdirectory(planning)
 add_subdirectory(supervisor)
+add_subdirectory(supervisor/designs)  # the chapter 5 explorer design
 add_subdirectory(sim)
 add_subdirectory(scenario)
 add_subdirectory(apps)
