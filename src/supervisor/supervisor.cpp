@@ -98,8 +98,8 @@ const Status& Supervisor::Step(double t, const Measurement* measurement, const V
   // 1-2. x̂ over the last period with the command held, then this tick's measurement.
   const bool fresh = monitor_.Accept(measurement, monitor);
   DesignFaults faults;
-  design_->Estimate(t, status.command, s.odometry_prev ? &*s.odometry_prev : nullptr,
-                    fresh ? &monitor.newest : nullptr, *s.design, faults);
+  design_->Estimate(t, status.command, s.odometry_prev ? &*s.odometry_prev : nullptr, fresh ? measurement : nullptr,
+                    *s.design, faults);
 
   // 3. Mode: feedback while the newest measurement is recent enough.
   const bool feedback = monitor_.Update(t, monitor);

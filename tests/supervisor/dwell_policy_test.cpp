@@ -173,6 +173,9 @@ TEST(DwellPolicyConditions, MinAndMaxDwellAreTheTheoryFunctions) {
           FAIL() << "thm2.1 is not in this test's list of holonomic conditions";
         case DwellCondition::kThm51:  // the relay's: tests/theory/relay_budget_test.cpp
           FAIL() << "thm5.1 is not in this test's list of holonomic conditions";
+        case DwellCondition::kThm52:  // the explorer's: tests/theory/online_condition_test.cpp
+        case DwellCondition::kRem51:
+          FAIL() << "the explorer's conditions are not in this test's list of holonomic conditions";
       }
       EXPECT_EQ(p.MinDwell(x), expected_min) << "e = " << x.e << ", ê = " << x.e_hat << ", ẽ = " << x.e_tilde;
       EXPECT_EQ(p.MaxDwell(x), expected_max) << "e = " << x.e << ", ê = " << x.e_hat << ", ẽ = " << x.e_tilde;

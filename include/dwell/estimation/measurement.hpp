@@ -20,6 +20,7 @@
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
+#include <optional>
 
 #include "dwell/math/vector.hpp"
 
@@ -56,6 +57,12 @@ struct Measurement {
   double time_s = 0.0;  ///< when the sensor took it
   Vec state;            ///< dim n; entries outside `measured` are unspecified
   ComponentMask measured = ComponentMask::All();
+  /// The sender's bound on the error of the measured components (Euclidean,
+  /// in the state's units), when it gives one: a relay's bound on ‖ẽ_r‖ at a
+  /// contact, which is the error of the update it sends (Theorem 5.2). Absent
+  /// for a sensor reading the agent itself; a design that needs a bound and
+  /// gets none uses its worst case.
+  std::optional<double> error_bound = {};
 
   /// Size n, and every component `required` asks for is measured and finite.
   bool UsableFor(int n, ComponentMask required) const {

@@ -109,9 +109,12 @@ class Design {
   /// Step 1-2 of a tick at t (see the header comment). `held_command`: the
   /// command applied since the last tick (dim m); `odometry`: the measured
   /// velocity of the last tick or null; `measurement`: this tick's usable
-  /// measurement or null. Never allocates, never throws.
-  virtual void Estimate(double t, const Vec& held_command, const Vec* odometry, const Vec* measurement,
-                        DesignState& state, DesignFaults& faults) const = 0;
+  /// measurement (it carries every component required_measurement() names,
+  /// finite; the others only where its mask says so) or null: its state, time
+  /// stamp, mask and the sender's error bound. Never allocates, never throws.
+  virtual void Estimate(double t, const Vec& held_command, const Vec* odometry,
+                        const estimation::Measurement* measurement, DesignState& state,
+                        DesignFaults& faults) const = 0;
 
   /// Step 3-5 of the tick: planner, controller (`command`, dim m), report.
   /// Starts budgets on `clock_state` through `clock`. Never allocates, never throws.

@@ -163,7 +163,8 @@ void ExplorerDesign::Reset(double t0, const Vec& x_hat0, DesignState& state) con
 }
 
 void ExplorerDesign::Estimate(double t, const Vec& held_command, const Vec* /*odometry: not used*/,
-                              const Vec* measurement, DesignState& state, DesignFaults& faults) const {
+                              const estimation::Measurement* measurement, DesignState& state,
+                              DesignFaults& faults) const {
   auto& s = static_cast<ExplorerState&>(state);
   if (s.control_invalid) {  // the last Act's controller refused its inputs
     ++faults.invalid_ticks;
@@ -180,24 +181,26 @@ void ExplorerDesign::Estimate(double t, const Vec& held_command, const Vec* /*od
   }
   // This tick's measurement: the heading always (Assumption 5.8), the planar position at a contact.
   s.update_this_tick = s.reset_this_tick = false;
-  if (measurement != nullptr && measurement->size() == 3) {
-    const Vec& y = *measurement;
-    if (std::isfinite(y[2])) s.x_hat[2] = y[2];
-    s.update_this_tick = std::isfinite(y[0]) && std::isfinite(y[1]);
+  if (measurement != nullptr) {  // its heading is measured and finite (required_measurement, checked by the monitor)
+    const Vec& y = measurement->state;
+    s.x_hat[2] = y[2];
+    const bool planar = measurement->measured.Has(0) && measurement->measured.Has(1);
+    s.update_this_tick = planar && std::isfinite(y[0]) && std::isfinite(y[1]);
+    if (planar && !s.update_this_tick) ++faults.invalid_ticks;  // an update without a usable position: refused
   }
   if (s.update_this_tick && (config_.reset == ExplorerResetPolicy::kEveryTick || !s.in_contact)) {
     // φ_e: x̂_e,xy ← x̂_r,xy + (x_e − x_r)_xy, as the relay sent it (Theorem 5.2).
-    s.x_hat[0] = (*measurement)[0];
-    s.x_hat[1] = (*measurement)[1];
+    s.x_hat[0] = measurement->state[0];
+    s.x_hat[1] = measurement->state[1];
     s.reset_this_tick = true;
     s.last_update_s = t;
     ++s.updates;
-    // ‖ẽ_e(t)‖ = ‖ẽ_r(t)‖ <= the relay's bound at this contact, if its message is of this tick.
-    const RelayContactMessage* m = config_.message.get();
-    const bool from_message = m != nullptr && m->time_s == t && std::isfinite(m->relay_etilde_bound_m) &&
-                              m->relay_etilde_bound_m >= 0.0;
-    if (!from_message) ++s.worst_case_updates;
-    s.reset_error_bound = from_message ? m->relay_etilde_bound_m : config_.dwell.etilde_r_I;
+    // ‖ẽ_e(t)‖ = ‖ẽ_r(t)‖ <= the relay's bound at this contact, sent with the update.
+    const std::optional<double>& bound = measurement->error_bound;
+    const bool from_relay = bound.has_value() && std::isfinite(*bound) && *bound >= 0.0;
+    if (bound.has_value() && !from_relay) ++faults.invalid_ticks;  // a bound that is no bound: the worst case instead
+    if (!from_relay) ++s.worst_case_updates;
+    s.reset_error_bound = from_relay ? *bound : config_.dwell.etilde_r_I;
     s.max_dwell_s = MaxTimeBetweenUpdates(s.reset_error_bound);
   }
   // A contact (every tick reset) ended: its last update starts the budget to the next one.
@@ -281,12 +284,13 @@ estimation::Measurement MakeExplorerHeadingMeasurement(double t, double theta_ra
 }
 
 estimation::Measurement MakeExplorerUpdate(double t, const Vec& relay_x_hat, double relative_x_m, double relative_y_m,
-                                           double theta_rad) {
+                                           double theta_rad, std::optional<double> relay_etilde_bound_m) {
   estimation::Measurement m;
   m.time_s = t;
   m.state = Vec::Zero(3);
   m.state << relay_x_hat[0] + relative_x_m, relay_x_hat[1] + relative_y_m, theta_rad;  // φ_e's argument
   m.measured = estimation::ComponentMask::All();
+  m.error_bound = relay_etilde_bound_m;
   return m;
 }
 

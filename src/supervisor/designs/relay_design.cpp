@@ -184,8 +184,8 @@ theory::RelayRates RelayDesign::RatesAtExit(const RelayState& s, double ehat_nor
   return theory::RelayRatesAtExit(c, w_tilde, Finite(ehat_norm), config_.eps_bar, config_.d_bar_r);  // (5-46)
 }
 
-void RelayDesign::Estimate(double t, const Vec& held_command, const Vec*, const Vec* measurement, DesignState& state,
-                           DesignFaults& faults) const {
+void RelayDesign::Estimate(double t, const Vec& held_command, const Vec*, const estimation::Measurement* measured,
+                           DesignState& state, DesignFaults& faults) const {
   auto& s = static_cast<RelayState&>(state);
   const double dt = t - s.time_s;
   if (!std::isfinite(t) || !AllFiniteEntries(held_command)) {
@@ -211,6 +211,7 @@ void RelayDesign::Estimate(double t, const Vec& held_command, const Vec*, const 
   }
   CopyVec(held_command, s.sample_control);  // the control held over [t_prev, t], for the next Record
   // This tick's measurement: ẽ_r before the reset, then φ_r: x̂_r <- x_r (§5.3).
+  const Vec* measurement = measured != nullptr ? &measured->state : nullptr;  // the whole state (required_measurement)
   s.measured_this_tick = measurement != nullptr && AllFiniteEntries(*measurement);
   if (measurement != nullptr && !s.measured_this_tick) ++faults.invalid_ticks;
   if (s.measured_this_tick) {

@@ -162,8 +162,9 @@ void UnicycleDesign::Reset(double t0, const Vec& x_hat0, DesignState& state) con
   s.planner_counts = {};
 }
 
-void UnicycleDesign::Estimate(double t, const Vec& held_command, const Vec* odometry, const Vec* measurement,
-                              DesignState& state, DesignFaults& faults) const {
+void UnicycleDesign::Estimate(double t, const Vec& held_command, const Vec* odometry,
+                              const estimation::Measurement* measurement, DesignState& state,
+                              DesignFaults& faults) const {
   auto& s = static_cast<UnicycleState&>(state);
   if (s.control_invalid) {  // the last Act's controller refused its inputs
     ++faults.invalid_ticks;
@@ -181,7 +182,8 @@ void UnicycleDesign::Estimate(double t, const Vec& held_command, const Vec* odom
     faults.invalid_ticks += status.invalid_input ? 1 : 0;
   }
   // This tick's measurement: e2 = y − q̂ (2-11) before the correction, then R (2-28).
-  faults.invalid_ticks += estimator_.CorrectWith(s.estimate, t, measurement).invalid_input ? 1 : 0;
+  const Vec* y = measurement != nullptr ? &measurement->state : nullptr;  // the whole pose (required_measurement)
+  faults.invalid_ticks += estimator_.CorrectWith(s.estimate, t, y).invalid_input ? 1 : 0;
   s.measured_this_tick = measurement != nullptr && s.estimate.mode == estimation::FeedbackMode::kAvailable;
   if (s.measured_this_tick) {
     CopyVec(s.estimate.e_tilde, s.e2);

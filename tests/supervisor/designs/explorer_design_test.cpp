@@ -5,7 +5,7 @@
 //   * the heading is taken from every measurement (Assumption 5.8) and the
 //     predictor (5-49) matches an odeint integration of the unicycle;
 //   * the deadline against a hand computation of Remark 5.1 from the relay's
-//     bound at contact, from the worst case without a message, with (5-18) at
+//     bound at contact, from the worst case without a bound, with (5-18) at
 //     λ_e^u > 0, and with `first_tick` resets; the bound (5-19) in the status;
 //   * Theorem 5.4's gain rule at construction, one-line refusals of bad configs;
 //   * Step allocates nothing over many ticks with contacts.
@@ -16,6 +16,7 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -105,7 +106,7 @@ TEST(ExplorerDesign, PredictorIsTheUnicycleWithTheCommandHeldAndTheHeadingMeasur
   EXPECT_NEAR((s.x_hat - q).norm(), 0.0, 1e-12);
   // A straight command (v2 = 0) and the heading measurement replacing θ̂.
   const estimation::Measurement heading = MakeExplorerHeadingMeasurement(1.0, -0.25);
-  design->Estimate(1.0, MakeVec({0.2, 0.0}), nullptr, &heading.state, *state, faults);
+  design->Estimate(1.0, MakeVec({0.2, 0.0}), nullptr, &heading, *state, faults);
   EXPECT_NEAR(s.x_hat[0], q[0] + 0.1 * std::cos(q[2]), 1e-12);
   EXPECT_NEAR(s.x_hat[1], q[1] + 0.1 * std::sin(q[2]), 1e-12);
   EXPECT_EQ(s.x_hat[2], -0.25);  // Assumption 5.8
@@ -114,14 +115,12 @@ TEST(ExplorerDesign, PredictorIsTheUnicycleWithTheCommandHeldAndTheHeadingMeasur
 }
 
 /// Steps `sup` at 100 Hz from tick k0 to k1 (exclusive): heading-only, or updates while `contact`.
-void StepTicks(Supervisor& sup, int k0, int k1, bool contact, const std::shared_ptr<RelayContactMessage>& message = nullptr,
-         double relay_bound = 0.0) {
+void StepTicks(Supervisor& sup, int k0, int k1, bool contact, std::optional<double> relay_bound = std::nullopt) {
   Vec command;
   for (int k = k0; k < k1; ++k) {
     const double t = k * kDt;
     if (contact) {
-      if (message) *message = {t, relay_bound};
-      const estimation::Measurement m = MakeExplorerUpdate(t, kRelayEstimate, 0.5, 0.5, 0.0);
+      const estimation::Measurement m = MakeExplorerUpdate(t, kRelayEstimate, 0.5, 0.5, 0.0, relay_bound);
       sup.Step(t, &m, nullptr, command);
     } else {
       const estimation::Measurement m = MakeExplorerHeadingMeasurement(t, 0.0);
@@ -132,10 +131,7 @@ void StepTicks(Supervisor& sup, int k0, int k1, bool contact, const std::shared_
 
 TEST(ExplorerDesign, DeadlineIsRemark51FromTheRelaysBoundAtTheLastUpdate) {
   // GIVEN a relay that reports ‖ẽ_r‖ <= 0.05 at contact
-  ExplorerDesignConfig c = Section55();
-  auto message = std::make_shared<RelayContactMessage>();
-  c.message = message;
-  Supervisor sup = Make(c);
+  Supervisor sup = Make(Section55());
   sup.Reset(0.0, MakeVec({1.8, 0.0, 0.0}));
   // The start: ‖ẽ_e(0)‖ = 0 (Assumption 5.3): 0.4/0.0067 s from t0.
   StepTicks(sup, 0, 100, false);
@@ -144,7 +140,7 @@ TEST(ExplorerDesign, DeadlineIsRemark51FromTheRelaysBoundAtTheLastUpdate) {
   EXPECT_NEAR(sup.status().budget_left_s, 0.4 / 0.0067 - 0.99, 1e-9);
   EXPECT_NEAR(sup.status().worst_case_bound, 0.0067 * 0.99, 1e-15);  // (5-19) from 0
   // WHEN a contact lasts from t = 1.00 to 1.49 s (every tick reset, the text)
-  StepTicks(sup, 100, 150, true, message, 0.05);
+  StepTicks(sup, 100, 150, true, 0.05);
   EXPECT_FALSE(sup.status().excursion_under_way);  // in range: the budget waits for the contact's end
   EXPECT_EQ(sup.status().design_values[ExplorerDesign::kUpdates], 50.0);
   EXPECT_EQ(sup.status().worst_case_bound, 0.05);
@@ -175,15 +171,27 @@ TEST(ExplorerDesign, WithoutAMessageTheWorstCaseGivesSection55sBudget) {
   EXPECT_NEAR(sup.status().max_dwell_s, 29.850746268656716, 1e-12);
   EXPECT_NEAR(sup.status().design_values[ExplorerDesign::kDeadline], 0.11 + 29.850746268656716, 1e-12);
   EXPECT_EQ(static_cast<const ExplorerState&>(*sup.state().design).worst_case_updates, 2);
-  // A stale message (not of the contact tick) is not used either.
-  ExplorerDesignConfig c = Section55();
-  c.message = std::make_shared<const RelayContactMessage>(RelayContactMessage{0.05, 0.01});
-  Supervisor stale = Make(c);
-  stale.Reset(0.0, MakeVec({1.8, 0.0, 0.0}));
-  StepTicks(stale, 0, 10, false);
-  StepTicks(stale, 10, 11, true);
-  StepTicks(stale, 11, 12, false);
-  EXPECT_NEAR(stale.status().max_dwell_s, 29.850746268656716, 1e-12);
+  EXPECT_EQ(sup.status().invalid_ticks, 0);
+  // A bound that is no bound (NaN, negative) is not trusted either, and is counted.
+  for (const double bad : {std::nan(""), -0.01}) {
+    Supervisor refused = Make(Section55());
+    refused.Reset(0.0, MakeVec({1.8, 0.0, 0.0}));
+    StepTicks(refused, 0, 10, false);
+    StepTicks(refused, 10, 11, true, bad);
+    StepTicks(refused, 11, 12, false);
+    EXPECT_NEAR(refused.status().max_dwell_s, 29.850746268656716, 1e-12) << bad;
+    EXPECT_EQ(refused.status().invalid_ticks, 1) << bad;
+  }
+  // An update whose mask claims x, y but carries no finite position is refused and counted, not applied.
+  Supervisor broken = Make(Section55());
+  broken.Reset(0.0, MakeVec({1.8, 0.0, 0.0}));
+  StepTicks(broken, 0, 10, false);
+  estimation::Measurement m = MakeExplorerUpdate(0.1, kRelayEstimate, 0.5, 0.5, 0.0, 0.05);
+  m.state[1] = std::nan("");
+  Vec command;
+  broken.Step(0.1, &m, nullptr, command);
+  EXPECT_EQ(broken.status().invalid_ticks, 1);
+  EXPECT_EQ(broken.status().design_values[ExplorerDesign::kUpdates], 0.0);
 }
 
 TEST(ExplorerDesign, Theorem52WithADriftRateUses5_18) {
@@ -281,10 +289,7 @@ TEST(ExplorerDesign, RefusesBadConfigsOnOneLine) {
 
 TEST(ExplorerDesign, StepNeverAllocatesOverManyTicksWithContacts) {
   if (!kAllocationCountingAvailable) GTEST_SKIP() << "allocation counting needs glibc without AddressSanitizer";
-  ExplorerDesignConfig c = Section55();
-  auto message = std::make_shared<RelayContactMessage>();
-  c.message = message;
-  Supervisor sup = Make(c);
+  Supervisor sup = Make(Section55());
   sup.Reset(0.0, MakeVec({1.8, 0.0, 1.57}));
   const estimation::Measurement heading0 = MakeExplorerHeadingMeasurement(0.0, 1.57);
   Vec command = Vec::Zero(2);
@@ -292,13 +297,12 @@ TEST(ExplorerDesign, StepNeverAllocatesOverManyTicksWithContacts) {
   std::vector<estimation::Measurement> measurements;
   for (int k = 1; k <= 20000; ++k) {
     const double t = k * kDt;
-    measurements.push_back(k % 2000 < 50 ? MakeExplorerUpdate(t, kRelayEstimate, 0.3, 0.2, 1.57 + 0.3 * t)
+    measurements.push_back(k % 2000 < 50 ? MakeExplorerUpdate(t, kRelayEstimate, 0.3, 0.2, 1.57 + 0.3 * t, 0.01 * (k % 7))
                                          : MakeExplorerHeadingMeasurement(t, 1.57 + 0.3 * t));
   }
   double sink = 0.0;
   dwell::testing::StartCounting();
   for (int k = 1; k <= 20000; ++k) {
-    *message = {k * kDt, 0.01 * (k % 7)};
     const Status& st = sup.Step(k * kDt, &measurements[k - 1], nullptr, command);
     sink += st.budget_left_s + command[0];
   }

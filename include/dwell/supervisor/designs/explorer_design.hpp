@@ -23,8 +23,8 @@
 ///               Δt_e^u = (ẽ_e,M − ‖ẽ_e(t_update)‖)/d̄_e              (Remark 5.1)
 ///             or (5-18) with λ_e^u > 0, from the actual reset error: the
 ///             relay's own bound on ‖ẽ_r‖ at the contact
-///             (RelayContactMessage), ẽ_r,I (the worst case V_r̃,I) when no
-///             message of this tick says otherwise. The clock's excursion
+///             (the update's Measurement::error_bound), ẽ_r,I (the worst
+///             case V_r̃,I) when the update carries none. The clock's excursion
 ///             starts at the last update of a contact (the first tick without
 ///             one; with `first_tick` at the update itself), and its bound is
 ///             (5-19), ‖ẽ_e(t_update)‖ + d̄_e (t − t_update) at λ_e^u = 0.
@@ -39,12 +39,12 @@
 /// Measurements. The supervisor's monitor requires the heading alone
 /// (required_measurement = {2}), so every tick's heading is accepted and the
 /// monitor's mode is "feedback" throughout; what the chapter calls the
-/// explorer's p_e = a_e (an update) is decided here, by the measurement
-/// carrying finite planar components. The Design interface passes the
-/// measured state but not its mask, so a heading-only measurement must carry
-/// non-finite (NaN) x and y: MakeExplorerHeadingMeasurement builds it (its
-/// mask marks only the heading), MakeExplorerUpdate the update. Odometry is not
-/// used: (5-49) runs on the command.
+/// explorer's p_e = a_e (an update) is decided here, by the measurement's mask
+/// marking x and y too: MakeExplorerHeadingMeasurement builds the heading
+/// alone (mask {2}), MakeExplorerUpdate the update (mask all, with the relay's
+/// bound as its error_bound). An update whose x, y or bound is not finite is
+/// counted (DesignFaults::invalid_ticks) and not applied / not trusted. Odometry
+/// is not used: (5-49) runs on the command.
 ///
 /// The report: phase SwitchingPhase::kInside at an update tick ("in range"),
 /// kU2 on the path otherwise; errors e_hat = ‖q̂ − q_d‖, e_tilde = the bound on
@@ -59,6 +59,7 @@
 #include <array>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -80,17 +81,6 @@ enum class ExplorerResetPolicy {
 inline constexpr std::array<std::pair<ExplorerResetPolicy, std::string_view>, 2> kExplorerResetPolicyNames{
     {{ExplorerResetPolicy::kEveryTick, "every_tick"}, {ExplorerResetPolicy::kFirstTick, "first_tick"}}};
 std::string_view ToString(ExplorerResetPolicy policy);
-
-/// What the relay sends with an update besides the position (§5.5: "a reset
-/// signal that is communicated to the exploring agent through the WiFi
-/// channel"): its own bound on ‖ẽ_r‖ at the contact. The world (or the radio
-/// driver) writes it before the explorer's Step of the contact tick; the
-/// design reads it when an update arrives at t = time_s. The Design interface
-/// has no message input, so this shared value is how the message reaches it.
-struct RelayContactMessage {
-  double time_s = std::numeric_limits<double>::quiet_NaN();  ///< the contact tick the bound belongs to
-  double relay_etilde_bound_m = std::numeric_limits<double>::quiet_NaN();  ///< bound on ‖ẽ_r(time_s)‖ (m)
-};
 
 /// The explorer's bounds and disturbance (a scenario's `dwell:` section for it).
 struct ExplorerBoundsConfig {
@@ -125,8 +115,6 @@ struct ExplorerDesignConfig {
   control::ExplorerTrackingConfig controller;  ///< c1, c2, c3 of the tracking law
   ExplorerBoundsConfig dwell;
   ExplorerResetPolicy reset = ExplorerResetPolicy::kEveryTick;
-  /// The relay's message at contact (RelayContactMessage); null: the worst case ẽ_r,I at every update.
-  std::shared_ptr<const RelayContactMessage> message;
 
   /// The dwell policy's config: rem5.1 (λ_e^u = 0) or thm5.2, d̄_e, e_M = ẽ_e,M.
   DwellPolicyConfig PolicyConfig() const;
@@ -154,7 +142,7 @@ struct ExplorerState final : DesignState {
   double max_dwell_s = 0.0;       ///< Δt_e^u from that bound
   double etilde_bound = 0.0;      ///< (5-19) now
   int updates = 0;                ///< φ_e applied since Reset
-  int worst_case_updates = 0;     ///< of them, without a message of the tick (ẽ_r,I used)
+  int worst_case_updates = 0;     ///< of them, without a usable error_bound (ẽ_r,I used)
   std::unique_ptr<DesignState> Clone() const override { return std::make_unique<ExplorerState>(*this); }
 };
 
@@ -191,8 +179,8 @@ class ExplorerDesign final : public Design {
 
   std::unique_ptr<DesignState> MakeState() const override;
   void Reset(double t0, const Vec& x_hat0, DesignState& state) const override;
-  void Estimate(double t, const Vec& held_command, const Vec* odometry, const Vec* measurement, DesignState& state,
-                DesignFaults& faults) const override;
+  void Estimate(double t, const Vec& held_command, const Vec* odometry, const estimation::Measurement* measurement,
+                DesignState& state, DesignFaults& faults) const override;
   void Act(const TickEvents& tick, const BudgetClock& clock, BudgetClockState& clock_state, DesignState& state,
            Vec& command, DesignReport& report) const override;
 
@@ -211,8 +199,10 @@ estimation::Measurement MakeExplorerHeadingMeasurement(double t, double theta_ra
 /// An update at a contact tick t: state (x̂_r,x + Δx, x̂_r,y + Δy, θ) with
 /// (Δx, Δy) = (x_e − x_r)_xy the relative position the relay measures and θ
 /// the explorer's own heading; mask all. relay_x_hat: the relay's estimate
-/// (its x, y in components 0, 1).
+/// (its x, y in components 0, 1); relay_etilde_bound_m: the relay's bound on
+/// ‖ẽ_r(t)‖, the update's error (§5.5: sent with the reset signal), or none
+/// (the explorer then assumes the worst case ẽ_r,I).
 estimation::Measurement MakeExplorerUpdate(double t, const Vec& relay_x_hat, double relative_x_m, double relative_y_m,
-                                           double theta_rad);
+                                           double theta_rad, std::optional<double> relay_etilde_bound_m = std::nullopt);
 
 }  // namespace dwell::supervisor

@@ -194,9 +194,11 @@ class HolonomicDesign : public Design {
   void Reset(double t0, const Vec& x_hat0, DesignState& state) const final {
     estimation_.Reset(t0, x_hat0, static_cast<HolonomicState&>(state));
   }
-  void Estimate(double t, const Vec& held_command, const Vec* odometry, const Vec* measurement, DesignState& state,
-                DesignFaults& faults) const final {
-    estimation_.Estimate(t, held_command, odometry, measurement, static_cast<HolonomicState&>(state), faults);
+  void Estimate(double t, const Vec& held_command, const Vec* odometry, const estimation::Measurement* measurement,
+                DesignState& state, DesignFaults& faults) const final {
+    // Every component is required (the default required_measurement): the whole state is measured.
+    estimation_.Estimate(t, held_command, odometry, measurement != nullptr ? &measurement->state : nullptr,
+                         static_cast<HolonomicState&>(state), faults);
   }
   void Act(const TickEvents& tick, const BudgetClock& clock, BudgetClockState& cs, DesignState& state, Vec& command,
            DesignReport& report) const final {

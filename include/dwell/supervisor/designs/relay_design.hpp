@@ -152,8 +152,8 @@ class RelayDesign final : public Design {
 
   std::unique_ptr<DesignState> MakeState() const override;
   void Reset(double t0, const Vec& x_hat0, DesignState& state) const override;
-  void Estimate(double t, const Vec& held_command, const Vec* odometry, const Vec* measurement, DesignState& state,
-                DesignFaults& faults) const override;
+  void Estimate(double t, const Vec& held_command, const Vec* odometry, const estimation::Measurement* measurement,
+                DesignState& state, DesignFaults& faults) const override;
   void Act(const TickEvents& tick, const BudgetClock& clock, BudgetClockState& clock_state, DesignState& state,
            Vec& command, DesignReport& report) const override;
 
