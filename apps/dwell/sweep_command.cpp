@@ -135,9 +135,10 @@ std::function<int()> AddSweepCommand(CLI::App& app, std::ostream& out, std::ostr
   CLI::App* sweep = app.add_subcommand(
       "sweep",
       "Monte-Carlo sweep: run a scenario for many seeds (and over a grid of scenario keys) on local\n"
-      "threads. Sample i has seed SplitMix64(master seed, i), so the results are the same for any\n"
-      "--jobs or --shard. Each finished sample is appended to DIR/results.partial.csv; running the\n"
-      "same command again resumes. At the end DIR holds results.csv (sorted by index), timings.csv,\n"
+      "threads. Sample i has seed SampleSeed(master seed, i) (an ordered hash of the pair), so the\n"
+      "results are the same for any --jobs or --shard. Each finished sample is appended to\n"
+      "DIR/results.partial.csv; running the same command again resumes. At the end DIR holds\n"
+      "results.csv (sorted by index), timings.csv,\n"
       "summary.json and summary.csv (per grid point: samples, violations, samples whose base limited a\n"
       "command, peak/bound, dwell times).\n"
       "'dwell sweep --merge DIR1 DIR2 ... -o OUT' joins the finished shards of one sweep.");

@@ -109,7 +109,8 @@ void InitSweep(py::module_& m) {
       },
       "spec"_a, "point"_a);
   m.def("sample_seed", &SampleSeed, "master_seed"_a, "index"_a,
-        "Seed of sample `index`: SplitMix64 of the master seed mixed with the index.");
+        "Seed of sample `index`: SplitMix64 of the master seed and the index, each salted by its position\n"
+        "(an ordered pair: (m, i) and (i, m) differ).");
   m.def(
       "sample_overrides",
       [](const SweepSpec& s, std::size_t index) {

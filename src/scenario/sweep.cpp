@@ -195,6 +195,7 @@ SweepReport MergeSweeps(const std::vector<fs::path>& shards, const fs::path& out
     } catch (const nlohmann::json::exception& e) {
       throw InvalidParameter("--merge", fmt::format("{}: not a readable sweep description ({})", spec_file.string(), e.what()));
     }
+    CheckSweepFormat(spec_file, stored, "--merge");
     Shard shard;
     try {
       try {

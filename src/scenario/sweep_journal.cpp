@@ -75,15 +75,25 @@ std::string TimingsText(const Journal& journal) {
 
 void CheckOutputPath(const fs::path& directory) { CheckOutputLocation(directory, "sweep directory"); }
 
+void CheckSweepFormat(const fs::path& file, const nlohmann::json& stored, const std::string& key) {
+  const std::string format = stored.is_object() ? stored.value("format", "") : "";
+  if (format == kSweepFormatSymmetricSeeds) {
+    throw InvalidParameter(key, fmt::format("{}: written by an earlier dwell whose sample seeds were symmetric "
+                                            "(SplitMix64(SplitMix64(m) ^ SplitMix64(i))); its samples have other seeds "
+                                            "than this dwell gives them and cannot be resumed or merged: use another -o "
+                                            "directory",
+                                            file.string()));
+  }
+  if (format != kSweepFormat) throw InvalidParameter(key, fmt::format("{}: not a {} file", file.string(), kSweepFormat));
+}
+
 void CheckSameSweep(const fs::path& file, const nlohmann::json& stored, const nlohmann::json& wanted) {
   const auto fail = [&](const std::string& what, const std::string& was, const std::string& is) {
     throw InvalidParameter(what, fmt::format("{}: the sweep in this directory was started with {}, this invocation has {}; "
                                              "resume with the same arguments or use another -o directory",
                                              file.string(), was, is));
   };
-  if (stored.value("format", "") != kSweepFormat) {
-    throw InvalidParameter("-o", fmt::format("{}: not a {} file", file.string(), kSweepFormat));
-  }
+  CheckSweepFormat(file, stored, "-o");
   const SweepSpec a = SpecFromJson(stored), b = SpecFromJson(wanted);
   if (a.scenario != b.scenario) fail("scenario", "scenario '" + a.scenario + "'", "scenario '" + b.scenario + "'");
   if (a.overrides != b.overrides) fail("--set", OverridesText(a.overrides), OverridesText(b.overrides));

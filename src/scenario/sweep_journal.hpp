@@ -52,8 +52,15 @@ std::string TimingsText(const Journal& journal);
 /// path above it is a file.
 void CheckOutputPath(const std::filesystem::path& directory);
 
+/// Throws InvalidParameter (key `key`) unless `stored` (the sweep.json `file`)
+/// has this dwell's format: one line for a directory an earlier dwell wrote
+/// with the symmetric sample seeds (format "dwell-sweep-1", SampleSeed), whose
+/// rows hold other seeds than this dwell gives the same samples.
+void CheckSweepFormat(const std::filesystem::path& file, const nlohmann::json& stored, const std::string& key);
+
 /// Throws InvalidParameter naming the first field in which `stored` (the
-/// sweep.json `file`) differs from `wanted`; "-o" when it is not a sweep.json.
+/// sweep.json `file`) differs from `wanted`; "-o" when it is not a sweep.json
+/// of this format (CheckSweepFormat).
 void CheckSameSweep(const std::filesystem::path& file, const nlohmann::json& stored, const nlohmann::json& wanted);
 
 /// Reads DIR/sweep.json (`spec_file`, which exists) and throws InvalidParameter

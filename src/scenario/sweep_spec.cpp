@@ -89,7 +89,14 @@ std::vector<std::string> GridValues(const SweepSpec& spec, std::size_t point) {
 }
 
 std::uint64_t SampleSeed(std::uint64_t master_seed, std::size_t index) {
-  return sim::SplitMix64(sim::SplitMix64(master_seed) ^ sim::SplitMix64(static_cast<std::uint64_t>(index)));
+  // Each word hashed with its position's own salt, then the two combined in
+  // order (the idea of numpy's SeedSequence): swapping them changes the
+  // inputs, so (m, i) and (i, m) are different streams, and for a fixed
+  // master seed the map index -> seed is a bijection (SplitMix64 and adding
+  // a constant mod 2^64 are), so no two samples of one sweep share a seed.
+  const std::uint64_t master = sim::SplitMix64(master_seed ^ kSampleSeedMasterSalt);
+  const std::uint64_t sample = sim::SplitMix64(static_cast<std::uint64_t>(index) ^ kSampleSeedIndexSalt);
+  return sim::SplitMix64(master + sample);  // + mod 2^64
 }
 
 std::vector<std::string> SampleOverrides(const SweepSpec& spec, std::size_t index) {

@@ -10,8 +10,12 @@
 
 namespace dwell::scenario::sweep_detail {
 
-/// The "format" of sweep.json.
-inline constexpr const char* kSweepFormat = "dwell-sweep-1";
+/// The "format" of sweep.json: 2 since SampleSeed hashes (master seed, index)
+/// as an ordered pair.
+inline constexpr const char* kSweepFormat = "dwell-sweep-2";
+/// The format of sweep directories written with the symmetric SampleSeed,
+/// refused on resume and merge (their rows' seeds are not this dwell's).
+inline constexpr const char* kSweepFormatSymmetricSeeds = "dwell-sweep-1";
 
 /// [{"key": ..., "values": [...]}, ...], one object per axis, in order.
 nlohmann::json GridJson(const std::vector<GridAxis>& grid);

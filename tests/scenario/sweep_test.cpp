@@ -21,6 +21,7 @@
 
 #include "dwell/error.hpp"
 #include "dwell/scenario/scenario.hpp"
+#include "dwell/sim/random.hpp"
 #include "sweep_command.hpp"
 #include "../support/test_helpers.hpp"
 
@@ -140,13 +141,44 @@ TEST(SweepSpec, SampleSeedsDependOnMasterSeedAndIndexOnly) {
   for (std::size_t i = 0; i < 1000; ++i) seeds.insert(SampleSeed(1, i));
   EXPECT_EQ(seeds.size(), 1000u);
   for (std::size_t i = 0; i < 1000; ++i) EXPECT_NE(SampleSeed(1, i), SampleSeed(2, i)) << i;
-  // Golden values of SplitMix64(SplitMix64(master) ^ SplitMix64(index)),
-  // computed outside the library by an independent SplitMix64 (Steele, Lea,
+  // Golden values of SplitMix64(SplitMix64(m ^ 0x6a09e667f3bcc909) +
+  // SplitMix64(i ^ 0xbb67ae8584caa73b)) (mod 2^64), computed outside the
+  // library by an independent SplitMix64 in Python's integers (Steele, Lea,
   // Flood 2014; it reproduces the reference generator's first output from
   // state 0, 0xe220a8397b1dcdaf). A change here changes every sweep's samples.
-  EXPECT_EQ(SampleSeed(1, 5), 0x5656d9e97572b0f5ULL);
-  EXPECT_EQ(SampleSeed(7, 0), 0x50858203873ed679ULL);
-  EXPECT_EQ(SampleSeed(11, 13), 0xb2bfa013ebc80717ULL);
+  EXPECT_EQ(SampleSeed(1, 5), 0xdc2898810165dab1ULL);
+  EXPECT_EQ(SampleSeed(7, 0), 0x48defd9c984ae622ULL);
+  EXPECT_EQ(SampleSeed(11, 13), 0x465d64615e2779adULL);
+  EXPECT_EQ(SampleSeed(0, 0), 0x07a49af1a36027caULL);
+  EXPECT_EQ(SampleSeed(18446744073709551615ULL, 18446744073709551615ULL), 0x4e730ed9520f8f5dULL);
+}
+
+// GIVEN master seeds 0..9999 and sample indices 0..999 (10^7 pairs) WHEN
+// each pair is given its seed THEN no two pairs share one: (m, i) and (i, m)
+// differ, SampleSeed(m, m) differs across m (a symmetric mix gave the same
+// value for every m, and half of the 0..999 x 1000 pairs were duplicates).
+TEST(SweepSpec, SampleSeedsOfDifferentPairsAreDifferent) {
+  for (std::uint64_t m = 0; m < 100; ++m) {
+    for (std::size_t i = 0; i < 100; ++i) {
+      if (m != i) EXPECT_NE(SampleSeed(m, i), SampleSeed(i, m)) << m << " " << i;
+    }
+  }
+  std::set<std::uint64_t> diagonal;
+  for (std::uint64_t m = 0; m < 1000; ++m) diagonal.insert(SampleSeed(m, m));
+  EXPECT_EQ(diagonal.size(), 1000u);
+  constexpr std::uint64_t kMasters = 10'000;
+  constexpr std::size_t kSamples = 1000;
+  std::vector<std::uint64_t> seeds;
+  seeds.reserve(kMasters * kSamples);
+  for (std::uint64_t m = 0; m < kMasters; ++m) {
+    for (std::size_t i = 0; i < kSamples; ++i) seeds.push_back(SampleSeed(m, i));
+  }
+  // The first 10^6 (master seeds 0..999) on their own, then all 10^7.
+  std::vector<std::uint64_t> first(seeds.begin(), seeds.begin() + 1000 * kSamples);
+  std::sort(first.begin(), first.end());
+  EXPECT_EQ(std::unique(first.begin(), first.end()) - first.begin(), 1'000'000) << "duplicates among 0..999 x 1000";
+  std::sort(seeds.begin(), seeds.end());
+  EXPECT_EQ(std::adjacent_find(seeds.begin(), seeds.end()), seeds.end()) << "duplicates among 0..9999 x 1000";
 }
 
 TEST(SweepRow, FormatAndParseRoundTripWithQuotedGridValues) {
@@ -316,7 +348,7 @@ TEST(Sweep, MergeComparesGridsAsValuesNotAsText) {
   const auto write_shard = [](const std::string& name, const std::string& shard, const std::string& values) {
     const fs::path dir = Scratch(name);
     fs::create_directories(dir);
-    Spit(dir / "sweep.json", R"({"format": "dwell-sweep-1", "scenario": "ch4-reset", "overrides": [],
+    Spit(dir / "sweep.json", R"({"format": "dwell-sweep-2", "scenario": "ch4-reset", "overrides": [],
       "grid": [{"key": "a", "values": )" + values + R"(}], "samples_per_point": 1, "master_seed": 1,
       "shard": ")" + shard + R"(", "scenario_fingerprint": "0"})");
     return dir;
@@ -635,6 +667,57 @@ TEST(Sweep, AJournalWithoutLimitedTicksIsRefusedOnOneLine) {
   EXPECT_NE(merge.find("results.csv was written by an earlier dwell, without the column limited_ticks"),
             std::string::npos)
       << merge;
+}
+
+// GIVEN a sweep directory an earlier dwell wrote with the symmetric sample
+// seeds SplitMix64(SplitMix64(m) ^ SplitMix64(i)) (sweep.json format
+// dwell-sweep-1, rows holding those seeds) WHEN resumed or merged THEN it is
+// refused on one line naming the cause, before any sample runs, and nothing
+// in it changes; a journal whose rows hold the old seeds under a current
+// sweep.json is refused at its first row, never resumed with other seeds.
+TEST(Sweep, ADirectoryWrittenWithTheSymmetricSeedsIsRefusedOnOneLine) {
+  SweepSpec spec = SmallSpec();
+  spec.samples_per_point = 2;
+  const fs::path dir = Scratch("old-seeds");
+  RunSweep(spec, dir, Jobs(1));
+  const auto old_seed = [](std::uint64_t m, std::uint64_t i) {
+    return sim::SplitMix64(sim::SplitMix64(m) ^ sim::SplitMix64(i));
+  };
+  // The journal and results as an earlier dwell wrote them: the old seed in every row.
+  std::string journal;
+  const auto lines = Lines(Slurp(dir / "results.partial.csv"));
+  ASSERT_EQ(lines.size(), 5u);
+  journal = lines[0] + "\n";
+  for (std::size_t k = 1; k + 1 < lines.size(); ++k) {  // the last sample missing: a resume would compute it
+    SampleRow row = ParseRow(lines[k], 1);
+    EXPECT_NE(row.seed, old_seed(spec.master_seed, row.index));
+    row.seed = old_seed(spec.master_seed, row.index);
+    journal += FormatRow(row) + "\n";
+  }
+  Spit(dir / "results.partial.csv", journal);
+  std::string description = Slurp(dir / "sweep.json");
+  const auto at = description.find("dwell-sweep-2");
+  ASSERT_NE(at, std::string::npos);
+  const std::string current = description;
+  description.replace(at, std::string("dwell-sweep-2").size(), "dwell-sweep-1");
+  Spit(dir / "sweep.json", description);
+
+  const std::string message = dwell::testing::InvalidParameterMessage([&] { RunSweep(spec, dir, Jobs(1)); }, "-o");
+  EXPECT_NE(message.find("sweep.json: written by an earlier dwell whose sample seeds were symmetric"), std::string::npos)
+      << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  EXPECT_EQ(Slurp(dir / "results.partial.csv"), journal);  // nothing resumed, nothing computed
+  Spit(dir / "results.csv", journal);
+  const std::string merge =
+      dwell::testing::InvalidParameterMessage([&] { MergeSweeps({dir}, Scratch("old-seeds-merged")); }, "--merge");
+  EXPECT_NE(merge.find("written by an earlier dwell whose sample seeds were symmetric"), std::string::npos) << merge;
+
+  // The rows alone (a sweep.json of this dwell): the first row's seed is not this sweep's.
+  Spit(dir / "sweep.json", current);
+  fs::remove(dir / "results.csv");
+  const std::string rows = dwell::testing::InvalidParameterMessage([&] { RunSweep(spec, dir, Jobs(1)); }, "-o");
+  EXPECT_NE(rows.find("results.partial.csv:2: row of sample 0 does not belong to this sweep"), std::string::npos) << rows;
+  EXPECT_EQ(Slurp(dir / "results.partial.csv"), journal);
 }
 
 Command RunCommand(std::vector<std::string> args) {
