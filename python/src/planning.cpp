@@ -165,6 +165,14 @@ void InitPlanning(py::module_& m) {
   blend.value("smootherstep", BlendKind::kSmootherStep).value("linear", BlendKind::kLinear);
   DefEnumText(blend, {{"smootherstep", BlendKind::kSmootherStep}, {"linear", BlendKind::kLinear}});
 
+  py::enum_<HoldPoint> hold_point(m, "HoldPoint", "Where the inside partition of (3-24) ends: x_b + Phi inside F, or x_b.");
+  hold_point.value("inside", HoldPoint::kInside).value("boundary", HoldPoint::kBoundary);
+  DefEnumText(hold_point, {{"inside", HoldPoint::kInside}, {"boundary", HoldPoint::kBoundary}});
+  m.def("derive_hold_margin", &DeriveHoldMargin, "entry_bound_m"_a, "exit_bound_m"_a, "cushion_depth_m"_a,
+        "blend"_a = BlendKind::kSmootherStep,
+        "Depth of the hold point inside F that keeps the agent in F while it approaches and holds there\n"
+        "(max over rho of [E_M r^rho - D (1 - S(rho))] / S(rho), r = E_T / E_M; docs/FIDELITY.md).");
+
   py::enum_<SwitchingPhase> phase(m, "SwitchingPhase", "Where x_sigma is (see switching_trajectory.hpp).");
   phase.value("idle", SwitchingPhase::kIdle)
       .value("inside", SwitchingPhase::kInside)
@@ -201,7 +209,7 @@ void InitPlanning(py::module_& m) {
   DefFields(options);
   options.def("validate", &SwitchingTrajectoryOptions::Validate);
   DefFieldRepr(options, {"cushion_depth_m", "partition_weights", "blend", "intermediate_scale",
-                         "intermediate_components", "min_inside_duration_s"});
+                         "intermediate_components", "min_inside_duration_s", "hold_point", "hold_margin_m"});
 
   py::class_<SwitchingSchedule> schedule_cls(m, "SwitchingSchedule",
                                          "The caller-owned schedule of one agent's trajectory (written by begin_*).");

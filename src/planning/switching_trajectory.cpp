@@ -3,8 +3,11 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <boost/math/tools/minima.hpp>
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "dwell/math/smoothstep.hpp"
 #include "dwell/math/validate.hpp"
@@ -103,6 +106,66 @@ std::optional<BlendKind> ParseBlendKind(std::string_view text) {
   return std::nullopt;
 }
 
+std::string_view ToString(HoldPoint point) {
+  switch (point) {
+    case HoldPoint::kBoundary: return "boundary";
+    case HoldPoint::kInside: return "inside";
+  }
+  return "unknown";
+}
+
+std::optional<HoldPoint> ParseHoldPoint(std::string_view text) {
+  if (text == "inside") return HoldPoint::kInside;
+  if (text == "boundary") return HoldPoint::kBoundary;
+  return std::nullopt;
+}
+
+double DeriveHoldMargin(double entry_bound_m, double exit_bound_m, double cushion_depth_m, BlendKind blend) {
+  constexpr std::string_view kFunction = "DeriveHoldMargin";
+  detail::RequirePositive(kFunction, "entry_bound_m", entry_bound_m);
+  detail::RequireFinite(kFunction, "exit_bound_m", exit_bound_m);
+  if (!(exit_bound_m >= 0.0 && exit_bound_m < entry_bound_m)) {
+    detail::Fail(kFunction, "exit_bound_m", exit_bound_m, fmt::format("in [0, entry_bound_m = {})", entry_bound_m));
+  }
+  detail::RequirePositive(kFunction, "cushion_depth_m", cushion_depth_m);
+  // The depth of x_ε (4-16) and the bound when the inside phase begins: the
+  // agent is then within E_M of x_ε, and taken within D when the cushion is
+  // thinner (the re-entry (4-16) guarantees no more; docs/FIDELITY.md).
+  const double d = cushion_depth_m;
+  const double e_m = std::min(entry_bound_m, cushion_depth_m);
+  if (!(exit_bound_m < e_m)) return exit_bound_m;  // a cushion within E_T: only the hold is covered
+  const double r = exit_bound_m / e_m;
+  // f(ρ) = [E_M r^ρ − D (1 − S(ρ))] / S(ρ): the depth x_int needs so that, at
+  // the blend's fraction ρ, S m + (1 − S) D (a lower bound of the depth of
+  // H(S(ρ), x_int, x_ε) in a convex F) is at least the error bound
+  // E_M^{1−ρ} E_T^ρ (the decay (3-21) / (4-12) from E_M to E_T over Δt_a).
+  const auto f = [&](double rho) {
+    const double s = BlendValue(blend, rho);
+    return (e_m * std::pow(r, rho) - d * (1.0 - s)) / s;
+  };
+  // The largest value on a grid of ρ, refined by Brent's method (Boost.Math)
+  // between its neighbours (f falls off as ρ → 0, where S(ρ) → 0 and D >= E_M).
+  constexpr int kGrid = 1000;
+  int best = kGrid;
+  double best_value = f(1.0);
+  for (int k = 1; k < kGrid; ++k) {
+    const double value = f(static_cast<double>(k) / kGrid);
+    if (value > best_value) {
+      best_value = value;
+      best = k;
+    }
+  }
+  const double lo = static_cast<double>(best - 1) / kGrid;
+  const double hi = std::min(1.0, static_cast<double>(best + 1) / kGrid);
+  if (lo > 0.0) {
+    const auto [rho, negated] = boost::math::tools::brent_find_minima([&](double x) { return -f(x); }, lo, hi,
+                                                                       std::numeric_limits<double>::digits / 2);
+    best_value = std::max(best_value, -negated);
+    (void)rho;
+  }
+  return std::max(best_value, exit_bound_m);
+}
+
 std::string_view ToString(SwitchingPhase phase) {
   switch (phase) {
     case SwitchingPhase::kIdle: return "idle";
@@ -167,6 +230,8 @@ void SwitchingTrajectoryOptions::Validate() const {
     }
   }
   detail::RequirePositive(kWhere, "min_inside_duration_s", min_inside_duration_s);
+  detail::RequireFinite(kWhere, "hold_margin_m", hold_margin_m);
+  if (!(hold_margin_m >= 0.0)) detail::Fail(kWhere, "hold_margin_m", hold_margin_m, ">= 0 (the depth of the hold point in F)");
 }
 
 bool SwitchingTrajectoryOptions::IsValid(std::string* error) const {
@@ -194,6 +259,11 @@ SwitchingTrajectory::SwitchingTrajectory(regions::ShapedRegionPtr region, PathPt
                  fmt::format("<= region.MaxCushionDepth() = {} ({}): the ball around x_eps must lie in F (4-16)",
                              max_depth, region_->Describe()));
   }
+  if (options_.hold_point == HoldPoint::kInside && !(options_.hold_margin_m <= max_depth)) {
+    detail::Fail(kWhere, "hold_margin_m", options_.hold_margin_m,
+                 fmt::format("<= region.MaxCushionDepth() = {} ({}): the ball around the hold point must lie in F",
+                             max_depth, region_->Describe()));
+  }
   const regions::Ball ball = region_->InscribedBall();
   if (ball.center.size() != n) {
     detail::Fail(kWhere, "region.InscribedBall().center.size", static_cast<double>(ball.center.size()),
@@ -212,11 +282,13 @@ SwitchingTrajectory::SwitchingTrajectory(regions::ShapedRegionPtr region, PathPt
 }
 
 std::string SwitchingTrajectory::Describe() const {
-  return fmt::format(
+  std::string text = fmt::format(
       "switching trajectory (3-24): path {}; region {}; cushion depth {} m; weights [{}]; blend {}; "
       "intermediate scale {}; alpha {} s",
       path_->Describe(), region_->Describe(), options_.cushion_depth_m, fmt::join(options_.partition_weights, ", "),
       ToString(options_.blend), options_.intermediate_scale, options_.min_inside_duration_s);
+  if (options_.hold_point == HoldPoint::kInside) text += fmt::format("; hold point {} m inside F", options_.hold_margin_m);
+  return text;
 }
 
 SwitchingSchedule SwitchingTrajectory::MakeSchedule() const {
@@ -285,13 +357,18 @@ void SwitchingTrajectory::EvaluatePoints(double t, bool with_x_int, bool with_x_
     region_->Cushion(points.x_b, points.x_b_dot, options_.cushion_depth_m, points.x_eps, points.x_eps_dot);
   }
   if (!with_x_int) return;
-  // x_int = c + s (x_b − c) on the scaled components (§3.7, x_int = 0.7 x_b).
-  CopyVec(points.x_b, points.x_int);
-  CopyVec(points.x_b_dot, points.x_int_dot);
+  // x_h: x_b on ∂F (3-24) or x_b + Φ, ‖Φ‖ = hold margin (4-16), strictly inside F.
+  if (options_.hold_point == HoldPoint::kInside) {
+    region_->Cushion(points.x_b, points.x_b_dot, options_.hold_margin_m, points.x_int, points.x_int_dot);
+  } else {
+    CopyVec(points.x_b, points.x_int);
+    CopyVec(points.x_b_dot, points.x_int_dot);
+  }
+  // x_int = c + s (x_h − c) on the scaled components (§3.7, x_int = 0.7 x_b).
   const double s = options_.intermediate_scale;
   for (const int c : options_.intermediate_components) {
-    points.x_int[c] = inscribed_center_[c] + s * (points.x_b[c] - inscribed_center_[c]);
-    points.x_int_dot[c] = s * points.x_b_dot[c];
+    points.x_int[c] = inscribed_center_[c] + s * (points.x_int[c] - inscribed_center_[c]);
+    points.x_int_dot[c] = s * points.x_int_dot[c];
   }
 }
 

@@ -100,6 +100,7 @@ planning::SwitchingTrajectoryOptions ScenarioPlannerDefaults() {
   o.intermediate_scale = 1.0;
   o.intermediate_components = {0, 1};
   o.min_inside_duration_s = 0.05;
+  o.hold_point = planning::HoldPoint::kInside;  // hold_margin: derived at load (ParseScenario)
   return o;
 }
 
@@ -384,9 +385,26 @@ Scenario ParseScenario(const std::string& text, const std::string& source, const
   planning::SwitchingTrajectoryOptions o = ScenarioPlannerDefaults();
   o.cushion_depth_m = cushion_auto;                               // auto
   sup.feedback_timeout_s = 1.5 * s.simulation.sensor.period_s;    // auto
+  const bool hold_margin_given = planner.Has("hold_margin");
   {
     detail::YamlArchive archive(planner, n);
     SerializePlanner(archive, o, sup);
+  }
+  // planner.hold_margin, auto: the least depth of the hold point that keeps the
+  // agent in F while it approaches and holds there, from the bound at the
+  // inside phase's start (2√V_M, e_M) and after Δt_a (2√V_T, ê_T) (planning::
+  // DeriveHoldMargin, docs/FIDELITY.md). The reset design has no inside phase.
+  if (!hold_margin_given) {
+    o.hold_margin_m = reset ? 0.0
+                            : planning::DeriveHoldMargin(chapter3 ? 2.0 * std::sqrt(sup.dwell.V_M) : sup.dwell.e_M,
+                                                         chapter3 ? 2.0 * std::sqrt(sup.dwell.V_T) : sup.dwell.ehat_T,
+                                                         o.cushion_depth_m, o.blend);
+  }
+  if (o.hold_point == planning::HoldPoint::kInside && o.hold_margin_m > shaped_region->MaxCushionDepth()) {
+    planner.Fail("hold_margin", fmt::format("planner.hold_margin = {}{} exceeds the region's largest cushion {}; "
+                                            "set planner.hold_margin <= {} or planner.hold_point: boundary",
+                                            o.hold_margin_m, hold_margin_given ? "" : " (auto, from the bounds)",
+                                            shaped_region->MaxCushionDepth(), shaped_region->MaxCushionDepth()));
   }
   if (o.cushion_depth_m > shaped_region->MaxCushionDepth()) {
     planner.Fail("cushion_depth", fmt::format("planner.cushion_depth = {} (auto: {} = {}) exceeds the region's largest cushion {}; "

@@ -2,13 +2,16 @@
 // smoothness across every partition boundary, analytic ẋ_σ against central
 // finite differences (seeded), the cushion reached exactly when the budget
 // ends, g during u2, partition durations p_k Δt_u (and Table 3-2), the reset
-// design, the intermediate point of §3.7, validation, no allocation.
+// design, the intermediate point of §3.7, the hold point inside F and its
+// derived margin, validation, no allocation.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <ostream>
@@ -66,6 +69,7 @@ struct Config {
   double scale = 1.0;
   double p0 = 0.0;
   bool off_centre_region = false;
+  double hold_margin = -1.0;  ///< >= 0: HoldPoint::kInside at this depth; < 0: kBoundary
 };
 
 void PrintTo(const Config& c, std::ostream* os) { *os << c.name; }
@@ -78,6 +82,8 @@ std::vector<Config> AllConfigs() {
     configs.push_back({b + "_intermediate", blend, 0.7});
     configs.push_back({b + "_p0", blend, 1.0, 0.1});
     configs.push_back({b + "_offcentre", blend, 0.8, 0.05, true});
+    configs.push_back({b + "_hold_inside", blend, 1.0, 0.0, false, 0.0234});
+    configs.push_back({b + "_hold_inside_offcentre", blend, 0.7, 0.05, true, 0.05});
   }
   return configs;
 }
@@ -89,6 +95,10 @@ SwitchingTrajectory MakeTrajectory(const Config& c) {
   o.intermediate_scale = c.scale;
   if (c.scale < 1.0) o.intermediate_components = {0, 1};
   o.partition_weights = {c.p0, 0.3 - c.p0 / 2, 0.4, 0.3 - c.p0 / 2};
+  if (c.hold_margin >= 0.0) {
+    o.hold_point = HoldPoint::kInside;
+    o.hold_margin_m = c.hold_margin;
+  }
   return SwitchingTrajectory(region, Section36Path(), o);
 }
 
@@ -403,6 +413,101 @@ TEST(SwitchingTrajectory, IntermediatePointIsScaledTowardTheInscribedCentre) {
   EXPECT_NEAR(region->Witness(p.x_int), -0.3 * 1.2, 1e-12);
 }
 
+// ---- the hold point ---------------------------------------------------------------------
+
+// GIVEN §3.6's disc and hold_point inside at depth m WHEN the reference points
+// are evaluated THEN x_int = x_b + Φ, ‖Φ‖ = m along the inward normal (the
+// ball of radius m around it lies in F), moving with x_b; with §3.7's scale
+// it is c + s (x_b + Φ − c); the boundary option keeps x_int = x_b exactly.
+TEST(SwitchingTrajectory, InsideHoldPointIsTheMarginDeepOnTheInwardNormal) {
+  constexpr double m = 0.0234;
+  SwitchingTrajectoryOptions o = Section36Options(BlendKind::kSmootherStep);
+  const SwitchingTrajectory boundary(Section36Region(), Section36Path(), o);
+  o.hold_point = HoldPoint::kInside;
+  o.hold_margin_m = m;
+  const SwitchingTrajectory inside(Section36Region(), Section36Path(), o);
+  o.intermediate_scale = 0.7;
+  o.intermediate_components = {0, 1};
+  const SwitchingTrajectory scaled(Section36Region(), Section36Path(), o);
+  ReferencePoints p, q, r;
+  for (double t : {0.0, 1.7, 5.2}) {
+    boundary.EvaluateReferencePoints(t, p);
+    EXPECT_EQ(p.x_int, p.x_b);
+    EXPECT_EQ(p.x_int_dot, p.x_b_dot);
+    inside.EvaluateReferencePoints(t, q);
+    EXPECT_EQ(q.x_b, p.x_b);  // x_b itself stays on ∂F
+    for (int i : {0, 1}) {
+      EXPECT_NEAR(q.x_int[i], (1.0 - m) * q.x_b[i], 1e-15);  // unit disc about the origin
+      EXPECT_NEAR(q.x_int_dot[i], (1.0 - m) * q.x_b_dot[i], 1e-15);
+    }
+    EXPECT_EQ(q.x_int[2], q.x_b[2]);  // the heading is not constrained by F
+    EXPECT_NEAR(inside.region().Witness(q.x_int), -m, 1e-12);
+    scaled.EvaluateReferencePoints(t, r);
+    EXPECT_NEAR(r.x_int[0], 0.7 * (1.0 - m) * r.x_b[0], 1e-15);
+    EXPECT_NEAR(scaled.region().Witness(r.x_int), -(1.0 - 0.7 * (1.0 - m)), 1e-12);
+  }
+  // Held after the inside phase: at x_int, m inside F.
+  SwitchingSchedule s = inside.MakeSchedule();
+  ASSERT_EQ(inside.BeginInside(0.5, 0.26, s), ScheduleStatus::kOk);
+  Vec x, x_dot;
+  EXPECT_EQ(inside.Evaluate(0.9, s, x, x_dot).phase, SwitchingPhase::kAwaitingExit);
+  EXPECT_NEAR(inside.region().Witness(x), -m, 1e-12);
+  EXPECT_NE(inside.Describe().find("hold point 0.0234 m inside F"), std::string::npos) << inside.Describe();
+  EXPECT_EQ(boundary.Describe().find("hold point"), std::string::npos) << boundary.Describe();
+}
+
+/// S(ρ) of a blend, written out again (3-23).
+double S(BlendKind blend, double rho) {
+  return blend == BlendKind::kLinear ? rho : rho * rho * rho * (10.0 + rho * (-15.0 + 6.0 * rho));
+}
+
+// GIVEN the bounds of §3.6 (2√V_M = 0.9 m, 2√V_T = 0.02 m, cushion 0.9 m) and
+// others WHEN the hold margin m is derived THEN m >= E_T, the depth S m +
+// (1 − S) D never falls below the error bound E_M^{1−ρ} E_T^ρ on a dense
+// grid of ρ, and 0.999 m does fall below it somewhere (m is the least such).
+TEST(DeriveHoldMargin, IsTheLeastDepthThatCoversTheDecayingBound) {
+  struct Case {
+    double e_m, e_t, d;
+    BlendKind blend;
+  };
+  for (const Case& c : {Case{0.9, 0.02, 0.9, BlendKind::kSmootherStep}, Case{0.9, 2.0 * std::sqrt(3e-8), 0.9, BlendKind::kSmootherStep},
+                        Case{0.9, 0.14, 0.9, BlendKind::kSmootherStep}, Case{0.9, 0.14, 0.9, BlendKind::kLinear},
+                        Case{0.5, 0.05, 0.8, BlendKind::kSmootherStep}, Case{0.9, 0.02, 0.6, BlendKind::kSmootherStep}}) {
+    const double m = DeriveHoldMargin(c.e_m, c.e_t, c.d, c.blend);
+    EXPECT_GE(m, c.e_t);
+    const double d = c.d, e0 = std::min(c.e_m, c.d);  // a thinner cushion bounds the start
+    double worst = std::numeric_limits<double>::infinity();  // min over ρ of depth − bound with 0.999 m
+    for (int k = 1; k <= 200000; ++k) {
+      const double rho = k / 200000.0, s = S(c.blend, rho);
+      const double bound = std::pow(e0, 1.0 - rho) * std::pow(c.e_t, rho);
+      EXPECT_GE(s * m + (1.0 - s) * d, bound - 1e-12 * c.e_m) << rho;
+      worst = std::min(worst, s * 0.999 * m + (1.0 - s) * d - bound);
+    }
+    EXPECT_LT(worst, 0.0) << "m = " << m << " is not the least";
+  }
+  // §3.6: a little above 2√V_T = 0.02 m; the smootherstep's flat end makes it larger than E_T.
+  EXPECT_NEAR(DeriveHoldMargin(0.9, 0.02, 0.9, BlendKind::kSmootherStep), 0.023436, 1e-6);
+  // A linear blend is steep at ρ = 1: the hold itself decides, m = E_T.
+  EXPECT_DOUBLE_EQ(DeriveHoldMargin(0.9, 0.14, 0.9, BlendKind::kLinear), 0.14);
+}
+
+TEST(DeriveHoldMargin, RejectsBoundsThatDoNotDecay) {
+  const auto expect_invalid = [](double e_m, double e_t, double d, const std::string& parameter) {
+    try {
+      (void)DeriveHoldMargin(e_m, e_t, d, BlendKind::kSmootherStep);
+      ADD_FAILURE() << "no exception for " << parameter;
+    } catch (const InvalidParameter& e) {
+      EXPECT_EQ(e.parameter(), parameter) << e.what();
+    }
+  };
+  expect_invalid(0.0, 0.0, 0.9, "entry_bound_m");
+  expect_invalid(0.9, 0.9, 0.9, "exit_bound_m");
+  expect_invalid(0.9, -0.1, 0.9, "exit_bound_m");
+  expect_invalid(0.9, std::nan(""), 0.9, "exit_bound_m");
+  expect_invalid(0.9, 0.02, 0.0, "cushion_depth_m");
+  EXPECT_NEAR(DeriveHoldMargin(0.9, 0.0, 0.9, BlendKind::kSmootherStep), 0.0, 1e-12);  // E_T = 0: the bound reaches 0
+}
+
 // ---- inside phase, α, idle ----------------------------------------------------------
 
 TEST(SwitchingTrajectory, InsideDurationIsLowerBoundedByAlpha) {
@@ -529,6 +634,18 @@ TEST(SwitchingTrajectory, RejectsInvalidDepthScaleAlphaAndShapes) {
   ExpectInvalid(o, "path", "a desired path", Section36Region(), nullptr);
 }
 
+TEST(SwitchingTrajectory, RejectsAHoldMarginOutsideF) {
+  SwitchingTrajectoryOptions o = Section36Options(BlendKind::kSmootherStep);
+  o.hold_margin_m = -0.1;
+  ExpectInvalid(o, "hold_margin_m", ">= 0");
+  o.hold_margin_m = std::nan("");
+  ExpectInvalid(o, "hold_margin_m", "finite");
+  o.hold_margin_m = 1.5;  // unused on the boundary
+  EXPECT_NO_THROW(SwitchingTrajectory(Section36Region(), Section36Path(), o));
+  o.hold_point = HoldPoint::kInside;
+  ExpectInvalid(o, "hold_margin_m", "<= region.MaxCushionDepth() = 1");
+}
+
 TEST(SwitchingTrajectory, BeginRejectsBadInputsAndKeepsTheSchedule) {
   const SwitchingTrajectory tr(Section36Region(), Section36Path(), Section36Options(BlendKind::kSmootherStep));
   SwitchingSchedule s = tr.MakeSchedule();
@@ -560,6 +677,8 @@ TEST(SwitchingTrajectory, EnumsRoundTripToStrings) {
     EXPECT_EQ(ParseBlendKind(ToString(kind)), kind);
   }
   EXPECT_FALSE(ParseBlendKind("cubic").has_value());
+  for (HoldPoint point : {HoldPoint::kInside, HoldPoint::kBoundary}) EXPECT_EQ(ParseHoldPoint(ToString(point)), point);
+  EXPECT_FALSE(ParseHoldPoint("centre").has_value());
   EXPECT_EQ(ToString(SwitchingPhase::kAtCushion), "at_cushion");
   EXPECT_EQ(ToString(SwitchingPhase::kU2), "u2");
   EXPECT_EQ(ToString(ScheduleStatus::kInvalidAnchor), "invalid_anchor");
@@ -569,7 +688,8 @@ TEST(SwitchingTrajectory, EnumsRoundTripToStrings) {
 
 TEST(SwitchingTrajectory, BeginAndEvaluateDoNotAllocate) {
   if (!kAllocationCountingAvailable) GTEST_SKIP() << "allocation counting needs glibc without ASan";
-  const SwitchingTrajectory tr = MakeTrajectory(AllConfigs()[1]);
+  for (const std::size_t config : {std::size_t{1}, std::size_t{5}}) {  // §3.7's scale; the hold point inside
+  const SwitchingTrajectory tr = MakeTrajectory(AllConfigs()[config]);
   SwitchingSchedule s = tr.MakeSchedule();
   Vec x, x_dot;
   const Vec anchor{{0.1, 0.2, 0.0}};
@@ -594,6 +714,7 @@ TEST(SwitchingTrajectory, BeginAndEvaluateDoNotAllocate) {
   EXPECT_EQ(status, ScheduleStatus::kOk);
   EXPECT_GT(sum, 0.0);
   EXPECT_EQ(count, 0);
+  }
 }
 
 }  // namespace

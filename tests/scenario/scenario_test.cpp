@@ -248,6 +248,59 @@ TEST(Scenario, FieldDescriptionsRecordTheRunValuesInTheMetadata) {
             std::string::npos);
 }
 
+// GIVEN ch3-sim seed 1 WHEN run with the default hold point (inside F by
+// the derived margin) THEN it never leaves F before its planned minimum
+// dwell and meets the threshold at every exit, at §3.6's V_T and at
+// V_T = 3e-8; WHEN run with planner.hold_point: boundary (x_b on ∂F, as
+// (3-24) prints) THEN it reproduces the earlier runs: it leaves F early in
+// every cycle (11 shortfalls), and at V_T = 3e-8 twice above the threshold.
+TEST(Scenario, TheHoldPointInsideFKeepsTheMinimumDwellAndTheThreshold) {
+  struct Case {
+    std::vector<std::string> overrides;
+    int shortfalls, threshold_violations;
+  };
+  for (const Case& c : {Case{{}, 0, 0}, Case{{"dwell.V_T=3e-8"}, 0, 0}, Case{{"planner.hold_point=boundary"}, 11, 0},
+                        Case{{"planner.hold_point=boundary", "dwell.V_T=3e-8"}, 7, 2}}) {
+    const sim::SimulationResult r = RunScenario(LoadScenario("ch3-sim", c.overrides));
+    const std::string what = c.overrides.empty() ? "defaults" : c.overrides.back();
+    EXPECT_EQ(r.metrics.min_dwell_shortfalls, c.shortfalls) << what;
+    EXPECT_EQ(r.metrics.threshold_violations, c.threshold_violations) << what;
+    EXPECT_EQ(r.metrics.bound_violation_cycles, 0) << what;
+  }
+}
+
+// GIVEN the built-ins WHEN loaded THEN planner.hold_margin (auto) is the one
+// DeriveHoldMargin gives for the scenario's bounds (2√V_M, 2√V_T in ch. 3;
+// e_M, ê_T in ch. 4; 0 for the reset design, which has no inside phase), it
+// is in the run's metadata, and a given margin or hold point is kept.
+TEST(Scenario, TheHoldMarginIsDerivedFromTheBounds) {
+  const Scenario ch3 = LoadScenario("ch3-sim", {});
+  const double ch3_margin = planning::DeriveHoldMargin(0.9, 0.02, 0.9, planning::BlendKind::kSmootherStep);
+  EXPECT_NEAR(ch3_margin, 0.023436, 1e-6);
+  EXPECT_EQ(ch3.supervisor.trajectory->options().hold_point, planning::HoldPoint::kInside);
+  EXPECT_DOUBLE_EQ(ch3.supervisor.trajectory->options().hold_margin_m, ch3_margin);
+  EXPECT_EQ(ch3.metadata.at("planner").at("hold_point"), "inside");
+  EXPECT_DOUBLE_EQ(ch3.metadata.at("planner").at("hold_margin").get<double>(), ch3_margin);
+  const Scenario tight = LoadScenario("ch3-sim", {"dwell.V_T=3e-8"});
+  EXPECT_DOUBLE_EQ(tight.supervisor.trajectory->options().hold_margin_m,
+                   planning::DeriveHoldMargin(0.9, 2.0 * std::sqrt(3e-8), 0.9, planning::BlendKind::kSmootherStep));
+  const Scenario observer = LoadScenario("ch4-observer", {});
+  EXPECT_DOUBLE_EQ(observer.supervisor.trajectory->options().hold_margin_m,
+                   planning::DeriveHoldMargin(0.9, 0.14, 0.9, planning::BlendKind::kSmootherStep));
+  EXPECT_EQ(LoadScenario("ch4-reset", {}).supervisor.trajectory->options().hold_margin_m, 0.0);
+  const Scenario given = LoadScenario("ch3-sim", {"planner.hold_margin=0.05", "planner.hold_point=boundary"});
+  EXPECT_EQ(given.supervisor.trajectory->options().hold_margin_m, 0.05);
+  EXPECT_EQ(given.supervisor.trajectory->options().hold_point, planning::HoldPoint::kBoundary);
+  // Bad values: one line at the key.
+  const std::string point = ErrorWith({"planner.hold_point=centre"});
+  EXPECT_NE(point.find("planner.hold_point = centre; expected one of: inside, boundary"), std::string::npos) << point;
+  const std::string negative = ErrorWith({"planner.hold_margin=-0.1"});
+  EXPECT_NE(negative.find("planner.hold_margin = -0.1; expected >= 0"), std::string::npos) << negative;
+  const std::string deep = ErrorWith({"planner.hold_margin=1.5"});
+  EXPECT_NE(deep.find("planner.hold_margin = 1.5 exceeds the region's largest cushion 1"), std::string::npos) << deep;
+  for (const std::string& message : {point, negative, deep}) EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+}
+
 /// The 1-based line of `key:` inside the top-level `section:` of `text`.
 int LineIn(const std::string& text, const std::string& section, const std::string& key) {
   const auto at_section = text.find("\n" + section + ":\n");

@@ -12,11 +12,14 @@
 ///   u2      [b₂, b₃)                g
 ///   u3      [b₃, t_u + Δt_u)        H(S(ρ^u3), x_ε, g)      g → x_ε
 ///
-/// b_{j+1} = t_u + Σ_{k<=j} p_k Δt_u, ρ = (t − b_j)/(p_j Δt_u) (3-24). x_int is
-/// x_b (§3.5) or, with intermediate_scale s < 1, c + s (x_b − c) (§3.7:
-/// 0.7 x_b). After u3 the trajectory holds at x_ε(t) (which moves with the
-/// path) until the next BeginInside / BeginReset; after the inside phase it
-/// holds at x_int(t) until BeginExcursion.
+/// b_{j+1} = t_u + Σ_{k<=j} p_k Δt_u, ρ = (t − b_j)/(p_j Δt_u) (3-24). x_int,
+/// the hold point, is x_h = x_b (§3.5, hold_point = kBoundary) or x_h = x_b + Φ
+/// with ‖Φ‖ = hold_margin_m (the construction of (4-16), hold_point = kInside:
+/// strictly inside F, see DeriveHoldMargin), and, with intermediate_scale
+/// s < 1, c + s (x_h − c) (§3.7: 0.7 x_b). After u3 the trajectory holds at
+/// x_ε(t) (which moves with the path) until the next BeginInside /
+/// BeginReset; after the inside phase it holds at x_int(t) until
+/// BeginExcursion.
 ///
 /// Readings of the text (docs/FIDELITY.md):
 /// - x_b(t) is the boundary projection of the *path point* g(x_d, t), not of
@@ -69,6 +72,35 @@ std::optional<BlendKind> ParseBlendKind(std::string_view text);
 inline constexpr std::array<std::pair<BlendKind, std::string_view>, 2> kBlendKindNames{
     {{BlendKind::kSmootherStep, "smootherstep"}, {BlendKind::kLinear, "linear"}}};
 
+/// Where the inside partition of (3-24) ends, i.e. the point x_int the agent
+/// holds at until Δt_a has elapsed and the threshold holds.
+enum class HoldPoint {
+  kBoundary,  ///< x_b on ∂F, as (3-24) prints: tracked with any error outward, the agent leaves F early
+  kInside,    ///< x_b + Φ, ‖Φ‖ = hold_margin_m (4-16): the ball of that radius around it lies in F
+};
+std::string_view ToString(HoldPoint point);  ///< "boundary" | "inside"
+std::optional<HoldPoint> ParseHoldPoint(std::string_view text);
+inline constexpr std::array<std::pair<HoldPoint, std::string_view>, 2> kHoldPointNames{
+    {{HoldPoint::kInside, "inside"}, {HoldPoint::kBoundary, "boundary"}}};
+
+/// The depth m of the hold point inside F (HoldPoint::kInside) that keeps
+/// the agent in F while the inside phase blends x_ε → x_int and while it
+/// holds at x_int, from what the supervisor certifies (docs/FIDELITY.md,
+/// "The hold point"):
+///
+///   m = max over ρ ∈ (0, 1] of [E_M r^ρ − D (1 − S(ρ))] / S(ρ),  r = E_T / E_M,
+///
+/// with E_M the bound on ‖x − x_σ‖ when the inside phase begins (2√V_M in
+/// ch. 3, ‖e‖ <= 2√V_σ by (3-13)-(3-15) as §3.5 reads it; e_M in ch. 4;
+/// taken as D when the cushion is thinner), E_T the bound once Δt_a has
+/// elapsed (2√V_T by (3-16), (3-21); ê_T by (4-10), (4-12)), D the cushion
+/// depth, the depth of x_ε (4-16), and S the blend (3-23). The error bound decays exponentially, E_M^{1−ρ} E_T^ρ at
+/// the blend's fraction ρ, and for a convex F the depth of
+/// H(S, x_int, x_ε) is at least S m + (1 − S) D; m is the least depth for
+/// which the second is never below the first. m >= E_T (ρ = 1: the hold).
+/// Throws dwell::InvalidParameter unless 0 <= E_T < E_M and D > 0, all finite.
+double DeriveHoldMargin(double entry_bound_m, double exit_bound_m, double cushion_depth_m, BlendKind blend);
+
 /// Where x_σ is at a time t, as Evaluate reports it.
 enum class SwitchingPhase {
   kIdle,          ///< nothing begun yet; x_σ = x_ε
@@ -116,6 +148,13 @@ struct SwitchingTrajectoryOptions {
   std::vector<int> intermediate_components;
   /// α of Remark 3.3: the inside phase lasts max(Δt_a, α). > 0.
   double min_inside_duration_s = 0.01;
+  /// Where the inside phase ends. The library's default is (3-24) as printed
+  /// (kBoundary): a margin needs the caller's bounds (DeriveHoldMargin);
+  /// scenarios default to kInside with the derived margin.
+  HoldPoint hold_point = HoldPoint::kBoundary;
+  /// ‖Φ‖ of the hold point x_b + Φ (kInside; unused with kBoundary). >= 0
+  /// (0 is x_b) and <= region.MaxCushionDepth().
+  double hold_margin_m = 0.0;
 
   /// The fields, their scenario keys (section `planner`) and rules (config_field.hpp).
   template <class Archive>
@@ -126,9 +165,14 @@ struct SwitchingTrajectoryOptions {
     a->Visit(DWELL_FIELD(cushion_depth_m).Key("cushion_depth").Rule("> 0").Auto("2√V_M (ch. 3) or e_M (ch. 4)").Meaning(
         "‖Φ‖ of x_ε = x_b + Φ (4-16); at most the region's largest cushion"));
     a->Visit(DWELL_FIELD(intermediate_scale).Rule("in (0, 1]").Meaning(
-        "s of x_int = c + s (x_b − c) (§3.7 uses 0.7)"));
+        "s of x_int = c + s (x_h − c), x_h = x_b or the hold point inside F (§3.7 uses 0.7 x_b)"));
     a->Visit(DWELL_FIELD(intermediate_components).Rule("indices in [0, n)").Meaning("components scaled by s"));
     a->Visit(DWELL_FIELD(min_inside_duration_s).Key("min_inside_s").Rule("> 0").Meaning("α of Remark 3.3"));
+    a->Visit(DWELL_FIELD(hold_point).Names(kHoldPointNames).Meaning(
+        "where the inside partition of (3-24) ends: `inside` F by hold_margin, or `boundary` (x_b on ∂F, as printed)"));
+    a->Visit(DWELL_FIELD(hold_margin_m).Key("hold_margin").Rule(">= 0").Auto(
+        "from the bounds 2√V_M, 2√V_T (ch. 3) or e_M, ê_T (ch. 4), and the cushion; 0 with reset maps").Meaning(
+        "‖Φ‖ of the hold point x_b + Φ (4-16) with hold_point inside; at most the region's largest cushion"));
   }
 
   /// Region-independent checks; throws dwell::InvalidParameter.
