@@ -689,31 +689,31 @@ TEST(SwitchingTrajectory, EnumsRoundTripToStrings) {
 TEST(SwitchingTrajectory, BeginAndEvaluateDoNotAllocate) {
   if (!kAllocationCountingAvailable) GTEST_SKIP() << "allocation counting needs glibc without ASan";
   for (const std::size_t config : {std::size_t{1}, std::size_t{5}}) {  // §3.7's scale; the hold point inside
-  const SwitchingTrajectory tr = MakeTrajectory(AllConfigs()[config]);
-  SwitchingSchedule s = tr.MakeSchedule();
-  Vec x, x_dot;
-  const Vec anchor{{0.1, 0.2, 0.0}};
-  ReferencePoints p;
-  // The counter sees a real allocation.
-  StartCounting();
-  void* volatile probe = std::malloc(64);
-  const long probe_count = StopCounting();
-  std::free(probe);
-  ASSERT_EQ(probe_count, 1);
+    const SwitchingTrajectory tr = MakeTrajectory(AllConfigs()[config]);
+    SwitchingSchedule s = tr.MakeSchedule();
+    Vec x, x_dot;
+    const Vec anchor{{0.1, 0.2, 0.0}};
+    ReferencePoints p;
+    // The counter sees a real allocation.
+    StartCounting();
+    void* volatile probe = std::malloc(64);
+    const long probe_count = StopCounting();
+    std::free(probe);
+    ASSERT_EQ(probe_count, 1);
 
-  StartCounting();
-  double sum = 0.0;
-  ScheduleStatus status = tr.BeginInside(0.0, 0.3, s);
-  for (int i = 0; i < 100; ++i) sum += tr.Evaluate(0.01 * i, s, x, x_dot).rho;
-  status = tr.BeginExcursion(0.5, 2.0, s);
-  for (int i = 0; i < 300; ++i) sum += tr.Evaluate(0.5 + 0.01 * i, s, x, x_dot).rho;
-  status = tr.BeginReset(3.0, anchor, 2.0, s);
-  for (int i = 0; i < 300; ++i) sum += tr.Evaluate(3.0 + 0.01 * i, s, x, x_dot).rho;
-  tr.EvaluateReferencePoints(1.0, p);
-  const long count = StopCounting();
-  EXPECT_EQ(status, ScheduleStatus::kOk);
-  EXPECT_GT(sum, 0.0);
-  EXPECT_EQ(count, 0);
+    StartCounting();
+    double sum = 0.0;
+    ScheduleStatus status = tr.BeginInside(0.0, 0.3, s);
+    for (int i = 0; i < 100; ++i) sum += tr.Evaluate(0.01 * i, s, x, x_dot).rho;
+    status = tr.BeginExcursion(0.5, 2.0, s);
+    for (int i = 0; i < 300; ++i) sum += tr.Evaluate(0.5 + 0.01 * i, s, x, x_dot).rho;
+    status = tr.BeginReset(3.0, anchor, 2.0, s);
+    for (int i = 0; i < 300; ++i) sum += tr.Evaluate(3.0 + 0.01 * i, s, x, x_dot).rho;
+    tr.EvaluateReferencePoints(1.0, p);
+    const long count = StopCounting();
+    EXPECT_EQ(status, ScheduleStatus::kOk);
+    EXPECT_GT(sum, 0.0);
+    EXPECT_EQ(count, 0);
   }
 }
 

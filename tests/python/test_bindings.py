@@ -419,7 +419,10 @@ def test_supervisor_from_building_blocks_equals_the_scenarios():
     given = s.supervisor
     trajectory = pl.SwitchingTrajectory(region, path, pl.SwitchingTrajectoryOptions(
         cushion_depth_m=2 * math.sqrt(0.2025), partition_weights=[0, 0.3, 0.4, 0.3], blend="smootherstep",
-        intermediate_components=[0, 1], min_inside_duration_s=given.trajectory.options.min_inside_duration_s))
+        intermediate_components=[0, 1], min_inside_duration_s=given.trajectory.options.min_inside_duration_s,
+        # the hold point inside F by the margin derived from 2 sqrt(V_M), 2 sqrt(V_T) and the cushion
+        hold_point="inside", hold_margin_m=pl.derive_hold_margin(0.9, 0.02, 0.9, pl.BlendKind.smootherstep)))
+    assert trajectory.options.hold_margin_m == given.trajectory.options.hold_margin_m
     dwell_config = sv.DwellConditionConfig(condition="thm3.1", lipschitz=0.5, d_bar=given.dwell.d_bar,
                                            V_M=0.2025, V_T=1e-4)
     config = sv.SupervisorConfig(model=model, trajectory=trajectory, dwell=dwell_config,

@@ -544,14 +544,16 @@ TEST(Sweep, DivergedSamplesAreRowsOfTheTableAndCountedInTheSummary) {
 //    the sliding-mode gain d̄ = 0.06 per component, the observer no longer
 //    converges inside F, and every sample exits above V_T (2-34) — the bound
 //    V_M itself is never reached (peak 0.78 V_M over 1000 seeds).
-SweepReport HypothesisSweep(const std::string& scenario, const std::string& duration_s, std::size_t samples) {
+SweepReport HypothesisSweep(const std::string& scenario, const std::string& duration_s, std::size_t samples,
+                            const std::vector<std::string>& overrides = {}) {
   SweepSpec spec;
   spec.scenario = scenario;
   spec.overrides = {"duration_s=" + duration_s};
+  spec.overrides.insert(spec.overrides.end(), overrides.begin(), overrides.end());
   spec.grid = {{"disturbance.scale", {"1", "3"}}};
   spec.samples_per_point = samples;
   spec.master_seed = 11;
-  return RunSweep(spec, Scratch("hypothesis-" + scenario), Jobs(2));
+  return RunSweep(spec, Scratch("hypothesis-" + scenario + std::to_string(overrides.size())), Jobs(2));
 }
 
 TEST(SweepHypothesis, Ch4ResetViolatesOnlyAboveTheAssumedDisturbanceBound) {
@@ -569,6 +571,13 @@ TEST(SweepHypothesis, Ch4ResetViolatesOnlyAboveTheAssumedDisturbanceBound) {
   EXPECT_GT(above.max_peak_over_bound, 1.0);
 }
 
+// GIVEN ch3-sim at its assumed disturbance bound and at 3 times it WHEN swept
+// THEN no promise breaks at the bound; above it the sliding-mode observer
+// (d̄ = 0.06 per component) cannot drive ẽ to 0, V_σ stays above V_T, and the
+// agent, held strictly inside F (planner.hold_point: inside), never leaves:
+// no excursion, no violation (it fails safe, without progress). With the hold
+// point on ∂F (the text's x_b) the larger push moves it out before the
+// threshold: every sample breaks the threshold (2-34), none the bound.
 TEST(SweepHypothesis, Ch3SimViolatesOnlyAboveTheAssumedDisturbanceBound) {
   const SweepReport r = HypothesisSweep("ch3-sim", "10", 50);
   ASSERT_EQ(r.summary.size(), 2u);
@@ -578,12 +587,20 @@ TEST(SweepHypothesis, Ch3SimViolatesOnlyAboveTheAssumedDisturbanceBound) {
   EXPECT_EQ(inside.violations, 0);
   EXPECT_LT(inside.max_peak_over_bound, 0.1);
   EXPECT_GE(inside.cycles, 100);
+  EXPECT_EQ(above.samples, 50u);
+  EXPECT_EQ(above.cycles, 0);  // held in F: V_σ never reaches V_T
+  EXPECT_EQ(above.violations, 0);
+  EXPECT_EQ(above.samples_with_violations, 0u);
+
+  const SweepReport b = HypothesisSweep("ch3-sim", "10", 50, {"planner.hold_point=boundary"});
+  ASSERT_EQ(b.summary.size(), 2u);
+  EXPECT_EQ(b.summary[0].violations, 0);
   // Every sample breaks a promise, and every broken promise is the threshold
   // (2-34): each sample exits above V_T; none reaches V_M.
-  EXPECT_EQ(above.samples_with_violations, 50u);
-  EXPECT_EQ(above.violations, above.threshold_violations);
-  EXPECT_GT(above.threshold_violations, 0);
-  EXPECT_EQ(above.bound_violations, 0);
+  EXPECT_EQ(b.summary[1].samples_with_violations, 50u);
+  EXPECT_EQ(b.summary[1].violations, b.summary[1].threshold_violations);
+  EXPECT_GT(b.summary[1].threshold_violations, 0);
+  EXPECT_EQ(b.summary[1].bound_violations, 0);
 }
 
 // ---- the command ----------------------------------------------------------

@@ -177,38 +177,46 @@ TEST(MinimumDwell, GivenTheObserverDesigns_ThenThePlannerNeverLeavesBeforeTheMin
   // From the series: at the tick an excursion begins (the cycle counter
   // steps), either feedback was already lost (mode u: the agent had left F,
   // and the excursion is dated back to the last measurement), or at least
-  // Δt_a has passed since the supervisor saw the entry (mode u -> a).
-  int planner_started = 0, agent_left_first = 0;
-  for (const char* name : {"ch3-sim", "ch4-observer"}) {
-    for (std::uint64_t seed : {1u, 2u}) {
-      SCOPED_TRACE(::testing::Message() << name << ", seed " << seed);
-      const scenario::Scenario s =
-          LoadScenario(name, {std::string("duration_s=") + (std::string(name) == "ch3-sim" ? "10" : "60"),
-                              "seed=" + std::to_string(seed)});
-      const SimulationResult r = scenario::RunScenario(s);
-      const Table& t = r.series;
-      const auto mode_column = Column(t, "mode"), cycle_column = Column(t, "cycle"), time_column = Column(t, "t");
-      ASSERT_TRUE(mode_column && cycle_column && time_column);
-      const std::size_t mode = *mode_column, cycle = *cycle_column, time = *time_column;
-      ASSERT_GE(r.cycles.size(), 2u);
-      for (std::size_t i = 0; i < r.cycles.size(); ++i) {
-        SCOPED_TRACE(::testing::Message() << "cycle " << i);
-        const std::size_t begin = FirstRow(t, cycle, static_cast<double>(i + 1), 0);
-        ASSERT_LT(begin, t.rows());
-        if (At(t, begin, mode) == 1.0) {  // left F first: the excursion follows the agent
-          ++agent_left_first;
-          continue;
+  // Δt_a has passed since the supervisor saw the entry (mode u -> a). With
+  // the hold point inside F (the default) the agent never leaves first; with
+  // the text's x_b on ∂F (planner.hold_point=boundary) it does.
+  for (const char* hold_point : {"inside", "boundary"}) {
+    int planner_started = 0, agent_left_first = 0;
+    for (const char* name : {"ch3-sim", "ch4-observer"}) {
+      for (std::uint64_t seed : {1u, 2u}) {
+        SCOPED_TRACE(::testing::Message() << name << ", seed " << seed << ", hold point " << hold_point);
+        const scenario::Scenario s =
+            LoadScenario(name, {std::string("duration_s=") + (std::string(name) == "ch3-sim" ? "10" : "60"),
+                                "seed=" + std::to_string(seed), std::string("planner.hold_point=") + hold_point});
+        const SimulationResult r = scenario::RunScenario(s);
+        const Table& t = r.series;
+        const auto mode_column = Column(t, "mode"), cycle_column = Column(t, "cycle"), time_column = Column(t, "t");
+        ASSERT_TRUE(mode_column && cycle_column && time_column);
+        const std::size_t mode = *mode_column, cycle = *cycle_column, time = *time_column;
+        ASSERT_GE(r.cycles.size(), 2u);
+        for (std::size_t i = 0; i < r.cycles.size(); ++i) {
+          SCOPED_TRACE(::testing::Message() << "cycle " << i);
+          const std::size_t begin = FirstRow(t, cycle, static_cast<double>(i + 1), 0);
+          ASSERT_LT(begin, t.rows());
+          if (At(t, begin, mode) == 1.0) {  // left F first: the excursion follows the agent
+            ++agent_left_first;
+            continue;
+          }
+          ++planner_started;
+          std::size_t entry = begin;  // last tick before `begin` with mode u -> a
+          while (entry > 0 && !(At(t, entry, mode) == 0.0 && At(t, entry - 1, mode) == 1.0)) --entry;
+          EXPECT_GE(At(t, begin, time) + kTimeSlack, At(t, entry, time) + r.cycles[i].planned_min_dwell_s);
         }
-        ++planner_started;
-        std::size_t entry = begin;  // last tick before `begin` with mode u -> a
-        while (entry > 0 && !(At(t, entry, mode) == 0.0 && At(t, entry - 1, mode) == 1.0)) --entry;
-        EXPECT_GE(At(t, begin, time) + kTimeSlack, At(t, entry, time) + r.cycles[i].planned_min_dwell_s);
       }
     }
+    // Both kinds of start occur in the boundary runs, so both branches were exercised.
+    EXPECT_GT(planner_started, 0);
+    if (std::string(hold_point) == "inside") {
+      EXPECT_EQ(agent_left_first, 0);
+    } else {
+      EXPECT_GT(agent_left_first, 0);
+    }
   }
-  // Both kinds of start occur in these runs, so both branches were exercised.
-  EXPECT_GT(planner_started, 0);
-  EXPECT_GT(agent_left_first, 0);
 }
 
 TEST(MinimumDwell, GivenTheSection37IntermediatePoint_ThenTheAgentStaysInFForTheMinimumDwell) {
