@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# The hold point's check of docs/FIDELITY.md ("The hold point"): runs a
+# scenario for seeds 1..SEEDS with `dwell run` and sums, over all of them, the
+# exits before the planned minimum dwell (min_dwell_shortfalls) and the exits
+# above the threshold (threshold_violations) of summary.json. For every exit
+# counted above the threshold it also reads timeseries.csv: the value of the
+# threshold's quantity at the first crossing of dF after the excursion began,
+# and whether the counted exit came after a graze (the agent back in F for a
+# few ticks), which cycles.csv's exit (the exit of the longest spell) then
+# measures instead.
+#
+#   bash scripts/hold_point_check.sh                                  # ch3-sim, seeds 1..1000, defaults
+#   bash scripts/hold_point_check.sh --set dwell.V_T=3e-8             # a tight threshold
+#   bash scripts/hold_point_check.sh --set planner.hold_point=boundary
+#
+# Arguments: extra `dwell run` flags for every seed. Environment: DWELL (the
+# binary; default build/release/apps/dwell/dwell), SCENARIO (default
+# ch3-sim), SEEDS (default 1000), JOBS (default: all cores), OUT (default
+# runs/hold-point-check, emptied first).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+DWELL=${DWELL:-build/release/apps/dwell/dwell}
+SCENARIO=${SCENARIO:-ch3-sim}
+SEEDS=${SEEDS:-1000}
+JOBS=${JOBS:-$(nproc)}
+OUT=${OUT:-runs/hold-point-check}
+
+if [[ ! -x "$DWELL" ]]; then
+  echo "hold_point_check.sh: no dwell binary at $DWELL (build it: cmake --build --preset release --target dwell, or set DWELL=)" >&2
+  exit 2
+fi
+rm -rf "$OUT"
+mkdir -p "$OUT"
+echo "\$ $DWELL run $SCENARIO --seed N $* --no-report -o $OUT/N   (N = 1..$SEEDS, $JOBS at a time)"
+export DWELL SCENARIO OUT
+seq 1 "$SEEDS" | xargs -P "$JOBS" -I{} bash -c '"$DWELL" run "$SCENARIO" --seed {} "$@" --no-report -o "$OUT/{}" >/dev/null' _ "$@"
+
+/usr/bin/python3 - "$OUT" "$SEEDS" <<'EOF'
+import csv, json, sys
+
+out, seeds = sys.argv[1], int(sys.argv[2])
+total = {"cycles": 0, "min_dwell_shortfalls": 0, "threshold_violations": 0, "violations": 0}
+threshold = None
+counted, first_below, grazed = 0, 0, 0
+for seed in range(1, seeds + 1):
+    run = f"{out}/{seed}"
+    summary = json.load(open(f"{run}/summary.json"))
+    metrics = summary["metrics"]
+    threshold = metrics["threshold"]
+    for key in total:
+        total[key] += metrics[key]
+    if not metrics["threshold_violations"]:
+        continue
+    series = list(csv.reader(open(f"{run}/timeseries.csv")))
+    column = {name: k for k, name in enumerate(series[0])}
+    quantity = column["V"] if summary.get("threshold_quantity") == "V" else column["e_hat"]
+    for cycle in csv.DictReader(open(f"{run}/cycles.csv")):
+        if cycle["threshold_violated"] != "1":
+            continue
+        counted += 1
+        t_u, exit_s = float(cycle["excursion_start_s"]), float(cycle["exit_s"])
+        crossings, first, previous = 0, None, None
+        for row in series[1:]:
+            t = float(row[0])
+            if t < t_u - 1e-9:
+                continue
+            if t > exit_s + 1e-6:
+                break
+            inside = row[column["inside"]]
+            if previous == "1" and inside == "0":
+                crossings += 1
+                if first is None:
+                    first = float(row[quantity])
+            previous = inside
+        first_below += first is not None and first <= threshold
+        grazed += crossings > 1
+print(f"{seeds} seeds: {total['cycles']} cycles, {total['min_dwell_shortfalls']} min_dwell_shortfalls, "
+      f"{total['threshold_violations']} threshold_violations, {total['violations']} violations")
+if counted:
+    print(f"of the {counted} exits counted above the threshold {threshold:g}: {first_below} were below it at the first "
+          f"crossing of dF after the excursion began, {grazed} were counted after a graze")
+EOF
