@@ -60,21 +60,20 @@ for seed in range(1, seeds + 1):
             continue
         counted += 1
         t_u, exit_s = float(cycle["excursion_start_s"]), float(cycle["exit_s"])
-        crossings, first, previous = 0, None, None
+        period = summary["control_period_s"]
+        crossings, previous = [], None  # (time, value) at the first tick outside F of each spell
         for row in series[1:]:
             t = float(row[0])
             if t < t_u - 1e-9:
                 continue
-            if t > exit_s + 1e-6:
+            if t > exit_s + period + 1e-9:
                 break
             inside = row[column["inside"]]
             if previous == "1" and inside == "0":
-                crossings += 1
-                if first is None:
-                    first = float(row[quantity])
+                crossings.append((t, float(row[quantity])))
             previous = inside
-        first_below += first is not None and first <= threshold
-        grazed += crossings > 1
+        first_below += bool(crossings) and crossings[0][1] <= threshold
+        grazed += any(t < exit_s - 1e-9 for t, _ in crossings)
 print(f"{seeds} seeds: {total['cycles']} cycles, {total['min_dwell_shortfalls']} min_dwell_shortfalls, "
       f"{total['threshold_violations']} threshold_violations, {total['violations']} violations")
 if counted:
