@@ -160,7 +160,9 @@ TEST(SweepSpec, SampleSeedsDependOnMasterSeedAndIndexOnly) {
 TEST(SweepSpec, SampleSeedsOfDifferentPairsAreDifferent) {
   for (std::uint64_t m = 0; m < 100; ++m) {
     for (std::size_t i = 0; i < 100; ++i) {
-      if (m != i) EXPECT_NE(SampleSeed(m, i), SampleSeed(i, m)) << m << " " << i;
+      if (m != i) {
+        EXPECT_NE(SampleSeed(m, i), SampleSeed(i, m)) << m << " " << i;
+      }
     }
   }
   std::set<std::uint64_t> diagonal;

@@ -54,7 +54,10 @@ std::string ReadText(const fs::path& path) {
 }
 
 TEST(TestDesign, GivenADesignWrittenInATest_ThenItRunsThroughSimulateTheRecorderTheCyclesAndTheReport) {
-  const scenario::Scenario s = scenario::LoadScenario("ch3-sim", {"duration_s=8"});
+  // The hold point on the boundary (the text's): with ch3-sim's default inside hold point this test's
+  // (4-17) controller completes 1 cycle in 12 s (the supervisor waits in F for the threshold (2-34));
+  // the point of this test is that a design plugs in, not how long it holds.
+  const scenario::Scenario s = scenario::LoadScenario("ch3-sim", {"duration_s=8", "planner.hold_point=boundary"});
   Supervisor supervisor(std::make_shared<const ObserverWithGeneralizedController>(s.supervisor),
                         s.supervisor.feedback_timeout_s);
   const sim::SimulationResult result =
