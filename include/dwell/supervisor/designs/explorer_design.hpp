@@ -194,7 +194,8 @@ class ExplorerDesign final : public Design {
 /// Throws std::invalid_argument when the config is invalid.
 DesignPtr MakeExplorerDesign(const ExplorerDesignConfig& config);
 
-/// The explorer's heading alone at t (Assumption 5.8): state (NaN, NaN, θ), mask {2}.
+/// The explorer's heading alone at t (Assumption 5.8): mask {2}; x and y are not measured (NaN, so that
+/// reading them by mistake is loud; the design reads the mask).
 estimation::Measurement MakeExplorerHeadingMeasurement(double t, double theta_rad);
 /// An update at a contact tick t: state (x̂_r,x + Δx, x̂_r,y + Δy, θ) with
 /// (Δx, Δy) = (x_e − x_r)_xy the relative position the relay measures and θ
