@@ -34,7 +34,10 @@ rm -rf "$OUT"
 mkdir -p "$OUT"
 echo "\$ $DWELL run $SCENARIO --seed N $* --no-report -o $OUT/N   (N = 1..$SEEDS, $JOBS at a time)"
 export DWELL SCENARIO OUT
-seq 1 "$SEEDS" | xargs -P "$JOBS" -I{} bash -c '"$DWELL" run "$SCENARIO" --seed {} "$@" --no-report -o "$OUT/{}" >/dev/null' _ "$@"
+# Each run's time series (about 10 MB) is kept only when the run counted an exit above the threshold: the
+# check reads nothing else from it, and 1000 full runs would take about 10 GB.
+seq 1 "$SEEDS" | xargs -P "$JOBS" -I{} bash -c '"$DWELL" run "$SCENARIO" --seed {} "$@" --no-report -o "$OUT/{}" >/dev/null &&
+  { ! grep -q "\"threshold_violations\": 0," "$OUT/{}/summary.json" || rm -f "$OUT/{}/timeseries.csv"; }' _ "$@"
 
 /usr/bin/python3 - "$OUT" "$SEEDS" <<'EOF'
 import csv, json, sys
