@@ -80,6 +80,11 @@ def test_enums_round_trip_to_their_yaml_text():
     assert str(sup.Mode.denied) == "u" and sup.Mode("a") == sup.Mode.feedback
     assert sup.DwellCondition("rem4.2-reset") == sup.DwellCondition.rem42_reset
     assert sup.DwellCondition.thm31.bounds_lyapunov_value and sup.DwellCondition.thm41_reset.uses_reset_map
+    # Every condition the parser knows has its Python name (chapter 5's relay and explorer included).
+    for text in ("thm2.1", "thm3.1", "rem3.1", "thm4.1", "rem4.1", "rem4.2", "thm4.1-reset", "rem4.2-reset",
+                 "thm5.1", "thm5.2", "rem5.1"):
+        assert sup.DwellCondition(text).name == text.replace(".", "").replace("-", "_"), text
+        assert sup.DwellCondition(text).text == text
     config = est.EstimatorConfig(correction="reset", substeps=2)  # str accepted where the enum is expected
     assert config.correction == est.CorrectionMode.reset and config.substeps == 2
     with pytest.raises(ValueError, match="dwell condition 'thm9.9' is unknown; expected one of: thm2.1, thm3.1"):
