@@ -49,7 +49,7 @@ Recorder::Recorder(int dim, Options options)
   NameCollector collector{table_.columns, options_.prefix, dim_, input_dim_};
   ListAgentColumns(collector);
   agent_width_ = table_.columns.size() - before;
-  row_.resize(table_.columns.size());
+  row_.resize(table_.columns.size() + kMaxStateDim);  // the room Record's padded copies write past the row
 }
 
 void Recorder::Reserve(std::int64_t last_tick) {

@@ -17,6 +17,7 @@
 /// from every tick (cycle_analysis.hpp), never from the decimated record.
 
 #include <algorithm>
+#include <cstring>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -107,8 +108,9 @@ class Recorder {
     countdown_ = options_.record_every;
     double* cell = row_.data();
     if (options_.time_column) *cell++ = t;
-    cell = WriteRow(tick, cell);
-    table_.values.insert(table_.values.end(), row_.data(), cell);
+    PaddedRowWriter writer{{tick, cell, dim_, input_dim_}};  // row_ has the padding's room
+    ListAgentColumns(writer);
+    table_.values.insert(table_.values.end(), row_.data(), writer.cell);
   }
 
   /// Records this tick if Record() (called first, for the same tick) skipped
@@ -147,6 +149,25 @@ class Recorder {
     template <class Value>
     void Input(const char* /*name*/, Value value) {
       cell = std::copy_n(value(tick).data(), input_dim, cell);
+    }
+  };
+  /// RowWriter for a row with kMaxStateDim cells of room past its end: a Vec
+  /// column copies the whole inline storage (a few fixed moves, where a copy
+  /// of n entries is a call to memcpy) and the next column overwrites the
+  /// entries past n, as CopyVec does.
+  struct PaddedRowWriter : RowWriter {
+    template <class Value>
+    void Vector(const char* /*name*/, Value value) {
+      CopyStorage(value(tick), dim);
+    }
+    template <class Value>
+    void Input(const char* /*name*/, Value value) {
+      CopyStorage(value(tick), input_dim);
+    }
+    void CopyStorage(const Vec& v, int n) {
+      static_assert(Vec::MaxSizeAtCompileTime == kMaxStateDim);
+      std::memcpy(cell, v.data(), sizeof(double) * kMaxStateDim);
+      cell += n;
     }
   };
 
