@@ -95,17 +95,13 @@ const Status& Supervisor::Step(double t, const Measurement* measurement, const V
   DesignReport& report = status;
   clock_.BeginTick(clock);
 
-  // 1-2. x̂ over the last period with the command held, then this tick's measurement.
+  // 1-5. x̂ over the last period with the command held, then this tick's
+  // measurement; the mode; planner, controller and the design's report.
   const bool fresh = monitor_.Accept(measurement, monitor);
   DesignFaults faults;
-  design_->Estimate(t, status.command, s.odometry_prev ? &*s.odometry_prev : nullptr, fresh ? measurement : nullptr,
-                    *s.design, faults);
-
-  // 3. Mode: feedback while the newest measurement is recent enough.
-  const bool feedback = monitor_.Update(t, monitor);
-
-  // 4-5. Planner, controller and the design's report.
-  design_->Act({t, feedback, &monitor}, clock_, clock, *s.design, command, report);
+  const bool feedback = design_->Tick({t, status.command, s.odometry_prev ? &*s.odometry_prev : nullptr,
+                                       fresh ? measurement : nullptr, monitor_, monitor, clock_, clock, *s.design,
+                                       command, report, faults});
   if (odometry != nullptr && odometry->size() == dim()) {
     if (!s.odometry_prev) s.odometry_prev.emplace();
     CopyVec(*odometry, *s.odometry_prev);

@@ -1,17 +1,21 @@
 #pragma once
 /// A design: the estimator, controller and planner of one chapter, with their
 /// per-tick state. The supervisor (supervisor.hpp) is a feedback monitor, a
-/// budget clock and one design; it calls the design twice per tick:
+/// budget clock and one design; it calls the design's Tick once per tick,
+/// which runs (Design::RunTick):
 ///
 ///   Estimate: x̂ from the last tick to t with the command held over the period
 ///             (and the odometry of the last tick, if any), then this tick's
 ///             measurement (observer correction or reset map);
+///   the monitor's mode for this tick (FeedbackMonitor::Update);
 ///   Act:      the planner (what an entry, a lost feedback or a met threshold
 ///             means; it starts the clock's budgets), then the controller's
 ///             command, then the design's part of the Status.
 ///
 /// To add a design (docs/ARCHITECTURE.md): derive from Design and from
-/// DesignState, make Estimate and Act allocation-free and non-throwing, report
+/// DesignState, make Estimate and Act allocation-free and non-throwing (a
+/// final class may override Tick as `return RunTick(*this, c);`, which binds
+/// both calls statically: one virtual call per tick instead of two), report
 /// the generic Status fields and name the design's own monitor values in
 /// DesignInfo::value_names. The design never sees the true state.
 ///
@@ -90,6 +94,23 @@ struct DesignReport {
   const Vec* x_sigma_dot_source = nullptr;
 };
 
+/// One tick of Supervisor::Step as a design sees it. The three states are
+/// views of the supervisor's one Status, written in place.
+struct TickContext {
+  double t = 0.0;
+  const Vec& held_command;                     ///< the command applied since the last tick (dim m)
+  const Vec* odometry;                         ///< the measured velocity of the last tick, or null
+  const estimation::Measurement* measurement;  ///< this tick's usable measurement, or null
+  const FeedbackMonitor& monitor;
+  FeedbackMonitorState& monitor_state;
+  const BudgetClock& clock;
+  BudgetClockState& clock_state;
+  DesignState& state;
+  Vec& command;                                ///< out: this tick's command (dim m)
+  DesignReport& report;
+  DesignFaults& faults;
+};
+
 class Design {
  public:
   virtual ~Design() = default;
@@ -121,11 +142,29 @@ class Design {
   virtual void Act(const TickEvents& tick, const BudgetClock& clock, BudgetClockState& clock_state,
                    DesignState& state, Vec& command, DesignReport& report) const = 0;
 
+  /// Steps 1-5 of a tick (see the header comment); returns whether feedback
+  /// is available this tick (mode a). Never allocates, never throws.
+  virtual bool Tick(const TickContext& c) const { return RunTick(*this, c); }
+
   /// The design's counters over the run so far (DesignInfo::run_counters_name);
   /// not per tick (it allocates). None unless a design keeps some.
   virtual std::vector<RunCounter> RunCounters(const DesignState&) const { return {}; }
+
+ protected:
+  template <class D>
+  static bool RunTick(const D& design, const TickContext& c);
 };
 
 using DesignPtr = std::shared_ptr<const Design>;
+
+/// The sequence of a tick, Estimate → mode → Act, on `design` of type D: with
+/// D a class whose Estimate and Act are final the two calls bind statically.
+template <class D>
+bool Design::RunTick(const D& design, const TickContext& c) {
+  design.Estimate(c.t, c.held_command, c.odometry, c.measurement, c.state, c.faults);
+  const bool feedback = c.monitor.Update(c.t, c.monitor_state);  // mode a while the newest measurement is recent
+  design.Act({c.t, feedback, &c.monitor_state}, c.clock, c.clock_state, c.state, c.command, c.report);
+  return feedback;
+}
 
 }  // namespace dwell::supervisor

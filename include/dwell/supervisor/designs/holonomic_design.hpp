@@ -200,6 +200,7 @@ class HolonomicDesign : public Design {
     estimation_.Estimate(t, held_command, odometry, measurement != nullptr ? &measurement->state : nullptr,
                          static_cast<HolonomicState&>(state), faults);
   }
+  bool Tick(const TickContext& c) const final { return RunTick(*this, c); }
   void Act(const TickEvents& tick, const BudgetClock& clock, BudgetClockState& cs, DesignState& state, Vec& command,
            DesignReport& report) const final {
     auto& s = static_cast<HolonomicState&>(state);
