@@ -352,15 +352,19 @@ void SwitchingTrajectory::EvaluatePoints(double t, bool with_x_int, bool with_x_
   if (!with_x_int && !with_x_eps) return;
   // x_b = proj_∂F(g(x_d, t)), ẋ_b = (∂x_b/∂x) ġ (§3.5, §4.4; projection of the path point).
   region_->ProjectToBoundary(points.g, points.g_dot, points.x_b, points.x_b_dot);
-  // x_ε = x_b + Φ, ‖Φ‖ = depth (4-16).
-  if (with_x_eps) {
+  // x_ε = x_b + Φ, ‖Φ‖ = depth (4-16); x_h: x_b on ∂F (3-24) or x_b + Φ,
+  // ‖Φ‖ = hold margin (4-16), strictly inside F.
+  const bool inside_hold = with_x_int && options_.hold_point == HoldPoint::kInside;
+  if (with_x_eps && inside_hold) {
+    region_->Cushions(points.x_b, points.x_b_dot, options_.cushion_depth_m, points.x_eps, points.x_eps_dot,
+                      options_.hold_margin_m, points.x_int, points.x_int_dot);
+  } else if (with_x_eps) {
     region_->Cushion(points.x_b, points.x_b_dot, options_.cushion_depth_m, points.x_eps, points.x_eps_dot);
+  } else if (inside_hold) {
+    region_->Cushion(points.x_b, points.x_b_dot, options_.hold_margin_m, points.x_int, points.x_int_dot);
   }
   if (!with_x_int) return;
-  // x_h: x_b on ∂F (3-24) or x_b + Φ, ‖Φ‖ = hold margin (4-16), strictly inside F.
-  if (options_.hold_point == HoldPoint::kInside) {
-    region_->Cushion(points.x_b, points.x_b_dot, options_.hold_margin_m, points.x_int, points.x_int_dot);
-  } else {
+  if (!inside_hold) {
     CopyVec(points.x_b, points.x_int);
     CopyVec(points.x_b_dot, points.x_int_dot);
   }

@@ -94,18 +94,32 @@ void BallRegion::ProjectToBoundary(const Vec& x, const Vec& x_dot, Vec& x_b, Vec
   });
 }
 
-void BallRegion::Cushion(const Vec& x_b, const Vec& x_b_dot, double depth, Vec& x_eps, Vec& x_eps_dot) const {
+/// The inward unit normal at a boundary point x_b and what its derivative needs:
+/// û = u/‖u‖, u = P x_b − c, and along = û·u̇ (4-16).
+struct BallRegion::Normal {
+  Local u_hat, u_dot;
+  double norm = 0.0, along = 0.0;
+};
+
+// Inlined into Cushion and Cushions (a call, and the Normal through memory, cost a
+// per-tick planner more than the normal itself).
+[[gnu::always_inline]] inline BallRegion::Normal BallRegion::NormalAt(const Vec& x_b, const Vec& x_b_dot) const {
+  Normal n;
+  Local u;
+  n.norm = Offset(x_b, &x_b_dot, u, n.u_dot);
+  if (n.norm > 0.0) n.along = UnitVector(u, n.norm, n.u_dot, components_.size(), n.u_hat);
+  return n;
+}
+
+[[gnu::always_inline]] inline void BallRegion::CushionAlong(const Normal& n, const Vec& x_b, const Vec& x_b_dot, double depth, Vec& x_eps,
+                              Vec& x_eps_dot) const {
   const std::size_t m = components_.size();
   const double h = depth > 0.0 ? std::min(depth, radius_) : 0.0;  // NaN -> 0
-  Local u, u_dot, phi, phi_dot;
-  const double norm = Offset(x_b, &x_b_dot, u, u_dot);
-
+  Local phi, phi_dot;
   // (4-16): x_ε = x_b + Φ, Φ = −h û (depth times the inward unit normal at x_b).
-  if (norm > 0.0) {
-    Local u_hat;
-    const double along = UnitVector(u, norm, u_dot, m, u_hat);
-    ForEachEntry(static_cast<Eigen::Index>(m), [&](Eigen::Index k) { phi[k] = -h * u_hat[k]; });
-    ScaledTangentialPart(u_hat, along, -h / norm, u_dot, m, phi_dot);  // −(h/‖u‖)(I − û ûᵀ) u̇
+  if (n.norm > 0.0) {
+    ForEachEntry(static_cast<Eigen::Index>(m), [&](Eigen::Index k) { phi[k] = -h * n.u_hat[k]; });
+    ScaledTangentialPart(n.u_hat, n.along, -h / n.norm, n.u_dot, m, phi_dot);  // −(h/‖u‖)(I − û ûᵀ) u̇
   } else {
     phi.fill(0.0);  // x_b at the centre (not a boundary point): same axis as ProjectToBoundary
     phi[0] = -h;
@@ -118,6 +132,17 @@ void BallRegion::Cushion(const Vec& x_b, const Vec& x_b_dot, double depth, Vec& 
     x_eps(components[k]) += phi[k];
     x_eps_dot(components[k]) += phi_dot[k];
   });
+}
+
+void BallRegion::Cushion(const Vec& x_b, const Vec& x_b_dot, double depth, Vec& x_eps, Vec& x_eps_dot) const {
+  CushionAlong(NormalAt(x_b, x_b_dot), x_b, x_b_dot, depth, x_eps, x_eps_dot);
+}
+
+void BallRegion::Cushions(const Vec& x_b, const Vec& x_b_dot, double depth_a, Vec& a, Vec& a_dot, double depth_b,
+                          Vec& b, Vec& b_dot) const {
+  const Normal n = NormalAt(x_b, x_b_dot);
+  CushionAlong(n, x_b, x_b_dot, depth_a, a, a_dot);
+  CushionAlong(n, x_b, x_b_dot, depth_b, b, b_dot);
 }
 
 Ball BallRegion::InscribedBall() const {

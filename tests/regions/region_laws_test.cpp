@@ -20,9 +20,10 @@
 //   * the cushion x_ε (4-16) lies at least depth inside F, the ball of radius
 //     depth around it lies in F, ‖Φ‖ >= depth, and ẋ_ε matches finite
 //     differences of the cushion of x_b(t);
+//   * Cushions (two depths at once) gives bit for bit the two Cushion calls;
 //   * the inscribed ball lies in F and MaxCushionDepth <= its radius;
 //   * components a region does not constrain pass through every map;
-//   * ProjectToBoundary and Cushion never allocate.
+//   * ProjectToBoundary, Cushion and Cushions never allocate.
 
 #include <gtest/gtest.h>
 
@@ -284,6 +285,32 @@ TEST_P(ShapeLaws, CushionDerivativeMatchesFiniteDifferences) {
   EXPECT_GT(checked, kPaths * 7 / 10);
 }
 
+TEST_P(ShapeLaws, CushionsAtTwoDepthsAreTheTwoCushionsBitForBit) {
+  std::mt19937_64 rng(Seed(Case().name) + 7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double max_depth = S().MaxCushionDepth();
+  Vec x_b, x_b_dot, a, a_dot, b, b_dot, one, one_dot, other, other_dot;
+  for (int k = 0; k < 500; ++k) {
+    const Vec x = RandomState(rng), v = RandomVelocity(rng);
+    S().ProjectToBoundary(x, v, x_b, x_b_dot);
+    // Depths inside [0, max], and the clamped ones: 0, beyond the maximum, negative.
+    const double depth_a = k % 7 == 0 ? 0.0 : max_depth * unit(rng);
+    const double depth_b = k % 5 == 0 ? 2.0 * max_depth : k % 11 == 0 ? -1.0 : max_depth * unit(rng);
+    S().Cushions(x_b, x_b_dot, depth_a, a, a_dot, depth_b, b, b_dot);
+    S().Cushion(x_b, x_b_dot, depth_a, one, one_dot);
+    S().Cushion(x_b, x_b_dot, depth_b, other, other_dot);
+    ASSERT_EQ(a.size(), one.size());
+    ASSERT_EQ(b.size(), other.size());
+    for (int i = 0; i < n(); ++i) {
+      // Exact equality: the planner may take either form (goldens are byte-identical).
+      EXPECT_EQ(a(i), one(i)) << "point " << k << " component " << i;
+      EXPECT_EQ(a_dot(i), one_dot(i)) << "point " << k << " component " << i;
+      EXPECT_EQ(b(i), other(i)) << "point " << k << " component " << i;
+      EXPECT_EQ(b_dot(i), other_dot(i)) << "point " << k << " component " << i;
+    }
+  }
+}
+
 TEST_P(ShapeLaws, InscribedBallLiesInF) {
   const Ball ball = S().InscribedBall();
   ASSERT_EQ(ball.center.size(), n());
@@ -328,7 +355,7 @@ TEST_P(ShapeLaws, RealTimeMapsDoNotAllocate) {
     xs.push_back(RandomState(rng));
     vs.push_back(RandomVelocity(rng));
   }
-  Vec x_b, x_b_dot, x_eps, x_eps_dot;
+  Vec x_b, x_b_dot, x_eps, x_eps_dot, x_h, x_h_dot;
   double sink = 0.0;
   const double depth = 0.5 * S().MaxCushionDepth();
   StartCounting();
@@ -337,6 +364,8 @@ TEST_P(ShapeLaws, RealTimeMapsDoNotAllocate) {
     S().ProjectToBoundary(xs[k], vs[k], x_b, x_b_dot);
     S().Cushion(x_b, x_b_dot, depth, x_eps, x_eps_dot);
     sink += x_eps.sum() + x_eps_dot.sum();
+    S().Cushions(x_b, x_b_dot, depth, x_eps, x_eps_dot, 0.5 * depth, x_h, x_h_dot);
+    sink += x_eps.sum() + x_h.sum();
     sink += S().MaxCushionDepth();
   }
   EXPECT_EQ(StopCounting(), 0);

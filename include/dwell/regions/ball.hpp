@@ -54,6 +54,9 @@ class BallRegion final : public ShapedRegion {
   void ProjectToBoundary(const Vec& x, const Vec& x_dot, Vec& x_b, Vec& x_b_dot) const override;
   /// depth is clamped to [0, MaxCushionDepth()].
   void Cushion(const Vec& x_b, const Vec& x_b_dot, double depth, Vec& x_eps, Vec& x_eps_dot) const override;
+  /// One normal for both depths; the same values as two Cushion calls.
+  void Cushions(const Vec& x_b, const Vec& x_b_dot, double depth_a, Vec& a, Vec& a_dot, double depth_b, Vec& b,
+                Vec& b_dot) const override;
   Ball InscribedBall() const override;
   double MaxCushionDepth() const override { return radius_; }
   /// e.g. "disc r = 1 m at (0, 0) on components [0, 1]" ("interval", "disc", "ball").
@@ -69,6 +72,10 @@ class BallRegion final : public ShapedRegion {
   using Local = std::array<double, kMaxStateDim>;
   /// u = P x − c into u[0, m) and, if x_dot is given, u̇ = P ẋ into u_dot[0, m); returns ‖u‖.
   double Offset(const Vec& x, const Vec* x_dot, Local& u, Local& u_dot) const;
+  struct Normal;
+  Normal NormalAt(const Vec& x_b, const Vec& x_b_dot) const;
+  void CushionAlong(const Normal& n, const Vec& x_b, const Vec& x_b_dot, double depth, Vec& x_eps,
+                    Vec& x_eps_dot) const;
 
   int dim_;
   std::vector<int> components_;

@@ -103,6 +103,14 @@ class ShapedRegion : public Region {
   /// corners ‖Φ‖ is larger (see PolygonRegion). depth is clamped to
   /// [0, MaxCushionDepth()] (NaN -> 0); never throws.
   virtual void Cushion(const Vec& x_b, const Vec& x_b_dot, double depth, Vec& x_eps, Vec& x_eps_dot) const = 0;
+  /// The cushions of one x_b at two depths (the planner's x_ε and hold
+  /// point), exactly as two Cushion calls; a region overrides it to find the
+  /// normal at x_b once.
+  virtual void Cushions(const Vec& x_b, const Vec& x_b_dot, double depth_a, Vec& a, Vec& a_dot, double depth_b, Vec& b,
+                        Vec& b_dot) const {
+    Cushion(x_b, x_b_dot, depth_a, a, a_dot);
+    Cushion(x_b, x_b_dot, depth_b, b, b_dot);
+  }
   /// Largest ball inside F (in the constrained components).
   virtual Ball InscribedBall() const = 0;
   /// Largest depth for which the ball of radius depth around every cushion
