@@ -14,6 +14,21 @@
 namespace dwell::sim {
 namespace {
 
+/// The first of x, x̂ and v with a NaN or infinite entry ("x", "x_hat", "v"), or empty.
+std::string_view FirstNonFinite(const Vec& x, const Vec& x_hat, const Vec& v) {
+  return !AllFiniteEntries(x) ? "x" : !AllFiniteEntries(x_hat) ? "x_hat" : !AllFiniteEntries(v) ? "v" : std::string_view();
+}
+
+/// False only when x, x̂ and v are all finite, from what the tick computed
+/// anyway: ‖x − x̂‖ finite implies x and x̂ finite, a finite sum of v's
+/// entries that v is. True may still be all finite (an overflow of the norm
+/// or the sum): FirstNonFinite decides then.
+bool MayBeNonFinite(const TrueErrors& errors, const Vec& v) {
+  double sum = 0.0;
+  ForEachEntry(v.size(), [&](Eigen::Index i) { sum += v[i]; });
+  return !std::isfinite(errors.e_tilde + sum);
+}
+
 /// k such that period = k · control period, or 0 when it is not a whole multiple.
 long WholeTicks(double period_s, double control_period_s) {
   const double k = period_s / control_period_s;
@@ -180,8 +195,7 @@ SimulationResult Simulate(const SimulationConfig& config, const models::Drift& p
     if (observer != nullptr) observer->OnTick(t, tick, supervisor);
     // Once per tick, the signals that feed everything after: the run stops at
     // the first tick where one is NaN or infinite, and keeps that tick.
-    const std::string_view bad = !AllFiniteEntries(x) ? "x" : !AllFiniteEntries(s.x_hat) ? "x_hat"
-                                 : !AllFiniteEntries(v) ? "v" : std::string_view();
+    const std::string_view bad = MayBeNonFinite(errors, v) ? FirstNonFinite(x, s.x_hat, v) : std::string_view();
     if (!bad.empty()) {
       recorder.RecordIfSkipped(t, tick);
       divergence = Divergence{true, k, t, bad};
@@ -270,8 +284,7 @@ SimulationResult Simulate(const SimulationConfig& config, UnicyclePlant& plant, 
     recorder.Record(t, tick);
     // As the holonomic loop, and beyond kDivergedPositionM / kDivergedCommand:
     // nothing saturates the commands, the run ends here, visibly.
-    const std::string_view bad = !AllFiniteEntries(x) ? "x" : !AllFiniteEntries(s.x_hat) ? "x_hat"
-                                 : !AllFiniteEntries(v) ? "v" : std::string_view();
+    const std::string_view bad = FirstNonFinite(x, s.x_hat, v);
     const std::string_view beyond =
         std::abs(pose[0]) > kDivergedPositionM || std::abs(pose[1]) > kDivergedPositionM ? "x"
         : std::abs(v[0]) > kDivergedCommand || std::abs(v[1]) > kDivergedCommand        ? "v"
