@@ -153,10 +153,14 @@ std::function<int()> AddRunCommand(CLI::App& app, std::ostream& out, std::ostrea
       throw InvalidParameter(error.starts_with("output.") ? "record_every" : "duration_s",
                              fmt::format("{}: {}", s.source, error));
     }
-    scenario::PrepareOutputDirectory(dir, "run directory");  // before the simulation, not after it
+    // Checked, locked and staged before the simulation, not after it: the run is
+    // written beside `dir` and swapped in whole, so a rerun that is killed or
+    // fails leaves the earlier run, and a second run into `dir` meanwhile is refused.
+    scenario::StagedRunDirectory staged(dir, "run directory");
     if (visibility && !o->quiet) out << scenario::FormatVisibilityCheck(*visibility);
     const sim::SimulationResult result = scenario::RunScenario(s);
-    sim::WriteRunDirectory(dir, result, s.metadata, s.yaml);
+    sim::WriteRunDirectory(staged.staging(), result, s.metadata, s.yaml);
+    staged.Commit();
     if (o->quiet) {
       out << dir << '\n';
     } else {

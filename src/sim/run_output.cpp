@@ -1,10 +1,12 @@
 #include "dwell/sim/run_output.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
-#include <fstream>
+#include <cstring>
 #include <stdexcept>
 #include <system_error>
 
@@ -94,20 +96,52 @@ nlohmann::json MetricsToJson(const Metrics& m) {
   };
 }
 
+namespace {
+
+/// fsync of a directory, so that a rename in it survives a crash; false with errno set on failure.
+bool SyncDirectory(const std::filesystem::path& directory) {
+  const int fd = ::open(directory.empty() ? "." : directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool synced = ::fsync(fd) == 0;
+  const int error = errno;
+  ::close(fd);
+  errno = error;
+  return synced;
+}
+
+}  // namespace
+
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& text) {
   const std::filesystem::path temporary = path.string() + fmt::format(".tmp-{}", static_cast<long>(::getpid()));
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(fmt::format("cannot write {}", temporary.string()));
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error(fmt::format("cannot write {} (disk full?)", temporary.string()));
+  // Every error path below removes the temporary (disk full used to leave one per try).
+  const auto fail = [&](const std::string& what, int error, int fd) {
+    if (fd >= 0) ::close(fd);
+    ::unlink(temporary.c_str());
+    throw std::runtime_error(fmt::format("cannot write {}: {} ({})", path.string(), what, std::strerror(error)));
+  };
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    const int error = errno;
+    throw std::runtime_error(fmt::format("cannot write {}: cannot create {} ({})", path.string(), temporary.string(),
+                                         std::strerror(error)));
   }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    std::filesystem::remove(temporary);
-    throw std::runtime_error(fmt::format("cannot rename {} to {}: {}", temporary.string(), path.string(), error.message()));
+  for (std::size_t done = 0; done < text.size();) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) fail(fmt::format("writing {} failed after {} of {} bytes", temporary.string(), done, text.size()),
+                     n < 0 ? errno : ENOSPC, fd);
+    done += static_cast<std::size_t>(n);
+  }
+  // On disk before the rename: a crash never leaves a renamed file with missing data.
+  if (::fsync(fd) != 0) fail(fmt::format("fsync of {} failed", temporary.string()), errno, fd);
+  if (::close(fd) != 0) fail(fmt::format("closing {} failed", temporary.string()), errno, -1);
+  if (::rename(temporary.c_str(), path.c_str()) != 0) {
+    fail(fmt::format("renaming {} to it failed", temporary.string()), errno, -1);
+  }
+  if (!SyncDirectory(path.parent_path())) {
+    const int error = errno;
+    throw std::runtime_error(fmt::format("cannot write {}: fsync of its directory failed ({})", path.string(),
+                                         std::strerror(error)));
   }
 }
 

@@ -6,3 +6,5 @@ dwell_add_test(scenario_chapter2_test SOURCES chapter2_scenario_test.cpp DEPENDS
 dwell_add_test(scenario_chapter5_test SOURCES chapter5_scenario_test.cpp ../support/relay_setup.cpp
   DEPENDS dwell::scenario dwell::learning)
 dwell_add_test(scenario_chapter2_planner_test SOURCES chapter2_planner_test.cpp DEPENDS dwell::scenario)
+# The run directory replaced as a whole: staging, lock, swap (output_directory.hpp).
+dwell_add_test(scenario_output_directory_test SOURCES output_directory_test.cpp DEPENDS dwell::scenario)

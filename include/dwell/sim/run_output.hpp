@@ -43,8 +43,10 @@ nlohmann::json MetricsToJson(const Metrics& metrics);
 nlohmann::json RunSummary(const SimulationResult& result, const nlohmann::json& metadata,
                           const std::string& scenario_yaml);
 
-/// Writes `text` to `path` atomically (temporary name, then rename).
-/// Throws std::runtime_error naming the file on failure.
+/// Writes `text` to `path` atomically: to PATH.tmp-PID, fsync, rename, fsync
+/// of the directory, so `path` holds the old bytes or the new ones, also after
+/// a crash. Throws std::runtime_error naming `path` and the cause (disk full,
+/// file too large, ...) on failure, and then leaves no temporary behind.
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& text);
 
 /// CSV of a table; numbers with 12 significant digits (deterministic).
