@@ -1,17 +1,26 @@
 // `dwell run` and `dwell list`, end to end through the real binary: the run
 // directory, exit codes, one-line errors, and byte-identical output for the
-// same scenario and seed.
+// same scenario and seed; a rerun that is killed, fails to write or meets
+// another run leaves the earlier run directory whole.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/file.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace {
@@ -338,6 +347,160 @@ TEST(DwellRun, ARunTooLargeForMemoryIsRefusedBeforeAnythingIsMade) {
     EXPECT_EQ(r.err.find("bad_alloc"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir)) << c.args.back() << ": the run directory was made";
   }
+}
+
+/// Names in `dir` (not recursive), sorted.
+std::vector<std::string> Names(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+/// Every file of run directory `a` (recursively) has the same bytes in `b`, and `b` has no other file.
+::testing::AssertionResult SameRun(const fs::path& a, const fs::path& b) {
+  std::vector<std::string> files_a, files_b;
+  for (const auto& e : fs::recursive_directory_iterator(a)) files_a.push_back(fs::relative(e.path(), a).string());
+  for (const auto& e : fs::recursive_directory_iterator(b)) files_b.push_back(fs::relative(e.path(), b).string());
+  std::sort(files_a.begin(), files_a.end());
+  std::sort(files_b.begin(), files_b.end());
+  if (files_a != files_b) return ::testing::AssertionFailure() << a << " and " << b << " hold different files";
+  for (const auto& f : files_a) {
+    if (Slurp(a / f) != Slurp(b / f)) return ::testing::AssertionFailure() << f << " differs";
+  }
+  return ::testing::AssertionSuccess();
+}
+
+/// Starts the binary with `args` in the background (stdout and stderr to /dev/null); returns its pid.
+pid_t SpawnBinary(const std::vector<std::string>& args) {
+  std::vector<std::string> argv = {DWELL_BINARY};
+  argv.insert(argv.end(), args.begin(), args.end());
+  std::vector<char*> pointers;
+  for (auto& a : argv) pointers.push_back(a.data());
+  pointers.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  pid_t pid = -1;
+  const int spawned = ::posix_spawn(&pid, DWELL_BINARY, &actions, nullptr, pointers.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  return spawned == 0 ? pid : -1;
+}
+
+/// Polls (every 0.2 ms, at most `seconds`) until `ready()` or the child `pid` has exited; true when ready() held.
+template <class F>
+bool WaitFor(pid_t pid, F&& ready, double seconds = 60.0) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    if (ready()) return true;
+    if (::waitpid(pid, nullptr, WNOHANG) == pid) return false;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  return false;
+}
+
+TEST(DwellRun, ARerunThatFailsToWriteOrIsKilledLeavesTheEarlierRunWhole) {
+  // Before: files written one by one over the earlier run's, so a rerun that
+  // stopped midway left seed 2's timeseries.csv beside seed 1's summary.json.
+  const fs::path root = ScratchDir("rerun");
+  const fs::path refs = ScratchDir("rerun-refs");
+  const auto run = [](const std::string& seed, const fs::path& dir, const std::string& prefix = "") {
+    return RunBinary({"run", "ch4-reset", "--duration", "600", "--seed", seed, "--no-report", "-q", "-o", dir.string()},
+                     prefix);
+  };
+  ASSERT_EQ(run("1", refs / "seed1").code, 0);
+  ASSERT_EQ(run("2", refs / "seed2").code, 0);
+  const fs::path dir = root / "run";
+  ASSERT_EQ(run("1", dir).code, 0);
+  ASSERT_TRUE(SameRun(refs / "seed1", dir));
+
+  // A write that fails (the disk full, here a file size limit: write(2) gives
+  // EFBIG once SIGXFSZ is ignored): one line, exit code 1, the earlier run
+  // as it was and nothing left beside it.
+  const Result full = run("2", dir, "ulimit -f 64; trap '' XFSZ; exec");
+  EXPECT_EQ(full.code, 1) << full.err;
+  EXPECT_EQ(Lines(full.err), 1u) << full.err;
+  EXPECT_NE(full.err.find("dwell: error: cannot write "), std::string::npos) << full.err;
+  EXPECT_NE(full.err.find("timeseries.csv"), std::string::npos) << full.err;
+  EXPECT_NE(full.err.find("File too large"), std::string::npos) << full.err;
+  EXPECT_TRUE(SameRun(refs / "seed1", dir));
+  EXPECT_EQ(Names(root), std::vector<std::string>{"run"});
+
+  // SIGKILL while it simulates and once it has begun writing (if it gets
+  // there before the kill, its run is whole): the old run or the new, whole.
+  for (const bool while_writing : {false, true}) {
+    const pid_t pid = SpawnBinary({"run", "ch4-reset", "--duration", "600", "--seed", "2", "--no-report", "-q", "-o",
+                                   dir.string()});
+    ASSERT_GT(pid, 0);
+    const fs::path staging = root / fmt::format(".run.tmp-{}", static_cast<long>(pid));
+    const bool reached = WaitFor(pid, [&] {
+      std::error_code ec;
+      return fs::is_directory(staging, ec) && (!while_writing || !fs::is_empty(staging, ec));
+    });
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, nullptr, 0);
+    EXPECT_TRUE(SameRun(refs / "seed1", dir) || (!reached && SameRun(refs / "seed2", dir)))
+        << (while_writing ? "killed while writing" : "killed while simulating");
+    if (!SameRun(refs / "seed1", dir)) {
+      ASSERT_EQ(run("1", dir).code, 0);  // the next case starts from seed 1 again
+    }
+    RecordProperty(while_writing ? "killed_while_writing" : "killed_while_simulating", reached ? "yes" : "no, it had ended");
+  }
+  // The next run cleans what the killed ones left beside the directory.
+  const Result next = run("2", dir);
+  ASSERT_EQ(next.code, 0) << next.err;
+  EXPECT_TRUE(SameRun(refs / "seed2", dir));
+  EXPECT_EQ(Names(root), std::vector<std::string>{"run"});
+}
+
+TEST(DwellRun, ARerunWithoutTheReportLeavesNoFigureOfTheEarlierRun) {
+  const fs::path dir = ScratchDir("no-report") / "run";
+  ASSERT_EQ(RunBinary({"run", "ch4-reset", "--duration", "5", "--no-report", "-q", "-o", dir.string()}).code, 0);
+  fs::create_directories(dir / "figures");
+  std::ofstream(dir / "figures" / "errors.png") << "seed 1's figure";
+  std::ofstream(dir / "report.html") << "seed 1's report";
+  const Result r = RunBinary({"run", "ch4-reset", "--duration", "5", "--seed", "2", "--no-report", "-q", "-o", dir.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(Names(dir), (std::vector<std::string>{"cycles.csv", "scenario.yaml", "summary.json", "timeseries.csv"}));
+  // A directory holding something no run writes is not replaced: one line, exit code 2, untouched.
+  std::ofstream(dir / "notes.txt") << "mine";
+  ExpectUsageError(RunBinary({"run", "ch4-reset", "--duration", "5", "--no-report", "-o", dir.string()}),
+                   {"-o " + dir.string() + ": holds notes.txt, which a run does not write"}, "notes.txt");
+  EXPECT_EQ(Slurp(dir / "notes.txt"), "mine");
+}
+
+TEST(DwellRun, ASecondRunIntoTheSameDirectoryIsRefusedWhileTheFirstRuns) {
+  const fs::path root = ScratchDir("concurrent");
+  const fs::path dir = root / "run";
+  ASSERT_EQ(RunBinary({"run", "ch4-reset", "--duration", "5", "--no-report", "-q", "-o", dir.string()}).code, 0);
+  const std::string before = Slurp(dir / "timeseries.csv");
+  const auto expect_refused = [&](const std::string& what) {
+    const Result r = RunBinary({"run", "ch4-reset", "--duration", "5", "--seed", "7", "--no-report", "-o", dir.string()});
+    EXPECT_EQ(r.code, 1) << what << ": " << r.err;
+    EXPECT_EQ(Lines(r.err), 1u) << what << ": " << r.err;
+    EXPECT_NE(r.err.find("dwell: error: -o " + dir.string() + ": another dwell run is writing this directory"),
+              std::string::npos)
+        << what << ": " << r.err;
+  };
+  // Another dwell run, simulating (killed afterwards: the kernel drops its lock).
+  const pid_t pid = SpawnBinary({"run", "ch4-reset", "--duration", "3000", "--seed", "2", "--no-report", "-o", dir.string()});
+  ASSERT_GT(pid, 0);
+  const bool locked = WaitFor(pid, [&] { return fs::exists(root / fmt::format(".run.tmp-{}", static_cast<long>(pid))); });
+  if (locked) expect_refused("during a run");
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, nullptr, 0);
+  ASSERT_TRUE(locked) << "the first run ended before its staging directory was seen";
+  EXPECT_EQ(Slurp(dir / "timeseries.csv"), before);
+  // Any process holding the lock file the same way.
+  const int fd = ::open((root / ".run.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX), 0);
+  expect_refused("lock held");
+  ::close(fd);
+  const Result after = RunBinary({"run", "ch4-reset", "--duration", "5", "--no-report", "-q", "-o", dir.string()});
+  EXPECT_EQ(after.code, 0) << after.err;
+  EXPECT_EQ(Names(root), std::vector<std::string>{"run"});
 }
 
 }  // namespace

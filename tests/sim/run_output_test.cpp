@@ -1,14 +1,19 @@
 // The run directory (run_output.hpp): WriteRunDirectory writes the four
 // files of DESIGN.md ("Outputs of a run") with the contents of the result,
 // through temporary names that never remain; WriteFileAtomically reports a
-// failure with the file's path; the CSV writers are deterministic; summary.json
+// failure with the file's path and cause and leaves no temporary; the CSV writers are deterministic; summary.json
 // says whether the run diverged, names its provenance, and writes no
 // non-finite number as null.
 
 #include "dwell/sim/run_output.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <csignal>
+#include <cstdlib>
 
 #include <algorithm>
 #include <filesystem>
@@ -163,6 +168,39 @@ TEST(WriteFileAtomically, FailedRenameRemovesTheTemporaryAndNamesTheTarget) {
   const std::string message = RuntimeErrorOf([&] { WriteFileAtomically(target, "data"); });
   EXPECT_NE(message.find(target.string()), std::string::npos) << message;
   EXPECT_TRUE(fs::is_directory(target));
+  EXPECT_TRUE(TemporaryLeftovers(tmp.path()).empty());
+}
+
+TEST(WriteFileAtomically, AWriteThatFailsMidwayRemovesTheTemporaryAndNamesTheCause) {
+  // The disk full, portably: a child with a 64 KiB file size limit and SIGXFSZ
+  // ignored, so write(2) fails with EFBIG part of the way (before: the
+  // temporary, 64 KiB of it, stayed behind at every try).
+  TempDir tmp("full");
+  const fs::path target = tmp.path() / "timeseries.csv";
+  WriteFileAtomically(target, "the earlier file\n");
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{64 * 1024, 64 * 1024};
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+    int code = 10;
+    try {
+      WriteFileAtomically(target, std::string(1 << 20, 'x'));
+    } catch (const std::runtime_error& e) {
+      const std::string message = e.what();
+      code = message.starts_with("cannot write " + target.string() + ": ") &&
+                     message.find("File too large") != std::string::npos
+                 ? 0
+                 : 11;
+    }
+    std::_Exit(code);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "10: no error, 11: the message lacks the file or the cause";
+  EXPECT_EQ(ReadFile(target), "the earlier file\n");
   EXPECT_TRUE(TemporaryLeftovers(tmp.path()).empty());
 }
 
