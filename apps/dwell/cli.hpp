@@ -13,7 +13,8 @@ namespace dwell::cli {
 /// Exit codes of every subcommand (README.md, "Exit codes").
 enum ExitCode : int {
   kOk = 0,
-  kFailure = 1,  ///< the work itself failed: a write error (disk full, stdout closed), a failed report, ...
+  kFailure = 1,  ///< the work itself failed: a write error (disk full, stdout closed), a failed report, an output
+                 ///< directory another run or sweep is writing (its lock is held), ...
   kUsage = 2,    ///< bad flags, bad values, bad input file, an output directory (-o) that cannot be created
                  ///< or written, a run too large for memory; reported before any simulation
   // 3: `dwell report` only, the report cannot be made here (report_command.hpp, kReportUnavailable)

@@ -115,7 +115,9 @@ std::function<int()> AddRunCommand(CLI::App& app, std::ostream& out, std::ostrea
   CLI::App* run = app.add_subcommand(
       "run",
       "Simulate a scenario (built-in name or YAML file) and write its run directory: timeseries.csv,\n"
-      "cycles.csv, summary.json and scenario.yaml. 'dwell list' shows the built-in scenarios. A chapter 2\n"
+      "cycles.csv, summary.json and scenario.yaml. The run is written beside the directory and replaces it\n"
+      "whole when complete (an interrupted rerun leaves the earlier run); a second run into the same\n"
+      "directory meanwhile is refused. 'dwell list' shows the built-in scenarios. A chapter 2\n"
       "scenario first prints its visibility plan (the nominal path's losses of the landmark against\n"
       "Theorem 2.1's worst-case budget, also in summary.json as \"visibility_plan\"); --check-only stops there.");
   run->add_option("scenario", o->scenario, "built-in scenario name or path to a YAML file")->required();
