@@ -380,6 +380,18 @@ Scenario ParseScenario(const std::string& text, const std::string& source, const
     estimator.Fail("gain", error);
   }
   estimator.RejectUnknownKeys();
+  // The decay rate the condition derives from the gains must be finite (k1 = k2 = 1e308 give
+  // λ_s = 2 min(k1, k2 − c) = inf (3-20)): said here at the gain's line, not at the first entry into F.
+  if (!reset && sup.PolicyConfig().Validate().empty()) {
+    try {
+      const supervisor::DwellPolicy rates_check(sup.PolicyConfig());
+    } catch (const InvalidParameter& e) {
+      const std::string gains = fmt::format("controller.gain = {}, estimator.gain = {}", sup.controller.gain, sup.observer.gain);
+      if (e.parameter() == "k1") r.Child("controller").Fail("gain", fmt::format("{}: {}", gains, e.what()));
+      if (e.parameter() == "k2") estimator.Fail("gain", fmt::format("{}: {}", gains, e.what()));
+      throw;
+    }
+  }
 
   YamlReader planner = r.Child("planner", true);
   planning::SwitchingTrajectoryOptions o = ScenarioPlannerDefaults();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -104,9 +105,19 @@ Thm21Rates Thm21RatesFromGains(double k1, double k2, double k3, double c, double
   RequirePositive(where, "k3", k3);
   RequireNonNegative(where, "c", c);
   RequireNonNegative(where, "d_bar", d_bar);
-  return {2.0 * std::min({k1, k2, k3}),  // (2-39)
-          2.0 * c + 1.0,                 // (2-38)
-          0.5 * d_bar * d_bar};          // (2-38)
+  const Thm21Rates rates{2.0 * std::min({k1, k2, k3}),  // (2-39)
+                         2.0 * c + 1.0,                 // (2-38)
+                         0.5 * d_bar * d_bar};          // (2-38)
+  if (!std::isfinite(rates.lambda_s)) {
+    // Finite gains, an infinite rate (k1 = k2 = k3 = 1e308): named by the gain that sets the min.
+    const double least = std::min({k1, k2, k3});
+    const char* name = least == k1 ? "k1" : least == k2 ? "k2" : "k3";
+    detail::Fail(where, name, least,
+                 fmt::format("k1, k2, k3 <= {:.6g}, so that lambda_s = 2 min(k1, k2, k3) (2-39) is finite "
+                             "(k1 = {}, k2 = {}, k3 = {} give lambda_s = inf)",
+                             std::numeric_limits<double>::max() / 2.0, k1, k2, k3));
+  }
+  return rates;
 }
 
 double Thm21MinVisibilityDwell(double lambda_s, double V_T, double V_at_entry) {
@@ -146,9 +157,18 @@ Thm31Rates Thm31RatesFromGains(double k1, double k2, double c, double d_bar) {
   RequireFinite(where, "k2", k2);
   if (!(k2 > c)) detail::Fail(where, "k2", k2, fmt::format("> c = {}", c));
   RequireNonNegative(where, "d_bar", d_bar);
-  return {2.0 * std::min(k1, k2 - c),  // (3-20)
-          2.0 * c + 1.0,               // (3-19)
-          0.5 * d_bar * d_bar};        // (3-19)
+  const Thm31Rates rates{2.0 * std::min(k1, k2 - c),  // (3-20)
+                         2.0 * c + 1.0,               // (3-19)
+                         0.5 * d_bar * d_bar};        // (3-19)
+  if (!std::isfinite(rates.lambda_s)) {
+    // Finite gains, an infinite rate (k1 = k2 = 1e308): named by the gain that sets the min.
+    const bool k1_sets = k1 <= k2 - c;
+    detail::Fail(where, k1_sets ? "k1" : "k2", k1_sets ? k1 : k2,
+                 fmt::format("k1 and k2 - c <= {:.6g}, so that lambda_s = 2 min(k1, k2 - c) (3-20) is finite "
+                             "(k1 = {}, k2 = {}, c = {} give lambda_s = inf)",
+                             std::numeric_limits<double>::max() / 2.0, k1, k2, c));
+  }
+  return rates;
 }
 
 double Thm31MinFeedbackDwell(double lambda_s, double V_T, double V_at_entry) {

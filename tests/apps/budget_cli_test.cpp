@@ -332,6 +332,18 @@ TEST(BudgetCli, InvalidValueInFileGivesItsLine) {
   EXPECT_TRUE(Contains(r.err, "V_T = 0.3")) << r.err;
 }
 
+TEST(BudgetCli, GainsWhoseRateOverflowsNameTheFileLineAndTheRate) {
+  // Before: "Theorem 3.1 (3-16): lambda_s = inf is invalid", without the file or the gains.
+  std::string text = kThm31Yaml;
+  text.replace(text.find("k1: 3"), 5, "k1: 1e308");
+  text.replace(text.find("k2: 3"), 5, "k2: 1e308");
+  const TempFile file("overflow", text);
+  const Result r = RunCli({"budget", "--config", file.path()});
+  ExpectUsageError(r);
+  EXPECT_TRUE(Contains(r.err, file.path() + ":3: Theorem 3.1 rates (3-19), (3-20): k1 = 1e+308 is invalid")) << r.err;
+  EXPECT_TRUE(Contains(r.err, "lambda_s = 2 min(k1, k2 - c) (3-20) is finite")) << r.err;
+}
+
 TEST(BudgetCli, NegativeEMInFileGivesItsLine) {
   const TempFile file("em", "condition: rem4.2-reset\nd_bar: 0.05\ne_M: -0.9\n");  // e_M on line 3
   const Result r = RunCli({"budget", "--config", file.path()});

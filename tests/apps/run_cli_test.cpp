@@ -258,6 +258,14 @@ TEST(DwellRun, CommandAndFileErrorsNameTheRealCause) {
   ExpectUsageError(RunBinary({"run", complex}), {complex + ":2: a key is a list ([a, b])"}, "complex key");
   const std::string deep = file("deep.yaml", "name: " + std::string(600, '[') + std::string(600, ']') + "\n");
   ExpectUsageError(RunBinary({"run", deep}), {deep + ":1: nesting reaches yaml-cpp's depth limit"}, "deep");
+  // k1 = k2 = 1e308: finite gains whose rate 2 min(k1, k2 - c) (3-20) is inf, at the gain's line
+  // (before: "Theorem 3.1 (3-16): lambda_s = inf is invalid", after the output was made).
+  ExpectUsageError(RunBinary({"run", "ch3-sim", "--set", "controller.gain=1e308", "--set", "estimator.gain=1e308",
+                              "--no-report", "-o", (dir / "gains-run").string()}),
+                   {"ch3-sim.yaml:31: controller.gain = 1e+308, estimator.gain = 1e+308: Theorem 3.1 rates",
+                    "lambda_s = 2 min(k1, k2 - c) (3-20) is finite"},
+                   "k1 = k2 = 1e308");
+  EXPECT_FALSE(fs::exists(dir / "gains-run"));
   for (const std::string& path : {dup, complex, deep}) {
     const Result r = RunBinary({"run", path});
     EXPECT_EQ(r.err.find("bad conversion"), std::string::npos) << r.err;

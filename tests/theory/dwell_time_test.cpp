@@ -247,6 +247,33 @@ TEST(Thm31RatesFromGains, MatchesHandValues) {
   EXPECT_EQ(Thm31RatesFromGains(0.4, 0.6, 0.0, 0.035).lambda_s, 0.8);  // 2 min(0.4, 0.6) = 0.8
 }
 
+TEST(RatesFromGains, FiniteGainsWhoseRateOverflowsAreRefusedNamingTheGainAndTheRate) {
+  // Before: k1 = k2 = 1e308 gave lambda_s = 2 min(k1, k2 - c) = inf, refused only at the first
+  // minimum dwell as "lambda_s = inf is invalid", which names neither gain.
+  const auto message_of = [](const std::function<void()>& f, const std::string& parameter) {
+    try {
+      f();
+    } catch (const InvalidParameter& e) {
+      EXPECT_EQ(e.parameter(), parameter) << e.what();
+      return std::string(e.what());
+    }
+    ADD_FAILURE() << "no InvalidParameter";
+    return std::string();
+  };
+  std::string m = message_of([] { Thm31RatesFromGains(1e308, 1e308, 0.5, 0.06); }, "k1");
+  EXPECT_NE(m.find("Theorem 3.1 rates (3-19), (3-20): k1 = 1e+308 is invalid"), std::string::npos) << m;
+  EXPECT_NE(m.find("lambda_s = 2 min(k1, k2 - c) (3-20) is finite"), std::string::npos) << m;
+  EXPECT_NE(m.find("give lambda_s = inf"), std::string::npos) << m;
+  m = message_of([] { Thm31RatesFromGains(1.7e308, 1e308, 0.0, 0.06); }, "k2");  // k2 - c sets the min
+  EXPECT_NE(m.find("k2 = 1e+308 is invalid"), std::string::npos) << m;
+  m = message_of([] { Thm21RatesFromGains(1e308, 1.5e308, 1.2e308, 0.1, 0.1); }, "k1");
+  EXPECT_NE(m.find("lambda_s = 2 min(k1, k2, k3) (2-39) is finite"), std::string::npos) << m;
+  // The largest gains with a finite rate still give it.
+  const double largest = std::numeric_limits<double>::max() / 2.0;
+  EXPECT_EQ(Thm31RatesFromGains(largest, 1e308, 0.0, 0.06).lambda_s, std::numeric_limits<double>::max());
+  EXPECT_EQ(Thm21RatesFromGains(largest, 1e308, 1e308, 0.0, 0.1).lambda_s, std::numeric_limits<double>::max());
+}
+
 TEST(Thm31MinFeedbackDwell, MatchesHandValue) {
   // (3-16): ln(0.2025/1e-4)/5 = 7.6133249795406395/5 = 1.5226649959081279
   EXPECT_NEAR(Thm31MinFeedbackDwell(5.0, 1e-4, 0.2025), 1.5226649959081279, Tol(1.5226649959081279));
