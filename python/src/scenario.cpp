@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common.hpp"
+#include "dwell/scenario/output_directory.hpp"
 #include "dwell/scenario/scenario.hpp"
 #include "dwell/sim/run_output.hpp"
 
@@ -65,10 +66,15 @@ void InitScenario(py::module_& m) {
       .def(
           "write_run_directory",
           [](const Scenario& s, const std::string& directory, const sim::SimulationResult& r) {
-            sim::WriteRunDirectory(std::filesystem::path(directory), r, s.metadata, s.yaml);
+            // As dwell run: staged beside the directory and swapped in whole, under its lock.
+            scenario::StagedRunDirectory staged(std::filesystem::path(directory), "run directory");
+            sim::WriteRunDirectory(staged.staging(), r, s.metadata, s.yaml);
+            staged.Commit();
           },
           "directory"_a, "result"_a,
-          "timeseries.csv, cycles.csv, scenario.yaml, summary.json, as `dwell run -o directory`.")
+          "timeseries.csv, cycles.csv, scenario.yaml, summary.json, as `dwell run -o directory`: written beside\n"
+          "it and swapped in whole (ValueError for a directory holding other files, RuntimeError while\n"
+          "another run writes it).")
       .def("__repr__", [](const Scenario& s) { return "<Scenario " + s.name + " from " + s.source + ">"; })
       .def(py::pickle([](const Scenario& s) { return py::make_tuple(s.yaml, s.source); },
                       [](const py::tuple& t) {

@@ -252,6 +252,23 @@ def test_write_matches_dwell_run(tmp_path):
         assert (tmp_path / "cli" / name).read_bytes() == (ours / name).read_bytes(), name
 
 
+def test_write_replaces_the_whole_directory_and_refuses_one_holding_other_files(tmp_path):
+    first = api.run("ch4-reset", seed=1, duration_s=3)
+    second = api.run("ch4-reset", seed=2, duration_s=3)
+    target = tmp_path / "run"
+    first.write(target)
+    (target / "figures").mkdir()
+    (target / "figures" / "errors.png").write_text("seed 1's figure")
+    second.write(target)  # the earlier run's figures go with it
+    assert sorted(p.name for p in target.iterdir()) == ["cycles.csv", "scenario.yaml", "summary.json", "timeseries.csv"]
+    assert (target / "timeseries.csv").read_text() == second.timeseries_csv()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]  # no staging directory, no lock left
+    (target / "notes.txt").write_text("mine")
+    with pytest.raises(ValueError, match=r"holds notes.txt, which a run does not write"):
+        first.write(target)
+    assert (target / "timeseries.csv").read_text() == second.timeseries_csv()
+
+
 def test_a_diverged_run_raises_with_the_partial_result_or_returns_it_unchecked():
     # Before: a Result with all-NaN series, peak |e| 0 and violations 0, and nothing said.
     with pytest.raises(api.DivergedError, match=r"ch4-reset diverged at t = .* is not finite") as caught:
