@@ -115,7 +115,9 @@ std::function<int()> AddRunCommand(CLI::App& app, std::ostream& out, std::ostrea
   CLI::App* run = app.add_subcommand(
       "run",
       "Simulate a scenario (built-in name or YAML file) and write its run directory: timeseries.csv,\n"
-      "cycles.csv, summary.json and scenario.yaml. 'dwell list' shows the built-in scenarios. A chapter 2\n"
+      "cycles.csv, summary.json and scenario.yaml. The run is written beside the directory and replaces it\n"
+      "whole when complete (an interrupted rerun leaves the earlier run); a second run into the same\n"
+      "directory meanwhile is refused. 'dwell list' shows the built-in scenarios. A chapter 2\n"
       "scenario first prints its visibility plan (the nominal path's losses of the landmark against\n"
       "Theorem 2.1's worst-case budget, also in summary.json as \"visibility_plan\"); --check-only stops there.");
   run->add_option("scenario", o->scenario, "built-in scenario name or path to a YAML file")->required();
@@ -153,10 +155,14 @@ std::function<int()> AddRunCommand(CLI::App& app, std::ostream& out, std::ostrea
       throw InvalidParameter(error.starts_with("output.") ? "record_every" : "duration_s",
                              fmt::format("{}: {}", s.source, error));
     }
-    scenario::PrepareOutputDirectory(dir, "run directory");  // before the simulation, not after it
+    // Checked, locked and staged before the simulation, not after it: the run is
+    // written beside `dir` and swapped in whole, so a rerun that is killed or
+    // fails leaves the earlier run, and a second run into `dir` meanwhile is refused.
+    scenario::StagedRunDirectory staged(dir, "run directory");
     if (visibility && !o->quiet) out << scenario::FormatVisibilityCheck(*visibility);
     const sim::SimulationResult result = scenario::RunScenario(s);
-    sim::WriteRunDirectory(dir, result, s.metadata, s.yaml);
+    sim::WriteRunDirectory(staged.staging(), result, s.metadata, s.yaml);
+    staged.Commit();
     if (o->quiet) {
       out << dir << '\n';
     } else {
