@@ -5,9 +5,9 @@
 # above the threshold (threshold_violations) of summary.json. For every exit
 # counted above the threshold it also reads timeseries.csv: the value of the
 # threshold's quantity at the first crossing of dF after the excursion began,
-# and whether the counted exit came after a graze (the agent back in F for a
-# few ticks), which cycles.csv's exit (the exit of the longest spell) then
-# measures instead.
+# and whether the counted exit came after a graze: a crossing of dF before
+# cycles.csv's exit, the supervisor's t_u (the exit of the longest spell outside
+# F, after the grazes, was counted before the exit became t_u).
 #
 #   bash scripts/hold_point_check.sh                                  # ch3-sim, seeds 1..1000, defaults
 #   bash scripts/hold_point_check.sh --set dwell.V_T=3e-8             # a tight threshold

@@ -1,5 +1,6 @@
 #include "dwell/sim/cycle_analysis.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace dwell::sim {
@@ -50,11 +51,12 @@ CycleReport CycleAnalysis::Finish() const {
   const auto tick_of = [&](double time_s) {
     return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::ceil(time_s / T - 1e-9)), 0, ticks);
   };
-  // A cycle is one planned excursion. Its spell is the longest spell outside F
-  // whose exit lies in the excursion's window (from its start, less the
-  // supervisor's detection lag, to the next start); short grazes of the
-  // boundary around the exit are ignored. Detection lags by at most one
-  // feedback timeout plus a tick.
+  // A cycle is one planned excursion, matched within its window (from its
+  // start, less the supervisor's detection lag, to the next start). Its exit
+  // is the supervisor's t_u, the first loss of feedback in the window; its
+  // spell is the longest spell outside F whose exit lies in the window (short
+  // grazes of the boundary around the exit are ignored), which gives the
+  // re-entry. Detection lags by at most one feedback timeout plus a tick.
   const double lag = facts_.feedback_timeout_s + T;
   const std::vector<PlannedExcursion>& plans = plans_;
   for (std::size_t i = 0; i < plans.size(); ++i) {
@@ -72,13 +74,18 @@ CycleReport CycleAnalysis::Finish() const {
       const double best_length = best ? (best->entry_s < 0.0 ? m.simulated_s : best->entry_s) - best->exit_s : -1.0;
       if (length > best_length) best = &spell;
     }
+    const auto t_u = std::find_if(feedback_losses_.begin(), feedback_losses_.end(),
+                                  [&](double t) { return t >= window_begin && t < window_end; });
+    if (t_u != feedback_losses_.end()) {
+      c.exit_s = *t_u;
+      // V_σ(z(t_u)) of (3-17), against V_T (2-34) (‖ê(t_u)‖ against ê_T in ch. 4).
+      c.value_at_exit = tick_value_at_exit_[static_cast<std::size_t>(tick_of(*t_u))];
+      c.threshold_violated = facts_.check_threshold && c.value_at_exit > m.threshold * (1.0 + 1e-9);
+    }
     const double deadline = c.excursion_start_s + c.planned_max_dwell_s;
     if (best != nullptr) {
-      c.exit_s = best->exit_s;
       c.entry_s = best->entry_s;
-      c.actual_outside_s = best->entry_s < 0.0 ? 0.0 : best->entry_s - best->exit_s;
-      c.value_at_exit = tick_value_at_exit_[static_cast<std::size_t>(tick_of(best->exit_s))];
-      c.threshold_violated = facts_.check_threshold && c.value_at_exit > m.threshold * (1.0 + 1e-9);
+      c.actual_outside_s = best->entry_s < 0.0 || c.exit_s < 0.0 ? 0.0 : best->entry_s - c.exit_s;
       c.late = best->entry_s < 0.0 ? m.simulated_s > deadline + 1e-9 : best->entry_s > deadline + 1e-9;
     }
     const std::int64_t k0 = tick_of(std::max(0.0, window_begin));

@@ -173,6 +173,7 @@ SimulationResult Simulate(const SimulationConfig& config, const models::Drift& p
     const supervisor::Status& s = supervisor.Step(t, measurement ? &*measurement : nullptr, odometry, v);
 
     if (const auto plan = ExcursionBegun(s)) analysis.AddPlan(*plan);
+    if (const auto t_u = FeedbackLost(s)) analysis.AddFeedbackLoss(*t_u);
     const TrueErrors errors = CalcTrueErrors(x, s, facts);
     analysis.AddTick(errors, !inside, OnPath(s));
     const AgentTick tick{x, v, inside, s, errors};
@@ -264,6 +265,7 @@ SimulationResult Simulate(const SimulationConfig& config, UnicyclePlant& plant, 
     const supervisor::Status& s = supervisor.Step(t, measurement ? &*measurement : nullptr, odometry, v);
 
     if (const auto plan = ExcursionBegun(s)) analysis.AddPlan(*plan);
+    if (const auto t_u = FeedbackLost(s)) analysis.AddFeedbackLoss(*t_u);
     const TrueErrors errors = CalcTrueErrors(pose, s, facts);
     analysis.AddTick(errors, !inside, OnPath(s));
     const AgentTick tick{pose, v, inside, s, errors};

@@ -4,18 +4,25 @@
 /// tick, the switching cycles (planned against actual dwell times, the value
 /// at exit, the peak outside) and the metrics the dissertation reports.
 ///
-/// Fed during the loop (AddPlan, AddTick, AddCrossings: appends to arrays
-/// reserved for the run's ticks, no other work), evaluated once at the end
-/// (Finish). A world keeps one per agent. The metrics come from every tick,
-/// never from a decimated record. Not for a robot: it needs the true state.
+/// Fed during the loop (AddPlan, AddFeedbackLoss, AddTick, AddCrossings:
+/// appends to arrays reserved for the run's ticks, no other work), evaluated
+/// once at the end (Finish). A world keeps one per agent. The metrics come
+/// from every tick, never from a decimated record. Not for a robot: it needs
+/// the true state.
 ///
-/// How a cycle is matched with what physically happened: a cycle is one
-/// planned excursion; its spell outside F is the longest spell [exit, entry)
-/// whose exit lies in the excursion's window, from its start less the
-/// detection lag (feedback timeout + one tick) to the next excursion's start
-/// less the lag. Short grazes of ∂F around the exit are thereby ignored. A
-/// spell that never ended has entry −1 and counts as late once the run
-/// outlasts the deadline.
+/// How a cycle is matched with what happened: a cycle is one planned
+/// excursion, with a window from its start less the detection lag (feedback
+/// timeout + one tick) to the next excursion's start less the lag. Its exit is
+/// the supervisor's t_u: the first loss of feedback in the window (the time of
+/// the last measurement before the monitor switched to mode u), the switching
+/// time of σ at which (3-17) and the threshold (2-34) read V_σ(z(t_u)); a
+/// graze of ∂F shorter than the timeout is no loss of feedback, and the
+/// monitor's later losses in the window (an outbound graze back into F) do not
+/// move it. Its spell outside F is physical: the longest spell [exit, entry)
+/// of the localised crossings whose exit lies in the window; the spell's entry
+/// is the re-entry t_{i+1}^a (lateness, Δt_u = t_{i+1}^a − t_u), the ticks
+/// outside F in the window give the peak against the bound. A spell that never
+/// ended has entry −1 and counts as late once the run outlasts the deadline.
 
 #include <algorithm>
 #include <cstdint>
@@ -33,11 +40,12 @@ struct Cycle {
   double planned_min_dwell_s = 0.0;
   double excursion_start_s = 0.0;  ///< planner began the excursion (budget clock starts)
   double planned_max_dwell_s = 0.0;
-  double exit_s = -1.0;            ///< physical exit from F (crossing time), -1 if none
-  double entry_s = -1.0;           ///< physical re-entry (crossing time), -1 if none
-  double actual_inside_s = 0.0;    ///< physical time in F before this exit
-  double actual_outside_s = 0.0;   ///< entry_s − exit_s
-  double value_at_exit = 0.0;      ///< true V_σ (ch. 3) or ‖ê‖ (ch. 4) at the physical exit, vs the threshold
+  /// The supervisor's t_u: time of the last measurement before it found feedback lost, -1 if it never did.
+  double exit_s = -1.0;
+  double entry_s = -1.0;           ///< physical re-entry t_{i+1}^a (crossing time), -1 if none
+  double actual_inside_s = 0.0;    ///< Δt_i^a = t_u − inside_start_s, 0 without a t_u
+  double actual_outside_s = 0.0;   ///< Δt_i^u = entry_s − exit_s, 0 unless both are known
+  double value_at_exit = 0.0;      ///< true V_σ (ch. 3) or ‖ê‖ (ch. 4) at t_u, vs the threshold
   double peak_outside = 0.0;       ///< peak true bounded value (V_σ or ‖e‖) while outside
   double time_on_path_s = 0.0;     ///< time the trajectory spent in u2 (on the path)
   bool late = false;               ///< re-entered after excursion_start + Δt_u (or never)
@@ -68,7 +76,7 @@ struct Metrics {
   double peak_over_bound = 0.0;            ///< peak_bounded_value / upper_bound
   int bound_violation_ticks = 0;           ///< ticks outside F with the true bounded value above its bound
   int bound_violation_cycles = 0;          ///< excursions with such a tick
-  int threshold_violations = 0;            ///< exits with the threshold not met
+  int threshold_violations = 0;            ///< exits with the value at t_u above the threshold
   int late_reentries = 0;                  ///< excursions that overran Δt_u (incl. one never ended)
   /// Exits after less time in F than the planned minimum dwell (the agent
   /// drifted out before the inside phase ended). Not a violation by itself:
@@ -101,6 +109,11 @@ class CycleAnalysis {
 
   /// An excursion the planner began (in order of their starts).
   void AddPlan(const PlannedExcursion& plan) { plans_.push_back(plan); }
+
+  /// The supervisor found feedback lost at this tick; `t_u_s` is its t_u, the
+  /// time of the last measurement before (FeedbackMonitorState::last_exit_s).
+  /// In order of the ticks.
+  void AddFeedbackLoss(double t_u_s) { feedback_losses_.push_back(t_u_s); }
 
   /// Tick k's true errors (called once per tick, in order). `outside`: the
   /// true state is outside F at the tick, as the crossings so far say;
@@ -142,6 +155,7 @@ class CycleAnalysis {
   double peak_V_ = 0.0;
   bool crossing_overflow_ = false;
   std::vector<PlannedExcursion> plans_;
+  std::vector<double> feedback_losses_;  ///< t_u of each loss of feedback
   std::vector<Crossing> crossings_;
   std::vector<double> tick_value_at_exit_, tick_bounded_;
   std::vector<unsigned char> tick_outside_, tick_on_path_;

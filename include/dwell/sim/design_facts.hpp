@@ -3,8 +3,9 @@
 /// columns (recorder.hpp): the facts of its design, read once before the loop
 /// (which quantity the dwell condition bounds, whether exits are checked
 /// against a threshold, the bound and the threshold, the feedback timeout),
-/// and the few per-tick reads of its Status (the excursion it began, whether
-/// the planner is on the path, x̂ and x_σ for the true errors). The simulator
+/// and the few per-tick reads of its Status (the excursion it began, the loss
+/// of feedback it found, whether the planner is on the path, x̂ and x_σ for
+/// the true errors). The simulator
 /// reads Supervisor, DwellPolicy and Status here and in the recorder's column
 /// table only, so a change of those types is followed in these two places.
 ///
@@ -84,6 +85,13 @@ struct PlannedExcursion {
 inline std::optional<PlannedExcursion> ExcursionBegun(const supervisor::Status& status) {
   if (!status.excursion_began) return std::nullopt;
   return PlannedExcursion{status.excursion_start_s, status.max_dwell_s, status.min_dwell_s};
+}
+
+/// The supervisor's t_u when its feedback monitor found feedback lost at this
+/// tick (switched to mode u): the time of the last measurement before.
+inline std::optional<double> FeedbackLost(const supervisor::Status& status) {
+  if (!status.exited) return std::nullopt;
+  return status.last_exit_s;
 }
 
 /// True while the switching trajectory is in its path phase u2 (time on the desired path).

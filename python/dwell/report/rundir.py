@@ -213,7 +213,7 @@ class Run:
         return self.directory / self.files[role]
 
     def crossings(self) -> Dict[str, np.ndarray]:
-        """Times the true state left (exit) and entered (entry) F, from cycles.csv."""
+        """Times the supervisor lost feedback (exit, its t_u) and the true state re-entered F (entry), from cycles.csv."""
         exits, entries = [], []
         if self.cycles is not None and len(self.cycles):
             for name, out in (("exit_s", exits), ("entry_s", entries)):
