@@ -81,7 +81,8 @@ void PrintSummary(std::ostream& out, const scenario::Scenario& s, const sim::Sim
   }
   out << fmt::format("{} (seed {}, {:.0f} s simulated, condition {})\n", s.name, s.simulation.seed, m.simulated_s,
                      policy.condition().name);
-  out << fmt::format("  cycles completed            {}\n", m.cycles);
+  out << fmt::format("  cycles completed            {}{}\n", m.cycles,
+                     m.excursions == 0 ? " (no excursion: the supervisor never left F)" : "");
   out << fmt::format("  mean max dwell (planned)    {:.3f} s\n", m.mean_max_dwell_s);
   out << fmt::format("  mean min dwell (planned)    {:.3f} s ({:.3f} s without the first cycle, from t = 0)\n",
                      m.mean_min_dwell_s, m.mean_min_dwell_after_entry_s);

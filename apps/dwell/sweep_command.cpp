@@ -88,6 +88,20 @@ void PrintLimitedSamples(std::ostream& out, const scenario::SweepReport& r) {
                      limited, samples);
 }
 
+/// One line when some sample never began an excursion: its 0 violations are no
+/// success, the supervisor never left F (e.g. V_sigma never reached V_T).
+void PrintNoExcursionSamples(std::ostream& out, const scenario::SweepReport& r) {
+  std::size_t none = 0, samples = 0;
+  for (const auto& p : r.summary) {
+    none += p.no_excursion_samples;
+    samples += p.samples;
+  }
+  if (none == 0) return;
+  out << fmt::format("  {} of {} samples never left F (excursions = 0 in results.csv): their 0 violations test "
+                     "nothing\n",
+                     none, samples);
+}
+
 void PrintReport(std::ostream& out, const scenario::SweepSpec& spec, const scenario::SweepReport& r,
                  const std::string& shard, const std::string& dir) {
   const double rate = r.wall_s > 0 ? static_cast<double>(r.computed) / r.wall_s : 0.0;
@@ -95,21 +109,22 @@ void PrintReport(std::ostream& out, const scenario::SweepSpec& spec, const scena
                      r.total, shard, r.computed, r.resumed, r.wall_s, rate);
   std::string keys;
   for (const auto& axis : spec.grid) keys += fmt::format("  {:>12}", axis.key);
-  out << fmt::format("  {:>5}{}  {:>7}  {:>8}  {:>9}  {:>10}  {:>9}  {:>9}  {:>12}  {:>9}  {:>9}\n", "point", keys,
-                     "samples", "diverged", "violating", "violations", "limited", "max peak/", "conservatism", "mean max",
-                     "mean min");
-  out << fmt::format("  {:>5}{}  {:>7}  {:>8}  {:>9}  {:>10}  {:>9}  {:>9}  {:>12}  {:>9}  {:>9}\n", "",
-                     std::string(keys.size(), ' '), "", "", "samples", "", "samples", "bound", "(mean peak/b)", "dwell s",
-                     "dwell s");
+  out << fmt::format("  {:>5}{}  {:>7}  {:>8}  {:>9}  {:>10}  {:>9}  {:>9}  {:>9}  {:>12}  {:>9}  {:>9}\n", "point",
+                     keys, "samples", "diverged", "violating", "violations", "limited", "no exc.", "max peak/",
+                     "conservatism", "mean max", "mean min");
+  out << fmt::format("  {:>5}{}  {:>7}  {:>8}  {:>9}  {:>10}  {:>9}  {:>9}  {:>9}  {:>12}  {:>9}  {:>9}\n", "",
+                     std::string(keys.size(), ' '), "", "", "samples", "", "samples", "samples", "bound",
+                     "(mean peak/b)", "dwell s", "dwell s");
   for (const auto& p : r.summary) {
     std::string values;
     for (const auto& v : p.grid_values) values += fmt::format("  {:>12}", v);
-    out << fmt::format("  {:>5}{}  {:>7}  {:>8}  {:>9}  {:>10}  {:>9}  {:>9.4f}  {:>12.4f}  {:>9.3f}  {:>9.3f}\n",
+    out << fmt::format("  {:>5}{}  {:>7}  {:>8}  {:>9}  {:>10}  {:>9}  {:>9}  {:>9.4f}  {:>12.4f}  {:>9.3f}  {:>9.3f}\n",
                        p.grid_point, values, p.samples, p.diverged_samples, p.samples_with_violations, p.violations,
-                       p.limited_samples, p.max_peak_over_bound, p.mean_peak_over_bound, p.mean_max_dwell_s,
-                       p.mean_min_dwell_s);
+                       p.limited_samples, p.no_excursion_samples, p.max_peak_over_bound, p.mean_peak_over_bound,
+                       p.mean_max_dwell_s, p.mean_min_dwell_s);
   }
   PrintLimitedSamples(out, r);
+  PrintNoExcursionSamples(out, r);
   out << fmt::format("results in {}\n", dir);
 }
 

@@ -143,7 +143,10 @@ class SweepResult:
     leave them out and count them in ``diverged_samples``); ``limited`` the
     indices of the samples whose base limited a command (column
     ``limited_ticks`` > 0, counted in ``limited_samples``): not clean even
-    without violations, since c = v_max of (2-38) does not hold for them.
+    without violations, since c = v_max of (2-38) does not hold for them;
+    ``no_excursion`` the indices of the samples that never began an excursion
+    (column ``excursions`` = 0, counted in ``no_excursion_samples``): their 0
+    violations test nothing, the supervisor never left F.
     """
 
     def __init__(self, spec: SweepSpec, lines: list[tuple[int, str]]):
@@ -173,6 +176,11 @@ class SweepResult:
     def limited(self) -> list[int]:
         """Indices of the samples whose base limited at least one command (chapter 2's saturation)."""
         return [row.index for row in self.rows if row.limited_ticks > 0]
+
+    @property
+    def no_excursion(self) -> list[int]:
+        """Indices of the samples that ran to the end without an excursion (never left F: nothing tested)."""
+        return [row.index for row in self.rows if not row.diverged and row.excursions == 0]
 
     def summary(self) -> list[dict]:
         """Per grid point: samples, violations, worst and mean peak/bound, mean dwell times."""
@@ -211,8 +219,9 @@ def sweep(spec: Any, client: Any = None, *, jobs: int | None = None) -> SweepRes
     key or value raises InvalidParameter (a ValueError) in the caller. Samples
     that diverge are rows with ``diverged`` = 1 (``result.diverged``), and a
     RuntimeWarning names how many, as ``dwell sweep`` exits with code 4.
-    Samples whose base limited a command (``result.limited``) get a
-    RuntimeWarning too, as ``dwell sweep`` prints a line for them.
+    Samples whose base limited a command (``result.limited``) and samples
+    that never left F (``result.no_excursion``) get a RuntimeWarning too, as
+    ``dwell sweep`` prints a line for them.
     """
     spec = make_spec(spec)
     _sw.check_spec(spec)
@@ -248,4 +257,9 @@ def sweep(spec: Any, client: Any = None, *, jobs: int | None = None) -> SweepRes
         warnings.warn(f"sweep: {len(limited)} of {len(result)} samples had commands limited by the base: sample(s) "
                       f"{shown}; c = v_max of (2-38) does not hold for them (limited_ticks > 0), their budgets are "
                       "not certified", RuntimeWarning, stacklevel=2)
+    none = result.no_excursion
+    if none:
+        shown = ", ".join(map(str, none[:10])) + (", ..." if len(none) > 10 else "")
+        warnings.warn(f"sweep: {len(none)} of {len(result)} samples never left F (excursions = 0): sample(s) {shown}; "
+                      "their 0 violations test nothing", RuntimeWarning, stacklevel=2)
     return result

@@ -201,6 +201,7 @@ void InitSim(py::module_& m) {
   py::class_<Metrics>(m, "Metrics", "The metrics the dissertation reports (summary.json's \"metrics\").")
       .def_readonly("cycles", &Metrics::cycles)
       .def_readonly("mean_max_dwell_s", &Metrics::mean_max_dwell_s)
+      .def_readonly("excursions", &Metrics::excursions)
       .def_readonly("mean_min_dwell_s", &Metrics::mean_min_dwell_s)
       .def_readonly("mean_min_dwell_after_entry_s", &Metrics::mean_min_dwell_after_entry_s)
       .def_readonly("time_outside_inside_ratio", &Metrics::time_outside_inside_ratio)

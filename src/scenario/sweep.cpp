@@ -73,6 +73,7 @@ SampleRow RunSample(const SweepSpec& spec, std::size_t index) {
   row.seed = s.simulation.seed;
   row.grid_point = GridPointOf(spec, index);
   row.grid_values = GridValues(spec, row.grid_point);
+  row.excursions = m.excursions;
   row.cycles = m.cycles;
   row.violations = m.violations();
   row.bound_violations = m.bound_violation_cycles;

@@ -84,6 +84,13 @@ void CheckSweepFormat(const fs::path& file, const nlohmann::json& stored, const 
                                             "directory",
                                             file.string()));
   }
+  if (format == kSweepFormatPhysicalExits) {
+    throw InvalidParameter(key, fmt::format("{}: written by an earlier dwell whose rows have no column excursions and "
+                                            "read the threshold at the exit of the longest spell outside F, not at the "
+                                            "supervisor's t_u; its rows cannot be resumed or merged: use another -o "
+                                            "directory",
+                                            file.string()));
+  }
   if (format != kSweepFormat) throw InvalidParameter(key, fmt::format("{}: not a {} file", file.string(), kSweepFormat));
 }
 

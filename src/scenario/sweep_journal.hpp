@@ -55,7 +55,9 @@ void CheckOutputPath(const std::filesystem::path& directory);
 /// Throws InvalidParameter (key `key`) unless `stored` (the sweep.json `file`)
 /// has this dwell's format: one line for a directory an earlier dwell wrote
 /// with the symmetric sample seeds (format "dwell-sweep-1", SampleSeed), whose
-/// rows hold other seeds than this dwell gives the same samples.
+/// rows hold other seeds than this dwell gives the same samples, and one for a
+/// directory whose rows have no column excursions and read the threshold at
+/// the longest spell's exit instead of t_u ("dwell-sweep-2").
 void CheckSweepFormat(const std::filesystem::path& file, const nlohmann::json& stored, const std::string& key);
 
 /// Throws InvalidParameter naming the first field in which `stored` (the

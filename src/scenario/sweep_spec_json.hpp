@@ -10,9 +10,14 @@
 
 namespace dwell::scenario::sweep_detail {
 
-/// The "format" of sweep.json: 2 since SampleSeed hashes (master seed, index)
-/// as an ordered pair.
-inline constexpr const char* kSweepFormat = "dwell-sweep-2";
+/// The "format" of sweep.json: 3 since the rows have the column excursions
+/// and a cycle's exit is the supervisor's t_u (2: SampleSeed hashes
+/// (master seed, index) as an ordered pair).
+inline constexpr const char* kSweepFormat = "dwell-sweep-3";
+/// The format of sweep directories whose rows have no column excursions and
+/// whose threshold violations were read at the longest spell's exit, refused
+/// on resume and merge.
+inline constexpr const char* kSweepFormatPhysicalExits = "dwell-sweep-2";
 /// The format of sweep directories written with the symmetric SampleSeed,
 /// refused on resume and merge (their rows' seeds are not this dwell's).
 inline constexpr const char* kSweepFormatSymmetricSeeds = "dwell-sweep-1";

@@ -136,6 +136,7 @@ std::vector<PointSummary> Summarize(const SweepSpec& spec, const std::vector<Sam
       p.max_peak_e = r.peak_e;
     }
     if (r.violations > 0) ++p.samples_with_violations;
+    if (r.excursions == 0) ++p.no_excursion_samples;
     if (r.limited_ticks > 0) ++p.limited_samples;
     p.limited_ticks += r.limited_ticks;
     p.violations += r.violations;
@@ -195,7 +196,7 @@ nlohmann::json SummaryJson(const SweepSpec& spec, const Shard& shard, std::size_
                         {"shard", shard.ToString()},
                         {"samples", total},
                         {"points", nlohmann::json::array()}};
-  std::size_t diverged = 0, limited = 0;
+  std::size_t diverged = 0, limited = 0, no_excursion = 0;
   for (const auto& p : points) {
     nlohmann::json values = nlohmann::json::object();
     for (std::size_t a = 0; a < spec.grid.size(); ++a) values[spec.grid[a].key] = p.grid_values[a];
@@ -214,10 +215,12 @@ nlohmann::json SummaryJson(const SweepSpec& spec, const Shard& shard, std::size_
     point["conservatism"] = sim::RealToJson(p.mean_peak_over_bound);
     diverged += p.diverged_samples;
     limited += p.limited_samples;
+    no_excursion += p.no_excursion_samples;
     out["points"].push_back(std::move(point));
   }
   out["diverged_samples"] = diverged;
   out["limited_samples"] = limited;  // commands limited by the base: not clean (SampleRow::limited_ticks)
+  out["no_excursion_samples"] = no_excursion;  // never left F: nothing tested (SampleRow::excursions = 0)
   out["dwell_version"] = std::string(sim::DwellVersion());
   out["source_commit"] = std::string(sim::SourceCommit());
   return out;

@@ -110,6 +110,7 @@ CycleReport CycleAnalysis::Finish() const {
     if (cycles[i].exit_s >= 0.0 && since >= 0.0) cycles[i].actual_inside_s = cycles[i].exit_s - since;
     cycles[i].min_dwell_shortfall = cycles[i].exit_s >= 0.0 && cycles[i].actual_inside_s < cycles[i].planned_min_dwell_s;
   }
+  m.excursions = static_cast<int>(cycles.size());
   double sum_max = 0, sum_min = 0, sum_out = 0, sum_in = 0, total_on_path = 0, sum_max_completed = 0;
   for (const Cycle& c : cycles) {
     m.late_reentries += c.late ? 1 : 0;

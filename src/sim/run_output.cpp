@@ -57,6 +57,7 @@ nlohmann::json DesignMetadata(const supervisor::Supervisor& supervisor) {
 nlohmann::json MetricsToJson(const Metrics& m) {
   // Reals through RealToJson: nlohmann::json would write an infinite peak as null.
   return {
+      {"excursions", m.excursions},
       {"cycles", m.cycles},
       {"mean_max_dwell_s", RealToJson(m.mean_max_dwell_s)},
       {"mean_min_dwell_s", RealToJson(m.mean_min_dwell_s)},

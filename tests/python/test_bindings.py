@@ -169,6 +169,7 @@ def test_events_table_and_summary(ch3_result):
         assert key in metrics, key
     assert metrics["ticks"] == 5001
     assert metrics["cycles"] == ch3_result.cycles.__len__() - sum(1 for c in ch3_result.cycles if c.entry_s < 0)
+    assert metrics["excursions"] == len(ch3_result.cycles)  # begun, the unfinished one included
 
 
 def test_override_forms_are_equivalent():

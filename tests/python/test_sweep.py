@@ -222,6 +222,20 @@ def test_samples_whose_base_limited_the_commands_are_listed_warned_about_and_cou
     assert "limited_ticks" in result.table.splitlines()[0].split(",")
 
 
+def test_samples_that_never_left_F_are_listed_warned_about_and_counted():
+    # ch3-sim's first minimum dwell (from t = 0) is 1.6 s: in 1 s no excursion begins, in 5 s one does.
+    spec = {"scenario": "ch3-sim", "samples": 2, "grid": {"duration_s": ["1", "5"]}}
+    with pytest.warns(RuntimeWarning, match="2 of 4 samples never left F"):
+        result = dsweep.sweep(spec, jobs=2)
+    assert result.no_excursion == [0, 1]
+    assert [row.excursions for row in result.rows[:2]] == [0, 0]
+    assert all(row.excursions >= 1 for row in result.rows[2:])
+    summary = result.summary()
+    assert [p["no_excursion_samples"] for p in summary] == [2, 0]
+    assert [p["samples_with_violations"] for p in summary] == [0, 0]  # clean by violations alone
+    assert result.table.splitlines()[0].split(",")[4] == "excursions"
+
+
 def test_a_sweep_too_large_for_memory_raises_in_the_caller():
     with pytest.raises(_dwell.InvalidParameter, match="duration_s"):
         dsweep.sweep({"scenario": "ch4-reset", "samples": 1, "duration_s": 1e308})

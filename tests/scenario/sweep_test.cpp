@@ -189,6 +189,7 @@ TEST(SweepRow, FormatAndParseRoundTripWithQuotedGridValues) {
   r.seed = 18446744073709551615ULL;
   r.grid_point = 2;
   r.grid_values = {"[0,0.3,0.4,0.3]", "1"};
+  r.excursions = 4;
   r.cycles = 3;
   r.violations = 1;
   r.bound_violations = 1;
@@ -200,8 +201,12 @@ TEST(SweepRow, FormatAndParseRoundTripWithQuotedGridValues) {
   r.peak_e = 2.5;
   r.limited_ticks = 42;
   const std::string line = FormatRow(r);
-  EXPECT_EQ(line, "12,18446744073709551615,2,\"[0,0.3,0.4,0.3]\",1,3,1,1,0,0,0.333333333333,0.3,0.9,18,0,1e-07,2.5,42,0");
+  EXPECT_EQ(line, "12,18446744073709551615,2,\"[0,0.3,0.4,0.3]\",1,4,3,1,1,0,0,0.333333333333,0.3,0.9,18,0,1e-07,2.5,42,0");
   EXPECT_EQ(ParseRow(line, 2).limited_ticks, 42);
+  EXPECT_EQ(ParseRow(line, 2).excursions, 4);
+  // A row as dwell wrote it before the column excursions (one field short) is not a row of this table.
+  EXPECT_THROW(ParseRow("12,18446744073709551615,2,\"[0,0.3,0.4,0.3]\",1,3,1,1,0,0,0.333333333333,0.3,0.9,18,0,1e-07,2.5,42,0", 2),
+               std::invalid_argument);
   EXPECT_EQ(FormatRow(ParseRow(line, 2)), line);
   EXPECT_THROW(ParseRow(line, 1), std::invalid_argument);
   EXPECT_THROW(ParseRow("12,1,2,x,1,3,1,1,0,0,0.33333333333333,0.3,0.9,18,0,1e-07,2.5", 2), std::invalid_argument);
@@ -209,7 +214,7 @@ TEST(SweepRow, FormatAndParseRoundTripWithQuotedGridValues) {
   EXPECT_THROW(ParseRow("12,18446744073709551615,2,\"[0,0.3,0.4,0.3]\",1,3,1,1,0,0,0.333333333333,0.3,0.9,18,0,1e-07,2.5,0", 2),
                std::invalid_argument);
   EXPECT_EQ(FormatHeader(std::vector<std::string>{"planner.weights", "disturbance.scale"}),
-            "index,seed,grid_point,planner.weights,disturbance.scale,cycles,violations,bound_violations,"
+            "index,seed,grid_point,planner.weights,disturbance.scale,excursions,cycles,violations,bound_violations,"
             "threshold_violations,late_reentries,peak_over_bound,peak_bounded_value,upper_bound,mean_max_dwell_s,"
             "mean_min_dwell_s,rms_e,peak_e,limited_ticks,diverged");
 }
@@ -593,6 +598,9 @@ TEST(SweepHypothesis, Ch3SimViolatesOnlyAboveTheAssumedDisturbanceBound) {
   EXPECT_EQ(above.cycles, 0);  // held in F: V_σ never reaches V_T
   EXPECT_EQ(above.violations, 0);
   EXPECT_EQ(above.samples_with_violations, 0u);
+  // ... which is no success: every sample is counted as one that never left F.
+  EXPECT_EQ(inside.no_excursion_samples, 0u);
+  EXPECT_EQ(above.no_excursion_samples, 50u);
 
   const SweepReport b = HypothesisSweep("ch3-sim", "10", 50, {"planner.hold_point=boundary"});
   ASSERT_EQ(b.summary.size(), 2u);
@@ -715,10 +723,10 @@ TEST(Sweep, ADirectoryWrittenWithTheSymmetricSeedsIsRefusedOnOneLine) {
   }
   Spit(dir / "results.partial.csv", journal);
   std::string description = Slurp(dir / "sweep.json");
-  const auto at = description.find("dwell-sweep-2");
+  const auto at = description.find("dwell-sweep-3");
   ASSERT_NE(at, std::string::npos);
   const std::string current = description;
-  description.replace(at, std::string("dwell-sweep-2").size(), "dwell-sweep-1");
+  description.replace(at, std::string("dwell-sweep-3").size(), "dwell-sweep-1");
   Spit(dir / "sweep.json", description);
 
   const std::string message = dwell::testing::InvalidParameterMessage([&] { RunSweep(spec, dir, Jobs(1)); }, "-o");
@@ -737,6 +745,68 @@ TEST(Sweep, ADirectoryWrittenWithTheSymmetricSeedsIsRefusedOnOneLine) {
   const std::string rows = dwell::testing::InvalidParameterMessage([&] { RunSweep(spec, dir, Jobs(1)); }, "-o");
   EXPECT_NE(rows.find("results.partial.csv:2: row of sample 0 does not belong to this sweep"), std::string::npos) << rows;
   EXPECT_EQ(Slurp(dir / "results.partial.csv"), journal);
+}
+
+// GIVEN a sweep directory an earlier dwell wrote before the column excursions
+// and before a cycle's exit was the supervisor's t_u (sweep.json format
+// dwell-sweep-2) WHEN resumed or merged THEN it is refused on one line naming
+// the cause, before any sample runs, and its journal is left as it was.
+TEST(Sweep, ADirectoryWrittenBeforeTheExcursionsColumnIsRefusedOnOneLine) {
+  SweepSpec spec = SmallSpec();
+  spec.samples_per_point = 1;
+  const fs::path dir = Scratch("old-exits");
+  RunSweep(spec, dir, Jobs(1));
+  std::string description = Slurp(dir / "sweep.json");
+  const auto at = description.find("dwell-sweep-3");
+  ASSERT_NE(at, std::string::npos);
+  description.replace(at, std::string("dwell-sweep-3").size(), "dwell-sweep-2");
+  Spit(dir / "sweep.json", description);
+  const auto lines = Lines(Slurp(dir / "results.partial.csv"));
+  ASSERT_EQ(lines.size(), 3u);
+  const std::string journal = lines[0] + "\n" + lines[1] + "\n";  // the last sample missing: a resume would compute it
+  Spit(dir / "results.partial.csv", journal);
+  const std::string message = dwell::testing::InvalidParameterMessage([&] { RunSweep(spec, dir, Jobs(1)); }, "-o");
+  EXPECT_NE(message.find("sweep.json: written by an earlier dwell whose rows have no column excursions and read the "
+                         "threshold at the exit of the longest spell outside F"),
+            std::string::npos)
+      << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  EXPECT_EQ(Slurp(dir / "results.partial.csv"), journal);
+  const std::string merge =
+      dwell::testing::InvalidParameterMessage([&] { MergeSweeps({dir}, Scratch("old-exits-merged")); }, "--merge");
+  EXPECT_NE(merge.find("written by an earlier dwell whose rows have no column excursions"), std::string::npos) << merge;
+}
+
+// GIVEN samples that end before the supervisor begins its first excursion
+// (ch3-sim for 1 s: its first minimum dwell, from t = 0, is 1.6 s) and
+// samples that leave F WHEN swept THEN the rows say excursions = 0 and 1 or
+// more, the summary counts the first as no_excursion_samples (summary.csv,
+// summary.json), though neither has a violation.
+TEST(Sweep, SamplesThatNeverLeftFAreCountedApartFromCleanOnes) {
+  SweepSpec spec;
+  spec.scenario = "ch3-sim";
+  spec.grid = {{"duration_s", {"1", "5"}}};
+  spec.samples_per_point = 2;
+  const fs::path dir = Scratch("no-excursion");
+  const SweepReport r = RunSweep(spec, dir, Jobs(2));
+  ASSERT_EQ(r.summary.size(), 2u);
+  EXPECT_EQ(r.summary[0].violations, 0);
+  EXPECT_EQ(r.summary[0].no_excursion_samples, 2u);
+  EXPECT_EQ(r.summary[1].violations, 0);
+  EXPECT_EQ(r.summary[1].no_excursion_samples, 0u);
+  const auto lines = Lines(Slurp(dir / "results.csv"));
+  ASSERT_EQ(lines.size(), 5u);
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const SampleRow row = ParseRow(lines[i], 1);
+    if (row.grid_point == 0) {
+      EXPECT_EQ(row.excursions, 0) << lines[i];
+      EXPECT_EQ(row.cycles, 0) << lines[i];
+    } else {
+      EXPECT_GE(row.excursions, 1) << lines[i];
+    }
+  }
+  EXPECT_NE(Slurp(dir / "summary.json").find("\"no_excursion_samples\": 2"), std::string::npos);
+  EXPECT_NE(Lines(Slurp(dir / "summary.csv")).at(0).find(",no_excursion_samples"), std::string::npos);
 }
 
 Command RunCommand(std::vector<std::string> args) {
@@ -771,6 +841,20 @@ TEST(SweepCommand, SweepsShardsAndMergesAndIsQuietOffATerminal) {
   EXPECT_EQ(Slurp(merged / "summary.json"), Slurp(whole / "summary.json"));
   EXPECT_NE(c.out.find("  limited "), std::string::npos) << c.out;  // the column of the printed table
   EXPECT_EQ(c.out.find("commands limited by the base"), std::string::npos) << c.out;  // ch4-reset: none
+  EXPECT_NE(c.out.find("  no exc. "), std::string::npos) << c.out;
+  EXPECT_EQ(c.out.find("never left F"), std::string::npos) << c.out;  // every sample left F
+}
+
+// GIVEN samples that never leave F WHEN printed THEN the report says how many
+// and that their 0 violations test nothing.
+TEST(SweepCommand, TheReportNamesTheSamplesThatNeverLeftF) {
+  const fs::path dir = Scratch("cli-no-excursion");
+  const Command c = RunCommand({"ch3-sim", "--samples", "2", "--duration", "1", "-j", "2", "-o", dir.string()});
+  EXPECT_EQ(c.code, 0) << c.err;
+  EXPECT_NE(c.out.find("  2 of 2 samples never left F (excursions = 0 in results.csv): their 0 violations test "
+                       "nothing\n"),
+            std::string::npos)
+      << c.out;
 }
 
 // GIVEN a chapter 2 sweep whose base limits the commands WHEN printed THEN

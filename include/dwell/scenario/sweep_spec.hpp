@@ -75,7 +75,8 @@ inline constexpr std::uint64_t kSampleSeedIndexSalt = 0xbb67ae8584caa73bULL;
 /// collision is a 64-bit coincidence (none among 0..9999 x 0..999).
 /// The earlier SplitMix64(SplitMix64(m) ^ SplitMix64(i)) was symmetric in
 /// (m, i); sweep directories written with it (sweep.json format
-/// "dwell-sweep-1") are refused on resume and merge.
+/// "dwell-sweep-1") are refused on resume and merge, as are those of format
+/// "dwell-sweep-2" (rows without the column excursions, exits not at t_u).
 std::uint64_t SampleSeed(std::uint64_t master_seed, std::size_t index);
 
 /// The overrides that define sample `index`: spec.overrides, then the grid

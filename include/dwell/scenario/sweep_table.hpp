@@ -23,6 +23,10 @@ struct SampleRow {
   std::uint64_t seed = 0;
   std::size_t grid_point = 0;
   std::vector<std::string> grid_values;  ///< one per axis
+  /// Excursions the planner began (sim::Metrics::excursions). 0: the supervisor
+  /// never left F, so the sample's 0 violations test nothing (e.g. at 3× the
+  /// assumed disturbance V_σ never reaches V_T and the supervisor holds in F).
+  int excursions = 0;
   int cycles = 0;                        ///< completed excursions
   int violations = 0;                    ///< bound + threshold + late
   int bound_violations = 0;              ///< excursions whose bound was exceeded (2-33)
@@ -61,7 +65,8 @@ using SampleColumn = Column<SampleRow, int, double>;
 /// The metric columns of results.csv, in order, after index, seed,
 /// grid_point and the grid values. Integers are written as such, reals as
 /// {:.12g}.
-inline constexpr std::array<SampleColumn, 14> kSampleMetricColumns{{
+inline constexpr std::array<SampleColumn, 15> kSampleMetricColumns{{
+    {"excursions", &SampleRow::excursions, "excursions begun; 0: never left F, its 0 violations test nothing"},
     {"cycles", &SampleRow::cycles, "completed excursions"},
     {"violations", &SampleRow::violations, "bound + threshold + late"},
     {"bound_violations", &SampleRow::bound_violations, "excursions whose bound was exceeded (2-33)"},
@@ -80,7 +85,7 @@ inline constexpr std::array<SampleColumn, 14> kSampleMetricColumns{{
 }};
 
 /// CSV header (no newline): index,seed,grid_point,<grid keys...>, then the
-/// names of kSampleMetricColumns: cycles,violations,bound_violations,
+/// names of kSampleMetricColumns: excursions,cycles,violations,bound_violations,
 /// threshold_violations,late_reentries,peak_over_bound,peak_bounded_value,
 /// upper_bound,mean_max_dwell_s,mean_min_dwell_s,rms_e,peak_e,limited_ticks,diverged
 std::string FormatHeader(const std::vector<std::string>& grid_keys);
@@ -108,6 +113,9 @@ struct PointSummary {
   std::size_t samples = 0;
   std::size_t diverged_samples = 0;  ///< samples whose run diverged (SampleRow::diverged)
   std::size_t samples_with_violations = 0;
+  /// Samples that ran to the end without beginning an excursion (SampleRow::excursions
+  /// = 0): no violation there is a success, as nothing was tested.
+  std::size_t no_excursion_samples = 0;
   /// Samples whose base limited at least one command (SampleRow::limited_ticks > 0), and their ticks:
   /// counted apart from the violations, as the hypothesis they break is the condition's, not its bound.
   std::size_t limited_samples = 0;
@@ -125,7 +133,7 @@ using SummaryColumn = Column<PointSummary, std::size_t, long long, double>;
 /// The statistics columns of summary.csv, in order, after grid_point and the
 /// grid values; summary.json has the same keys, and "conservatism" as
 /// another name of mean_peak_over_bound.
-inline constexpr std::array<SummaryColumn, 16> kPointSummaryColumns{{
+inline constexpr std::array<SummaryColumn, 17> kPointSummaryColumns{{
     {"samples", &PointSummary::samples, "samples of the grid point"},
     {"samples_with_violations", &PointSummary::samples_with_violations, "samples with at least one violation"},
     {"violations", &PointSummary::violations, "sum over the samples"},
@@ -142,6 +150,8 @@ inline constexpr std::array<SummaryColumn, 16> kPointSummaryColumns{{
     {"limited_samples", &PointSummary::limited_samples, "samples whose base limited a command (not clean)"},
     {"limited_ticks", &PointSummary::limited_ticks, "sum of the samples' limited_ticks"},
     {"diverged_samples", &PointSummary::diverged_samples, "samples that diverged (not in the other statistics)"},
+    {"no_excursion_samples", &PointSummary::no_excursion_samples,
+     "samples that never left F (0 excursions): their 0 violations test nothing"},
 }};
 
 /// Summaries of `rows` (sorted by index) grouped by grid point, ascending.

@@ -56,6 +56,9 @@ struct Cycle {
 };
 
 struct Metrics {
+  /// Excursions the planner began. 0: the supervisor never left F (e.g. V_σ
+  /// never reached V_T, so it held), and a run without violations tested nothing.
+  int excursions = 0;
   int cycles = 0;                   ///< excursions that ended with a re-entry
   double mean_max_dwell_s = 0.0;    ///< average planned Δt_u
   /// Average planned Δt_a over every cycle, the first (computed at t = 0 from

@@ -53,6 +53,7 @@ def _seconds(value: float) -> str:
 
 # (key, label, unit) — unit "bq" means the bounded quantity's unit.
 METRICS: List[tuple] = [
+    ("excursions", "excursions begun (0: never left F, nothing tested)", ""),
     ("cycles", "cycles completed", ""),
     ("mean_max_dwell_s", "mean maximum dwell time (planned)", "s"),
     ("mean_min_dwell_s", "mean minimum dwell time (planned, every cycle)", "s"),
