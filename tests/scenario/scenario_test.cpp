@@ -253,14 +253,15 @@ TEST(Scenario, FieldDescriptionsRecordTheRunValuesInTheMetadata) {
 // dwell and meets the threshold at every exit, at §3.6's V_T and at
 // V_T = 3e-8; WHEN run with planner.hold_point: boundary (x_b on ∂F, as
 // (3-24) prints) THEN it reproduces the earlier runs: it leaves F early in
-// every cycle (11 shortfalls), and at V_T = 3e-8 twice above the threshold.
+// every cycle (11 shortfalls), and at V_T = 3e-8 once above the threshold at
+// the supervisor's t_u (twice when the exit was read at the longest spell's).
 TEST(Scenario, TheHoldPointInsideFKeepsTheMinimumDwellAndTheThreshold) {
   struct Case {
     std::vector<std::string> overrides;
     int shortfalls, threshold_violations;
   };
   for (const Case& c : {Case{{}, 0, 0}, Case{{"dwell.V_T=3e-8"}, 0, 0}, Case{{"planner.hold_point=boundary"}, 11, 0},
-                        Case{{"planner.hold_point=boundary", "dwell.V_T=3e-8"}, 7, 2}}) {
+                        Case{{"planner.hold_point=boundary", "dwell.V_T=3e-8"}, 7, 1}}) {
     const sim::SimulationResult r = RunScenario(LoadScenario("ch3-sim", c.overrides));
     const std::string what = c.overrides.empty() ? "defaults" : c.overrides.back();
     EXPECT_EQ(r.metrics.min_dwell_shortfalls, c.shortfalls) << what;

@@ -355,7 +355,7 @@ TEST(Sweep, MergeComparesGridsAsValuesNotAsText) {
   const auto write_shard = [](const std::string& name, const std::string& shard, const std::string& values) {
     const fs::path dir = Scratch(name);
     fs::create_directories(dir);
-    Spit(dir / "sweep.json", R"({"format": "dwell-sweep-2", "scenario": "ch4-reset", "overrides": [],
+    Spit(dir / "sweep.json", R"({"format": "dwell-sweep-3", "scenario": "ch4-reset", "overrides": [],
       "grid": [{"key": "a", "values": )" + values + R"(}], "samples_per_point": 1, "master_seed": 1,
       "shard": ")" + shard + R"(", "scenario_fingerprint": "0"})");
     return dir;
