@@ -83,7 +83,7 @@ def test_local_tables_are_identical_for_any_thread_count(local_table):
     assert dsweep.sweep(SPEC, jobs=2).table == local_table
     assert dsweep.sweep(SPEC, jobs=5).table == local_table
     lines = local_table.splitlines()
-    assert lines[0].startswith("index,seed,grid_point,disturbance.scale,cycles,violations,")
+    assert lines[0].startswith("index,seed,grid_point,disturbance.scale,excursions,cycles,violations,")
     assert [line.split(",")[0] for line in lines[1:]] == [str(i) for i in range(6)]
     assert [line.split(",")[3] for line in lines[1:]] == ["1"] * 3 + ["2.5"] * 3
 
