@@ -156,7 +156,7 @@ def dwell_table(run: Run) -> Optional[TableData]:
     c = run.cycles
     if c is None:
         return None
-    header = ["cycle", "inside from (s)", "min. dwell planned (s)", "inside actual (s)", "exit (s)",
+    header = ["cycle", "inside from (s)", "min. dwell planned (s)", "inside actual (s)", "exit t_u (s)",
               "max. dwell planned (s)", "outside actual (s)", "budget used (%)", "on path (s)", "flags"]
     rows: List[List[str]] = []
     q = run.bounded_quantity
@@ -198,7 +198,9 @@ def dwell_table(run: Run) -> Optional[TableData]:
                        mean(c["planned_max_dwell_s"]), mean(c["actual_outside_s"][done]), "",
                        mean(c["time_on_path_s"][done]) if has["time_on_path_s"] else "—", ""])
     note = ("Planned dwell times are the budget the supervisor computed (minimum at entry, maximum at the start of the "
-            "excursion); actual times are measured on the true state's crossings of ∂F. 'budget used' is time outside over "
+            "excursion); actual times run from the true state's entry into F to the supervisor's t_u (exit: the last "
+            "measurement before it found feedback lost) and from t_u to the true state's re-entry. 'budget used' is time "
+            "outside over "
             f"the planned maximum. Flags: late re-entry, {value_name} above the threshold at exit, bound exceeded outside, "
             "left F before the planned minimum dwell was served (the cycles counted by min_dwell_shortfalls). Means "
             "of actual times are over the completed cycles, as in the summary metrics.")
