@@ -121,7 +121,8 @@ class CycleAnalysis {
   /// Tick k's true errors (called once per tick, in order). `outside`: the
   /// true state is outside F at the tick, as the crossings so far say;
   /// `on_path`: the planner is in its path phase.
-  void AddTick(const TrueErrors& errors, bool outside, bool on_path) {
+  /// (Inlined into the loop: a call per tick costs a tenth of what it does.)
+  [[gnu::always_inline]] void AddTick(const TrueErrors& errors, bool outside, bool on_path) {
     e_.Add(errors.e);
     e_hat_.Add(errors.e_hat);
     e_tilde_.Add(errors.e_tilde);

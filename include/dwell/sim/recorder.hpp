@@ -52,7 +52,7 @@ struct AgentTick {
 /// holonomic agents of chapters 3 and 4, 2 for chapter 2's unicycle). The supervisor's Status is read
 /// here (and in design_facts.hpp) only.
 template <class Columns>
-void ListAgentColumns(Columns& columns) {
+[[gnu::always_inline]] inline void ListAgentColumns(Columns& columns) {  // inlined: the recorder calls it per tick
   using supervisor::Mode;
   columns.Vector("x", [](const AgentTick& a) -> const Vec& { return a.x; });
   columns.Vector("x_hat", [](const AgentTick& a) -> const Vec& { return a.status.x_hat; });
