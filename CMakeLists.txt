@@ -19,6 +19,12 @@ set_property(CACHE DWELL_ROS PROPERTY STRINGS AUTO ON OFF)
 
 include(GNUInstallDirs)
 include(cmake/DwellOptions.cmake)
+# Where `cmake --install` puts the Python package (python/dwell) and its module
+# _dwell, relative to the prefix: Debian's layout, on sys.path with prefix /usr;
+# with another prefix, PYTHONPATH=<prefix>/<this>. The installed `dwell report`
+# finds it there, relative to its own executable (apps/dwell/report_command.cpp).
+set(DWELL_INSTALL_PYTHONDIR "lib/python3/dist-packages" CACHE STRING
+    "Python package directory, relative to the install prefix")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)

@@ -7,6 +7,9 @@ target_link_libraries(dwell_cli PUBLIC dwell::theory dwell::scenario CLI11::CLI1
 target_compile_options(dwell_cli PRIVATE $<$<CONFIG:Debug>:-O0>)
 target_compile_definitions(dwell_cli PRIVATE DWELL_VERSION="${PROJECT_VERSION}")
 target_compile_definitions(dwell_cli PRIVATE DWELL_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")  # dwell report: python/dwell/report
+# The installed package, from the installed executable's directory (whatever --prefix the install is given).
+file(RELATIVE_PATH dwell_python_from_bin "/prefix/${CMAKE_INSTALL_BINDIR}" "/prefix/${DWELL_INSTALL_PYTHONDIR}")
+target_compile_definitions(dwell_cli PRIVATE DWELL_INSTALLED_PYTHON_DIR="${dwell_python_from_bin}")
 
 add_executable(dwell main.cpp)
 target_link_libraries(dwell PRIVATE dwell_cli)

@@ -26,6 +26,9 @@ namespace {
 #ifndef DWELL_PYTHON_DIR
 #define DWELL_PYTHON_DIR ""
 #endif
+#ifndef DWELL_INSTALLED_PYTHON_DIR
+#define DWELL_INSTALLED_PYTHON_DIR ""
+#endif
 
 constexpr const char* kDefaultPython = "/usr/bin/python3";
 // Exit codes of `python3 -m dwell.report` (python/dwell/report/__init__.py).
@@ -104,6 +107,25 @@ ChildResult RunChild(const std::vector<std::string>& argv, const std::vector<std
   return result;
 }
 
+bool HoldsReportPackage(const std::filesystem::path& dir) {
+  std::error_code ec;
+  return !dir.empty() && std::filesystem::is_regular_file(dir / "dwell" / "report" / "__main__.py", ec);
+}
+
+/// Where the Python package dwell is: DWELL_PYTHONPATH; else, for an installed
+/// dwell, <its bindir>/DWELL_INSTALLED_PYTHON_DIR (cmake --install puts it
+/// there); else the source tree this binary was built from.
+std::string PackageDir() {
+  if (const char* set = std::getenv("DWELL_PYTHONPATH"); set != nullptr && *set != '\0') return set;
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec && *DWELL_INSTALLED_PYTHON_DIR != '\0') {
+    const std::filesystem::path installed = (exe.parent_path() / DWELL_INSTALLED_PYTHON_DIR).lexically_normal();
+    if (HoldsReportPackage(installed)) return installed.string();
+  }
+  return DWELL_PYTHON_DIR;
+}
+
 std::string FirstLine(const std::string& text) {
   std::string line = text.substr(0, text.find('\n'));
   while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
@@ -133,18 +155,17 @@ std::vector<std::string> ChildEnvironment(const std::string& package_dir) {
 
 int MakeReport(const std::string& dir, std::ostream& out, std::ostream& err, bool quiet_if_unavailable) {
   const std::string python = EnvOr("DWELL_PYTHON", kDefaultPython);
-  const std::string package_dir = EnvOr("DWELL_PYTHONPATH", DWELL_PYTHON_DIR);
+  const std::string package_dir = PackageDir();
   const auto unavailable = [&](const std::string& why) {
     if (!quiet_if_unavailable) {
       err << "dwell: report skipped: " << why << "; the run's data files are written\n";
     }
     return kReportUnavailable;
   };
-  std::error_code ec;
   if (::access(python.c_str(), X_OK) != 0) {
     return unavailable(fmt::format("{} not found (apt-get install python3 python3-numpy python3-matplotlib)", python));
   }
-  if (package_dir.empty() || !std::filesystem::is_regular_file(std::filesystem::path(package_dir) / "dwell" / "report" / "__main__.py", ec)) {
+  if (!HoldsReportPackage(package_dir)) {
     return unavailable(fmt::format("the Python package dwell.report is not in '{}' (set DWELL_PYTHONPATH to the "
                                    "directory that holds dwell/)", package_dir));
   }

@@ -12,3 +12,10 @@ add_dependencies(sweep_cli_test dwell)
 dwell_add_test(visibility_check_cli_test SOURCES visibility_check_cli_test.cpp DEPENDS nlohmann_json::nlohmann_json)
 target_compile_definitions(visibility_check_cli_test PRIVATE DWELL_BINARY="$<TARGET_FILE:dwell>")
 add_dependencies(visibility_check_cli_test dwell)
+# The installed package and CLI, with the source tree hidden (needs the Python module).
+if(BUILD_PYTHON)
+  add_test(NAME install_without_source_tree
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   ${DWELL_INSTALL_PYTHONDIR})
+  set_tests_properties(install_without_source_tree PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
