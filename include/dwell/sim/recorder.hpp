@@ -103,7 +103,7 @@ class Recorder {
 
   /// Called once per tick, in order; appends a row at tick 0 and then every
   /// record_every-th tick.
-  void Record(double t, const AgentTick& tick) {
+  [[gnu::always_inline]] void Record(double t, const AgentTick& tick) {  // inlined into the loop, as its columns
     if (--countdown_ != 0) return;
     countdown_ = options_.record_every;
     double* cell = row_.data();
