@@ -11,6 +11,7 @@
 #include <system_error>
 
 #include "dwell/sim/provenance.hpp"
+#include "dwell/supervisor/designs/explorer_design.hpp"
 
 namespace dwell::sim {
 
@@ -40,7 +41,7 @@ nlohmann::json DesignMetadata(const supervisor::Supervisor& supervisor) {
   for (int k = 0; k < supervisor::kBudgetKindCount; ++k) {
     kinds.push_back(std::string(supervisor::ToString(static_cast<supervisor::BudgetKind>(k))));
   }
-  return {
+  nlohmann::json metadata = {
       {"design", design.info().name},
       {"design_description", design.info().description},
       {"condition", policy.condition().name},
@@ -54,6 +55,14 @@ nlohmann::json DesignMetadata(const supervisor::Supervisor& supervisor) {
       {"budget_kinds", kinds},
       {"design_values", design.info().value_names},
   };
+  if (!form.reset_bound_name.empty()) {
+    // The explorer (thm5.2, rem5.1): no threshold; the worst-case reset error ẽ_r,I under its own name.
+    metadata["bound_names"]["reset"] = std::string(form.reset_bound_name);
+    if (const auto* explorer = dynamic_cast<const supervisor::ExplorerDesign*>(&design)) {
+      metadata["reset_bound"] = explorer->WorstCaseResetError();
+    }
+  }
+  return metadata;
 }
 
 nlohmann::json MetricsToJson(const Metrics& m) {

@@ -254,13 +254,16 @@ std::vector<BudgetCondition> MakeConditions() {
         Required("delta_r_u", "delta_r^u, constant term of (5-13)"),
         Required("V_bound", "V_r_tilde,T (or V_r_tilde,I / V_r_tilde,M), bound on V_r_tilde")},
        ComputeThm51, &OnlineFormOf(DwellCondition::kThm51)},
-      {"thm5.2", "explorer, time between state updates from the relay", "Theorem 5.2, (5-18)",
+      // The explorer (thm5.2, rem5.1) has no exit threshold: its deadline runs from the reset error
+      // bound, V_rI here (online, the relay's bound at contact; ẽ_r,I, its form's reset_bound_name
+      // "etilde_r_I", when an update carries none).
+      {"thm5.2", "explorer, time between state updates from the relay (no threshold)", "Theorem 5.2, (5-18)",
        {Required("lambda_e_u", "lambda_e^u, growth rate of V_e_tilde between updates (5-14)"),
         Required("delta_e_u", "delta_e^u, constant term of (5-14)"),
         Required("V_eM", "V_e_tilde,M, bound on V_e_tilde"),
         Required("V_rI", "V_r_tilde,I, bound on V_r_tilde when the relay updates the explorer")},
        ComputeThm52, &OnlineFormOf(DwellCondition::kThm52)},
-      {"rem5.1", "explorer without drift (lambda_e^u = 0)", "Remark 5.1",
+      {"rem5.1", "explorer without drift (lambda_e^u = 0; no threshold)", "Remark 5.1",
        {Required("delta_e_u", "delta_e^u, constant term of (5-14)"),
         Required("V_eM", "V_e_tilde,M, bound on V_e_tilde"),
         Required("V_rI", "V_r_tilde,I, bound on V_r_tilde when the relay updates the explorer")},

@@ -206,7 +206,15 @@ TEST(ExplorerOnlineForms, DescribeTheExplorer) {
     EXPECT_EQ(f.bounded_symbol, "|e_tilde_e|");
     EXPECT_TRUE(f.reset_map);
     EXPECT_EQ(f.design, "chapter5-explorer");
+    EXPECT_EQ(f.threshold_name, "");                // no exit threshold (Remark 5.1, Theorem 5.2)
+    EXPECT_EQ(f.reset_bound_name, "etilde_r_I");    // the worst-case reset error, named apart
     EXPECT_EQ(ConditionOf(id).online, &f);
+  }
+  // No other condition names a reset bound.
+  for (const BudgetCondition* c : OnlineConditions()) {
+    if (c->online->design != "chapter5-explorer") {
+      EXPECT_EQ(c->online->reset_bound_name, "") << c->name;
+    }
   }
   EXPECT_EQ(ConditionOf(DwellCondition::kThm52).name, "thm5.2");
   EXPECT_EQ(ConditionOf(DwellCondition::kRem51).name, "rem5.1");

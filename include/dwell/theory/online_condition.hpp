@@ -89,7 +89,12 @@ struct OnlineForm {
   ThresholdQuantity threshold_quantity;
   std::string_view bounded_symbol;    ///< "V_sigma" | "|e|" (chapter 2: "V_sigma")
   std::string_view upper_bound_name;  ///< "V_M" | "e_M"
-  std::string_view threshold_name;    ///< "V_T" | "ehat_T" | "" (reset maps)
+  std::string_view threshold_name;    ///< "V_T" | "ehat_T" | "" (reset maps, chapter 5: no threshold)
+  /// The explorer (thm5.2, rem5.1) only: "etilde_r_I", the worst-case reset
+  /// error ẽ_r,I (V_r̃,I, the offline conditions' V_rI) that an update without
+  /// the relay's bound assumes. Its value is the design's (not a threshold:
+  /// the policy's Threshold() is 0). "" for the other conditions.
+  std::string_view reset_bound_name;
   bool reset_map;                     ///< x̂ ← x on entry (§4.3): no minimum dwell
   std::string_view design;            ///< the design this condition belongs to, e.g. "chapter3"
   /// The rates of the theorem from gains, (3-19)-(3-20), §4.5 or (2-38)-(2-39).
@@ -138,9 +143,13 @@ struct OnlineForm {
 /// ‖ẽ_r(t_e,j^a)‖ <= ẽ_r,I (the relay's bound at contact: the actual value,
 /// not only the worst case V_r̃,I). Rates from gains: λ_e^u = `lipschitz`,
 /// δ_e^u = `d_bar` (thm5.2); λ_e^u = 0, δ_e^u = `d_bar` (rem5.1: the heading is
-/// measured, Assumption 5.8). No minimum dwell, no threshold; max_dwell is
-/// (5-18) / Remark 5.1 with V_r̃,I replaced by ‖ẽ_e(t_e,j^a)‖ (0 when it is
-/// already >= ẽ_e,M), worst_case is (5-19) (V_ẽ(t_a) + δ_e^u τ at λ_e^u = 0).
+/// measured, Assumption 5.8). No minimum dwell and no threshold (the explorer
+/// has no exit: threshold_name is empty, its deadline comes from the reset
+/// error bound); max_dwell is (5-18) / Remark 5.1 with V_r̃,I replaced by
+/// ‖ẽ_e(t_e,j^a)‖ (0 when it is already >= ẽ_e,M), worst_case is (5-19)
+/// (V_ẽ(t_a) + δ_e^u τ at λ_e^u = 0). The worst case V_r̃,I itself, which an
+/// update without the relay's bound falls back to, is named reset_bound_name
+/// ("etilde_r_I").
 const OnlineForm& OnlineFormOf(DwellCondition id);
 
 }  // namespace dwell::theory

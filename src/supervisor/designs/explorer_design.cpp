@@ -48,7 +48,9 @@ DwellPolicyConfig ExplorerDesignConfig::PolicyConfig() const {
   c.lipschitz = dwell.lambda_e_u;  // λ_e^u of (5-14)
   c.d_bar = dwell.d_bar_e;         // δ_e^u = d̄_e (§5.4.2)
   c.e_M = dwell.etilde_e_M;        // ẽ_e,M
-  c.ehat_T = dwell.etilde_r_I;     // ẽ_r,I, kept for reports (no exit threshold)
+  // No threshold (ehat_T stays 0): the explorer has no exit, its deadline comes from the reset error
+  // bound. ẽ_r,I is read from dwell.etilde_r_I (ExplorerDesign::WorstCaseResetError), the value of
+  // the condition's reset_bound_name.
   return c;
 }
 
@@ -110,7 +112,7 @@ ExplorerDesign::ExplorerDesign(const ExplorerDesignConfig& config)
   const ExplorerBoundsConfig& b = config_.dwell;
   if (b.e_e_M > 0.0) {
     const double lambda = ConvergenceRate();
-    const double dt = MaxTimeBetweenUpdates(b.etilde_r_I);
+    const double dt = MaxTimeBetweenUpdates(WorstCaseResetError());
     const double gap = b.etilde_e_M - b.etilde_r_I;  // V_ẽ,M − V_r̃,I
     if (!(b.e_e_M - b.etilde_e_M > gap)) {
       throw std::invalid_argument(fmt::format(
@@ -200,7 +202,7 @@ void ExplorerDesign::Estimate(double t, const Vec& held_command, const Vec* /*od
     const bool from_relay = bound.has_value() && std::isfinite(*bound) && *bound >= 0.0;
     if (bound.has_value() && !from_relay) ++faults.invalid_ticks;  // a bound that is no bound: the worst case instead
     if (!from_relay) ++s.worst_case_updates;
-    s.reset_error_bound = from_relay ? *bound : config_.dwell.etilde_r_I;
+    s.reset_error_bound = from_relay ? *bound : WorstCaseResetError();
     s.max_dwell_s = MaxTimeBetweenUpdates(s.reset_error_bound);
   }
   // A contact (every tick reset) ended: its last update starts the budget to the next one.

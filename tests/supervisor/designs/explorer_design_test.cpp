@@ -7,6 +7,7 @@
 //   * the deadline against a hand computation of Remark 5.1 from the relay's
 //     bound at contact, from the worst case without a bound, with (5-18) at
 //     λ_e^u > 0, and with `first_tick` resets; the bound (5-19) in the status;
+//   * no threshold: ẽ_r,I is named apart (the policy, the status, the run metadata);
 //   * Theorem 5.4's gain rule at construction, one-line refusals of bad configs;
 //   * Step allocates nothing over many ticks with contacts.
 
@@ -27,6 +28,7 @@
 #include "../../support/allocation_counter.hpp"
 #include "../../support/test_helpers.hpp"
 #include "dwell/math/odeint_algebra.hpp"
+#include "dwell/sim/run_output.hpp"
 #include "dwell/supervisor/supervisor.hpp"
 #include "dwell/theory/dwell_time.hpp"
 
@@ -192,6 +194,41 @@ TEST(ExplorerDesign, WithoutAMessageTheWorstCaseGivesSection55sBudget) {
   broken.Step(0.1, &m, nullptr, command);
   EXPECT_EQ(broken.status().invalid_ticks, 1);
   EXPECT_EQ(broken.status().design_values[ExplorerDesign::kUpdates], 0.0);
+}
+
+TEST(ExplorerDesign, HasNoThresholdAndNamesTheWorstCaseResetErrorApart) {
+  // GIVEN an explorer whose worst-case reset error ẽ_r,I (0.15) differs from every other bound
+  ExplorerDesignConfig c = Section55();
+  c.dwell.etilde_r_I = 0.15;
+  const auto design = std::make_shared<const ExplorerDesign>(c);
+  // THEN its condition has no threshold (Remark 5.1: the deadline comes from the reset error), and
+  // ẽ_r,I travels under its own name, read from dwell.etilde_r_I
+  EXPECT_EQ(design->policy().Threshold(), 0.0);
+  EXPECT_EQ(design->policy().config().ehat_T, 0.0);
+  EXPECT_EQ(design->policy().form().threshold_name, "");
+  EXPECT_EQ(design->policy().form().reset_bound_name, "etilde_r_I");
+  EXPECT_EQ(design->WorstCaseResetError(), 0.15);
+  for (bool drift : {false, true}) {  // rem5.1 and thm5.2 alike
+    c.dwell.lambda_e_u = drift ? 0.1 : 0.0;
+    EXPECT_EQ(ExplorerDesign(c).policy().Threshold(), 0.0) << drift;
+  }
+  // WHEN it runs, the status has no threshold either, and an update without a bound assumes ẽ_r,I
+  Supervisor sup(design, 1.5 * kDt);
+  sup.Reset(0.0, MakeVec({1.8, 0.0, 0.0}));
+  StepTicks(sup, 0, 10, false);
+  StepTicks(sup, 10, 11, true);
+  StepTicks(sup, 11, 12, false);
+  EXPECT_EQ(sup.status().threshold, 0.0);
+  EXPECT_EQ(sup.status().design_values[ExplorerDesign::kResetErrorBound], 0.15);
+  EXPECT_NEAR(sup.status().max_dwell_s, (0.4 - 0.15) / 0.0067, 1e-12);  // Remark 5.1
+  // AND the run metadata names it apart from the (absent) threshold
+  const nlohmann::json metadata = sim::DesignMetadata(sup);
+  EXPECT_EQ(metadata.at("threshold"), 0.0);
+  EXPECT_EQ(metadata.at("threshold_quantity"), "none");
+  EXPECT_EQ(metadata.at("bound_names").at("threshold"), "");
+  EXPECT_EQ(metadata.at("bound_names").at("reset"), "etilde_r_I");
+  EXPECT_EQ(metadata.at("reset_bound"), 0.15);
+  EXPECT_EQ(metadata.at("upper_bound"), 0.4);
 }
 
 TEST(ExplorerDesign, Theorem52WithADriftRateUses5_18) {

@@ -49,7 +49,9 @@
 /// The report: phase SwitchingPhase::kInside at an update tick ("in range"),
 /// kU2 on the path otherwise; errors e_hat = ‖q̂ − q_d‖, e_tilde = the bound on
 /// ‖ẽ_e‖ (the design never sees ẽ_e), e = e_hat; x_σ = q_d, ẋ_σ = q̇_d; the
-/// design values of Value.
+/// design values of Value. There is no threshold (the status's is 0): ẽ_r,I
+/// is the worst-case reset error, named by the condition's reset_bound_name
+/// (the run metadata's bound_names.reset and reset_bound).
 ///
 /// Not for an explorer with a drift f_e (Theorem 5.2 with λ_e^u > 0 and a
 /// model in the predictor), nor for the relay (relay_design.hpp). Estimate and
@@ -116,7 +118,8 @@ struct ExplorerDesignConfig {
   ExplorerBoundsConfig dwell;
   ExplorerResetPolicy reset = ExplorerResetPolicy::kEveryTick;
 
-  /// The dwell policy's config: rem5.1 (λ_e^u = 0) or thm5.2, d̄_e, e_M = ẽ_e,M.
+  /// The dwell policy's config: rem5.1 (λ_e^u = 0) or thm5.2, d̄_e, e_M = ẽ_e,M; no threshold
+  /// (ehat_T = 0: ẽ_r,I is not one, see ExplorerDesign::WorstCaseResetError).
   DwellPolicyConfig PolicyConfig() const;
   /// Empty when valid, else a one-line reason naming the field, its value and the rule.
   std::string Validate() const;
@@ -176,6 +179,9 @@ class ExplorerDesign final : public Design {
   double ConvergenceRate() const { return controller_.ConvergenceRate(config_.path->options().angular_rate_rad_s); }
   /// Δt_e^u from a reset error bound (m): Remark 5.1 or (5-18); 0 at or above ẽ_e,M.
   double MaxTimeBetweenUpdates(double reset_error_bound_m) const;
+  /// ẽ_r,I (m): the reset error an update without the relay's bound assumes (dwell.etilde_r_I;
+  /// the condition's reset_bound_name). Not a threshold: the policy has none (Threshold() is 0).
+  double WorstCaseResetError() const { return config_.dwell.etilde_r_I; }
 
   std::unique_ptr<DesignState> MakeState() const override;
   void Reset(double t0, const Vec& x_hat0, DesignState& state) const override;
