@@ -106,7 +106,8 @@ ExplorerDesign::ExplorerDesign(const ExplorerDesignConfig& config)
             "predictor (5-49) with the heading measured, reset x_hat_xy <- x_hat_r,xy + (x_e - x_r)_xy at contact; "
             "deadline Remark 5.1 / (5-18) from the reset error",
             {"etilde_e_bound", "reset_error_bound", "deadline_s", "since_update_s", "updates", "theta_e", "x_e",
-             "y_e"}} {
+             "y_e"},
+            "update_events"} {
   // Theorem 5.4's gain rule (5-22) with V = ‖·‖, when e_e,M is given: λ_e^a of the controller on
   // the circle and the worst-case Δt_e^u (the reset error at ẽ_r,I) must admit e_e,M.
   const ExplorerBoundsConfig& b = config_.dwell;
@@ -135,6 +136,12 @@ ExplorerDesign::ExplorerDesign(const ExplorerDesignConfig& config)
       }
     }
   }
+}
+
+std::vector<RunCounter> ExplorerDesign::RunCounters(const DesignState& state) const {
+  const auto& s = static_cast<const ExplorerState&>(state);
+  return {{"updates", static_cast<double>(s.updates), true, ""},
+          {"worst_case_updates", static_cast<double>(s.worst_case_updates), true, ""}};
 }
 
 std::unique_ptr<DesignState> ExplorerDesign::MakeState() const {

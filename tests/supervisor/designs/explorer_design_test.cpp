@@ -8,6 +8,7 @@
 //     bound at contact, from the worst case without a bound, with (5-18) at
 //     λ_e^u > 0, and with `first_tick` resets; the bound (5-19) in the status;
 //   * no threshold: ẽ_r,I is named apart (the policy, the status, the run metadata);
+//   * the run counters: updates, and those that assumed the worst case ẽ_r,I;
 //   * Theorem 5.4's gain rule at construction, one-line refusals of bad configs;
 //   * Step allocates nothing over many ticks with contacts.
 
@@ -21,6 +22,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 // odeint's Eigen adaptors (resizing of the stage vectors) need the odeint core declared first.
 #include <boost/numeric/odeint.hpp>
 #include <boost/numeric/odeint/external/eigen/eigen.hpp>
@@ -229,6 +231,47 @@ TEST(ExplorerDesign, HasNoThresholdAndNamesTheWorstCaseResetErrorApart) {
   EXPECT_EQ(metadata.at("bound_names").at("reset"), "etilde_r_I");
   EXPECT_EQ(metadata.at("reset_bound"), 0.15);
   EXPECT_EQ(metadata.at("upper_bound"), 0.4);
+}
+
+TEST(ExplorerDesign, RunCountersCountUpdatesAndThoseThatAssumedTheWorstCase) {
+  const auto design = MakeExplorerDesign(Section55());
+  EXPECT_EQ(design->info().run_counters_name, "update_events");
+  Supervisor sup(design, 1.5 * kDt);
+  sup.Reset(0.0, MakeVec({1.8, 0.0, 0.0}));
+  const auto counters = [&] {
+    const std::vector<RunCounter> all = design->RunCounters(*sup.state().design);
+    EXPECT_EQ(all.size(), 2u);
+    for (const RunCounter& c : all) {
+      EXPECT_TRUE(c.integral) << c.name;
+      EXPECT_EQ(c.unit, "") << c.name;
+    }
+    return all;
+  };
+  // GIVEN no contact yet: nothing counted
+  StepTicks(sup, 0, 10, false);
+  std::vector<RunCounter> c = counters();
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c[0].name, "updates");
+  EXPECT_EQ(c[1].name, "worst_case_updates");
+  EXPECT_EQ(c[0].value, 0.0);
+  EXPECT_EQ(c[1].value, 0.0);
+  // WHEN 3 updates arrive without the relay's bound THEN 3 updates, all at the worst case ẽ_r,I
+  StepTicks(sup, 10, 13, true);
+  c = counters();
+  EXPECT_EQ(c[0].value, 3.0);
+  EXPECT_EQ(c[1].value, 3.0);
+  // WHEN 4 more arrive with a bound THEN 7 updates, still 3 at the worst case
+  StepTicks(sup, 13, 20, false);
+  StepTicks(sup, 20, 24, true, 0.05);
+  c = counters();
+  EXPECT_EQ(c[0].value, 7.0);
+  EXPECT_EQ(c[1].value, 3.0);
+  EXPECT_EQ(c[0].value, sup.status().design_values[ExplorerDesign::kUpdates]);
+  // AND a Reset clears them
+  sup.Reset(1.0, MakeVec({1.8, 0.0, 0.0}));
+  c = counters();
+  EXPECT_EQ(c[0].value, 0.0);
+  EXPECT_EQ(c[1].value, 0.0);
 }
 
 TEST(ExplorerDesign, Theorem52WithADriftRateUses5_18) {

@@ -51,7 +51,8 @@
 /// ‖ẽ_e‖ (the design never sees ẽ_e), e = e_hat; x_σ = q_d, ẋ_σ = q̇_d; the
 /// design values of Value. There is no threshold (the status's is 0): ẽ_r,I
 /// is the worst-case reset error, named by the condition's reset_bound_name
-/// (the run metadata's bound_names.reset and reset_bound).
+/// (the run metadata's bound_names.reset and reset_bound). Over a run, the
+/// updates and those that fell back to ẽ_r,I (RunCounters, "update_events").
 ///
 /// Not for an explorer with a drift f_e (Theorem 5.2 with λ_e^u > 0 and a
 /// model in the predictor), nor for the relay (relay_design.hpp). Estimate and
@@ -65,6 +66,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include "dwell/config_field.hpp"
 #include "dwell/control/explorer_tracking.hpp"
@@ -189,6 +191,10 @@ class ExplorerDesign final : public Design {
                 DesignState& state, DesignFaults& faults) const override;
   void Act(const TickEvents& tick, const BudgetClock& clock, BudgetClockState& clock_state, DesignState& state,
            Vec& command, DesignReport& report) const override;
+  /// The updates over the run as "update_events": updates (φ_e applied) and
+  /// worst_case_updates (of them, those without a usable bound from the relay,
+  /// whose deadline assumed ẽ_r,I: safe, but shorter than the relay's bound gives).
+  std::vector<RunCounter> RunCounters(const DesignState& state) const override;
 
  private:
   ExplorerDesignConfig config_;
