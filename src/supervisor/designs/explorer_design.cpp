@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "dwell/supervisor/designs/design_state.hpp"
 #include "dwell/theory/dwell_time.hpp"
 
 namespace dwell::supervisor {
@@ -144,11 +145,7 @@ std::vector<RunCounter> ExplorerDesign::RunCounters(const DesignState& state) co
           {"worst_case_updates", static_cast<double>(s.worst_case_updates), true, ""}};
 }
 
-std::unique_ptr<DesignState> ExplorerDesign::MakeState() const {
-  auto s = std::make_unique<ExplorerState>();
-  Reset(0.0, Vec::Zero(3), *s);
-  return s;
-}
+std::unique_ptr<DesignState> ExplorerDesign::MakeState() const { return MakeStateOf<ExplorerState>(*this); }
 
 void ExplorerDesign::Reset(double t0, const Vec& x_hat0, DesignState& state) const {
   auto& s = static_cast<ExplorerState&>(state);

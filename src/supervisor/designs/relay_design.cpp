@@ -12,6 +12,7 @@
 
 #include "dwell/math/odeint_algebra.hpp"
 #include "dwell/models/drift.hpp"
+#include "dwell/supervisor/designs/design_state.hpp"
 
 namespace dwell::supervisor {
 namespace {
@@ -102,11 +103,7 @@ RelayDesign::RelayDesign(const RelayDesignConfig& config)
   if (config_.initial_weights.size() > 0) (void)learner_.MakeState(config_.initial_weights);  // checks its shape
 }
 
-std::unique_ptr<DesignState> RelayDesign::MakeState() const {
-  auto s = std::make_unique<RelayState>();
-  Reset(0.0, Vec::Zero(dim()), *s);
-  return s;
-}
+std::unique_ptr<DesignState> RelayDesign::MakeState() const { return MakeStateOf<RelayState>(*this); }
 
 void RelayDesign::Reset(double t0, const Vec& x_hat0, DesignState& state) const {
   auto& s = static_cast<RelayState&>(state);

@@ -12,6 +12,7 @@
 #include "dwell/models/drift.hpp"
 #include "dwell/models/dynamics.hpp"
 #include "dwell/models/input_map.hpp"
+#include "dwell/supervisor/designs/design_state.hpp"
 
 namespace dwell::supervisor {
 namespace {
@@ -118,11 +119,7 @@ std::vector<RunCounter> UnicycleDesign::RunCounters(const DesignState& state) co
           {"turn_s", p.turn_s, false, "s"}};
 }
 
-std::unique_ptr<DesignState> UnicycleDesign::MakeState() const {
-  auto s = std::make_unique<UnicycleState>();
-  Reset(0.0, Vec::Zero(3), *s);
-  return s;
-}
+std::unique_ptr<DesignState> UnicycleDesign::MakeState() const { return MakeStateOf<UnicycleState>(*this); }
 
 void UnicycleDesign::Reset(double t0, const Vec& x_hat0, DesignState& state) const {
   auto& s = static_cast<UnicycleState&>(state);

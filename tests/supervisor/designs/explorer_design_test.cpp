@@ -274,6 +274,17 @@ TEST(ExplorerDesign, RunCountersCountUpdatesAndThoseThatAssumedTheWorstCase) {
   EXPECT_EQ(c[1].value, 0.0);
 }
 
+TEST(ExplorerDesign, MakeStateIsAResetAtZeroWithAZeroEstimate) {
+  const auto design = MakeExplorerDesign(Section55());
+  const std::unique_ptr<DesignState> made = design->MakeState();
+  const auto& s = static_cast<const ExplorerState&>(*made);
+  EXPECT_EQ(s.x_hat, Vec::Zero(3));
+  EXPECT_EQ(s.time_s, 0.0);
+  EXPECT_EQ(s.t0_s, 0.0);
+  EXPECT_EQ(s.max_dwell_s, 0.4 / 0.0067);  // Remark 5.1 from initial_etilde = 0
+  EXPECT_FALSE(s.acted);
+}
+
 TEST(ExplorerDesign, Theorem52WithADriftRateUses5_18) {
   ExplorerDesignConfig c = Section55();
   c.dwell.lambda_e_u = 0.1;
