@@ -179,6 +179,21 @@ def test_chapter2_draws_the_landmark_the_camera_and_the_bezier_path(reported: Ca
     assert summary["saturation"]["ticks"] == 0
 
 
+def test_an_explorer_run_shows_no_threshold_and_its_worst_case_reset_error(copy_run: Callable[..., Path]) -> None:
+    """The chapter 5 explorer's metadata: threshold 0 (none) and e_tilde_r,I under its own name."""
+    from dwell.report.tables import parameters_table
+    directory = copy_run("ch4-reset")
+    summary = json.loads((directory / "summary.json").read_text())
+    assert "reset_bound" not in summary and "reset" not in summary["bound_names"]  # other designs: no such key
+    summary.update({"threshold": 0.0, "threshold_quantity": "none", "reset_bound": 0.2})
+    summary["bound_names"]["reset"] = "etilde_r_I"
+    (directory / "summary.json").write_text(json.dumps(summary))
+    rows = {row[0]: row[1:] for row in parameters_table(load_run(directory)).rows}
+    assert rows["threshold ê_T"] == ["none", ""]
+    assert rows["worst-case reset error ẽ_r,I (etilde_r_I)"][1] == "m"
+    assert float(rows["worst-case reset error ẽ_r,I (etilde_r_I)"][0]) == 0.2
+
+
 def test_figures_are_skipped_not_failed_when_the_run_lacks_what_they_need(copy_run: Callable[..., Path]) -> None:
     directory = copy_run("ch3-sim")
     summary = json.loads((directory / "summary.json").read_text())
