@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "dwell/supervisor/designs/design_state.hpp"
 #include "dwell/theory/dwell_time.hpp"
 
 namespace dwell::supervisor {
@@ -48,7 +49,9 @@ DwellPolicyConfig ExplorerDesignConfig::PolicyConfig() const {
   c.lipschitz = dwell.lambda_e_u;  // λ_e^u of (5-14)
   c.d_bar = dwell.d_bar_e;         // δ_e^u = d̄_e (§5.4.2)
   c.e_M = dwell.etilde_e_M;        // ẽ_e,M
-  c.ehat_T = dwell.etilde_r_I;     // ẽ_r,I, kept for reports (no exit threshold)
+  // No threshold (ehat_T stays 0): the explorer has no exit, its deadline comes from the reset error
+  // bound. ẽ_r,I is read from dwell.etilde_r_I (ExplorerDesign::WorstCaseResetError), the value of
+  // the condition's reset_bound_name.
   return c;
 }
 
@@ -104,13 +107,14 @@ ExplorerDesign::ExplorerDesign(const ExplorerDesignConfig& config)
             "predictor (5-49) with the heading measured, reset x_hat_xy <- x_hat_r,xy + (x_e - x_r)_xy at contact; "
             "deadline Remark 5.1 / (5-18) from the reset error",
             {"etilde_e_bound", "reset_error_bound", "deadline_s", "since_update_s", "updates", "theta_e", "x_e",
-             "y_e"}} {
+             "y_e"},
+            "update_events"} {
   // Theorem 5.4's gain rule (5-22) with V = ‖·‖, when e_e,M is given: λ_e^a of the controller on
   // the circle and the worst-case Δt_e^u (the reset error at ẽ_r,I) must admit e_e,M.
   const ExplorerBoundsConfig& b = config_.dwell;
   if (b.e_e_M > 0.0) {
     const double lambda = ConvergenceRate();
-    const double dt = MaxTimeBetweenUpdates(b.etilde_r_I);
+    const double dt = MaxTimeBetweenUpdates(WorstCaseResetError());
     const double gap = b.etilde_e_M - b.etilde_r_I;  // V_ẽ,M − V_r̃,I
     if (!(b.e_e_M - b.etilde_e_M > gap)) {
       throw std::invalid_argument(fmt::format(
@@ -135,11 +139,13 @@ ExplorerDesign::ExplorerDesign(const ExplorerDesignConfig& config)
   }
 }
 
-std::unique_ptr<DesignState> ExplorerDesign::MakeState() const {
-  auto s = std::make_unique<ExplorerState>();
-  Reset(0.0, Vec::Zero(3), *s);
-  return s;
+std::vector<RunCounter> ExplorerDesign::RunCounters(const DesignState& state) const {
+  const auto& s = static_cast<const ExplorerState&>(state);
+  return {{"updates", static_cast<double>(s.updates), true, ""},
+          {"worst_case_updates", static_cast<double>(s.worst_case_updates), true, ""}};
 }
+
+std::unique_ptr<DesignState> ExplorerDesign::MakeState() const { return MakeStateOf<ExplorerState>(*this); }
 
 void ExplorerDesign::Reset(double t0, const Vec& x_hat0, DesignState& state) const {
   auto& s = static_cast<ExplorerState&>(state);
@@ -200,7 +206,7 @@ void ExplorerDesign::Estimate(double t, const Vec& held_command, const Vec* /*od
     const bool from_relay = bound.has_value() && std::isfinite(*bound) && *bound >= 0.0;
     if (bound.has_value() && !from_relay) ++faults.invalid_ticks;  // a bound that is no bound: the worst case instead
     if (!from_relay) ++s.worst_case_updates;
-    s.reset_error_bound = from_relay ? *bound : config_.dwell.etilde_r_I;
+    s.reset_error_bound = from_relay ? *bound : WorstCaseResetError();
     s.max_dwell_s = MaxTimeBetweenUpdates(s.reset_error_bound);
   }
   // A contact (every tick reset) ended: its last update starts the budget to the next one.
