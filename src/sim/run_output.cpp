@@ -11,7 +11,6 @@
 #include <system_error>
 
 #include "dwell/sim/provenance.hpp"
-#include "dwell/supervisor/designs/explorer_design.hpp"
 
 namespace dwell::sim {
 
@@ -58,9 +57,7 @@ nlohmann::json DesignMetadata(const supervisor::Supervisor& supervisor) {
   if (!form.reset_bound_name.empty()) {
     // The explorer (thm5.2, rem5.1): no threshold; the worst-case reset error ẽ_r,I under its own name.
     metadata["bound_names"]["reset"] = std::string(form.reset_bound_name);
-    if (const auto* explorer = dynamic_cast<const supervisor::ExplorerDesign*>(&design)) {
-      metadata["reset_bound"] = explorer->WorstCaseResetError();
-    }
+    if (design.info().reset_bound) metadata["reset_bound"] = *design.info().reset_bound;
   }
   return metadata;
 }

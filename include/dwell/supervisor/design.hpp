@@ -25,6 +25,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,10 @@ struct DesignInfo {
   /// The run summary's object for Design::RunCounters (summary.json), e.g.
   /// "planner_events"; empty when the design keeps none.
   std::string run_counters_name = {};
+  /// The value of the condition's reset bound when it names one
+  /// (theory::OnlineForm::reset_bound_name: the explorer's ẽ_r,I), for the
+  /// run metadata; empty otherwise.
+  std::optional<double> reset_bound = std::nullopt;
 };
 
 /// A count or a total a design keeps over a run (e.g. how often chapter 2's

@@ -108,7 +108,8 @@ ExplorerDesign::ExplorerDesign(const ExplorerDesignConfig& config)
             "deadline Remark 5.1 / (5-18) from the reset error",
             {"etilde_e_bound", "reset_error_bound", "deadline_s", "since_update_s", "updates", "theta_e", "x_e",
              "y_e"},
-            "update_events"} {
+            "update_events",
+            config.dwell.etilde_r_I} {
   // Theorem 5.4's gain rule (5-22) with V = ‖·‖, when e_e,M is given: λ_e^a of the controller on
   // the circle and the worst-case Δt_e^u (the reset error at ẽ_r,I) must admit e_e,M.
   const ExplorerBoundsConfig& b = config_.dwell;
