@@ -169,8 +169,14 @@ SimulationResult Simulate(const SimulationConfig& config, const models::Drift& p
   bool have_velocity = false;
 
   long sensor_countdown = 1;  // tick 0 is sampled
+  long cancel_countdown = 1;  // tick 0 is polled
   for (std::int64_t k = 0; k <= ticks; ++k) {
     const double t = static_cast<double>(k) * T;
+    // Cancellation (SimulationConfig::cancel): polled every kCancelPollTicks ticks at the tick boundary.
+    if (--cancel_countdown == 0) {
+      cancel_countdown = kCancelPollTicks;
+      if (config.cancel != nullptr && config.cancel->load(std::memory_order_relaxed)) throw Cancelled(t);
+    }
     std::optional<Measurement> measurement;
     // Countdowns instead of k % period: an integer division per tick costs more than the rest of this loop's bookkeeping.
     if (--sensor_countdown == 0) {
@@ -267,8 +273,14 @@ SimulationResult Simulate(const SimulationConfig& config, UnicyclePlant& plant, 
   Divergence divergence;
 
   long sensor_countdown = 1;  // tick 0 is sampled
+  long cancel_countdown = 1;  // tick 0 is polled
   for (std::int64_t k = 0; k <= ticks; ++k) {
     const double t = static_cast<double>(k) * T;
+    // Cancellation (SimulationConfig::cancel): polled every kCancelPollTicks ticks at the tick boundary.
+    if (--cancel_countdown == 0) {
+      cancel_countdown = kCancelPollTicks;
+      if (config.cancel != nullptr && config.cancel->load(std::memory_order_relaxed)) throw Cancelled(t);
+    }
     std::optional<Measurement> measurement;
     if (--sensor_countdown == 0) {
       sensor_countdown = sensor_every;

@@ -25,6 +25,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -32,6 +34,7 @@
 #include <ostream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "dwell/error.hpp"
@@ -567,6 +570,59 @@ TEST(RunSize, GivenARunTooLarge_ThenSimulateThrowsInvalidParameterBeforeReservin
   } catch (const InvalidParameter& e) {
     EXPECT_NE(std::string(e.what()).find("GiB"), std::string::npos) << e.what();
   }
+}
+
+TEST(Cancellation, GivenACancelFlagThatStaysFalse_ThenTheRunIsByteIdenticalToOneWithoutIt) {
+  for (const char* name : {"ch3-sim", "ch4-reset", "ch2-certified"}) {
+    SCOPED_TRACE(name);
+    const scenario::Scenario plain = LoadScenario(name, {"duration_s=30", "seed=5"});
+    scenario::Scenario polled = plain;
+    const std::atomic<bool> never{false};
+    polled.simulation.cancel = &never;
+    const SimulationResult a = scenario::RunScenario(plain);
+    const SimulationResult b = scenario::RunScenario(polled);
+    ASSERT_GT(a.metrics.ticks, 2 * kCancelPollTicks);  // the flag was polled several times
+    EXPECT_EQ(TableToCsv(a.series), TableToCsv(b.series));
+    EXPECT_EQ(CyclesToCsv(a.cycles), CyclesToCsv(b.cycles));
+    EXPECT_EQ(MetricsToJson(a.metrics), MetricsToJson(b.metrics));
+  }
+}
+
+TEST(Cancellation, GivenASetFlag_ThenBothLoopsThrowCancelledAtTickZero) {
+  const std::atomic<bool> set{true};
+  for (const char* name : {"ch3-sim", "ch2-certified"}) {  // the holonomic and the unicycle loop
+    SCOPED_TRACE(name);
+    scenario::Scenario s = LoadScenario(name, {"duration_s=4"});
+    s.simulation.cancel = &set;
+    try {
+      (void)scenario::RunScenario(s);
+      ADD_FAILURE() << "expected Cancelled";
+    } catch (const Cancelled& e) {
+      EXPECT_EQ(std::string(e.what()), "simulation: cancelled at t = 0.000000 s");
+    }
+  }
+}
+
+TEST(Cancellation, GivenALongRun_WhenAnotherThreadSetsTheFlag_ThenTheRunStopsAtATickBoundarySoonAfter) {
+  // 1e4 s at 1 kHz is 1e7 ticks, far more than this test waits for.
+  scenario::Scenario s = LoadScenario("ch3-sim", {"duration_s=10000", "output.record_every=100000"});
+  std::atomic<bool> cancel{false};
+  s.simulation.cancel = &cancel;
+  std::thread setter([&cancel] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    cancel.store(true);
+  });
+  const auto start = std::chrono::steady_clock::now();
+  bool cancelled = false;
+  try {
+    (void)scenario::RunScenario(s);
+  } catch (const Cancelled&) {
+    cancelled = true;
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  setter.join();
+  EXPECT_TRUE(cancelled);
+  EXPECT_LT(wall_s, 5.0);
 }
 
 }  // namespace

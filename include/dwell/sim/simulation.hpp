@@ -14,9 +14,16 @@
 /// analysed, and SimulationResult::divergence says when and which signal.
 /// The size of a run (its ticks and the rows it keeps in memory) is checked
 /// before anything is reserved (Validate, CheckRunSize).
+///
+/// A caller that must be able to stop a long run (Ctrl-C in the Python
+/// package, a sweep cancelling its remaining samples) sets
+/// SimulationConfig::cancel: the loop polls the flag every kCancelPollTicks
+/// ticks and throws Cancelled at that tick boundary, returning nothing.
 
+#include <atomic>
 #include <cstdint>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -58,6 +65,11 @@ struct SimulationConfig {
   PlantSettings plant;
   int record_every = 1;           ///< keep one row in `record_every` ticks (metrics use all)
   std::uint64_t seed = 1;
+  /// Not a scenario key: when set, the run throws Cancelled at the first
+  /// tick boundary it polls (every kCancelPollTicks ticks, and tick 0) with
+  /// *cancel true. The caller owns the flag and keeps it alive for the run;
+  /// it never changes the arithmetic of a run that completes.
+  const std::atomic<bool>* cancel = nullptr;
   /// Empty when valid, else a one-line reason naming the field. Includes the
   /// number of ticks, duration_s / control_period_s <= kMaxTicks.
   std::string Validate() const;
@@ -73,6 +85,21 @@ inline constexpr double kMaxTicks = 1e9;
 inline constexpr double kMaxRunBytes = 4.0 * 1024 * 1024 * 1024;  // 4 GiB
 inline constexpr double kAnalysisBytesPerTick = 2 * sizeof(double) + 2;  ///< cycle_analysis.hpp's four arrays
 inline constexpr double kBytesPerRecordedValue = sizeof(double) + 14;   ///< the double and its CSV text
+
+/// Ticks between two polls of SimulationConfig::cancel (a countdown, as the
+/// sensor's): a relaxed atomic load every 1024 ticks, about every 10 ms of
+/// computing for the built-in scenarios.
+inline constexpr long kCancelPollTicks = 1024;
+
+/// Thrown by Simulate when SimulationConfig::cancel was set: the run stopped
+/// at a tick boundary and produced no result (and by whatever runs several,
+/// as RunSweep, with its own message).
+class Cancelled : public std::runtime_error {
+ public:
+  explicit Cancelled(double time_s)
+      : std::runtime_error("simulation: cancelled at t = " + std::to_string(time_s) + " s") {}
+  explicit Cancelled(const std::string& message) : std::runtime_error(message) {}
+};
 
 /// Empty when `config` (Validate) with a state of dimension `dim` keeps at
 /// most kMaxRunBytes in memory, else one line naming the key to change
