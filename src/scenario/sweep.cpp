@@ -60,12 +60,13 @@ void CheckSweep(const SweepSpec& spec) {
   (void)CheckScenario(spec);
 }
 
-SampleRow RunSample(const SweepSpec& spec, std::size_t index) {
+SampleRow RunSample(const SweepSpec& spec, std::size_t index, const std::atomic<bool>* cancel) {
   if (index >= SampleCount(spec)) {
     throw InvalidParameter("index", fmt::format("sample {} out of range: the sweep has {} samples", index, SampleCount(spec)));
   }
   Scenario s = LoadScenario(spec.scenario, SampleOverrides(spec, index));
   DropTimeSeries(s);
+  s.simulation.cancel = cancel;
   const sim::SimulationResult result = RunScenario(s);
   const sim::Metrics& m = result.metrics;
   SampleRow row;
@@ -131,13 +132,14 @@ SweepReport RunSweep(const SweepSpec& spec, const fs::path& directory, const Swe
     std::atomic<std::size_t> next{0};
     std::atomic<bool> stop{false};
     std::exception_ptr error;
+    const auto cancelled = [&] { return options.cancel != nullptr && options.cancel->load(); };
     const auto work = [&](std::size_t worker) {
-      while (!stop.load()) {
+      while (!stop.load() && !cancelled()) {
         const std::size_t k = next.fetch_add(1);
         if (k >= todo.size()) return;
         try {
           const auto t0 = std::chrono::steady_clock::now();
-          const SampleRow row = RunSample(spec, todo[k]);
+          const SampleRow row = RunSample(spec, todo[k], options.cancel);
           const Timing timing{std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), worker};
           std::string line = FormatRow(row);
           const std::lock_guard<std::mutex> guard(mutex);
@@ -161,7 +163,18 @@ SweepReport RunSweep(const SweepSpec& spec, const fs::path& directory, const Swe
     pool.reserve(workers);
     for (std::size_t w = 0; w < workers; ++w) pool.emplace_back(work, w);
     for (auto& t : pool) t.join();
-    if (error) std::rethrow_exception(error);
+    if (error) {
+      try {
+        std::rethrow_exception(error);
+      } catch (const sim::Cancelled&) {  // a sample stopped by options.cancel: reported for the sweep below
+      }
+    }
+    // Cancelled: the unfinished samples stay to do (the journal keeps the rest), nothing final is written.
+    if (cancelled() && progress.done < report.total) {
+      throw sim::Cancelled(fmt::format("sweep: cancelled with {} of {} samples done (kept in {}; the same call "
+                                       "resumes from them)",
+                                       progress.done, report.total, (directory / kJournal).string()));
+    }
   }
   report.summary = WriteFinalFiles(directory, spec, options.shard, journal);
   report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

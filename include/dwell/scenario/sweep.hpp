@@ -27,6 +27,7 @@
 /// Use RunScenario for one run with its time series; a sweep keeps only the
 /// metrics of each sample.
 
+#include <atomic>
 #include <cstddef>
 #include <filesystem>
 #include <functional>
@@ -40,8 +41,10 @@ namespace dwell::scenario {
 /// Runs sample `index` (< SampleCount(spec)): loads the scenario with
 /// SampleOverrides(spec, index) and simulates it. Pure: the same arguments
 /// give the same row on any thread, process or machine with the same build.
-/// Throws dwell::InvalidParameter for a bad scenario or override.
-SampleRow RunSample(const SweepSpec& spec, std::size_t index);
+/// Throws dwell::InvalidParameter for a bad scenario or override, and
+/// sim::Cancelled when `cancel` is given and becomes true while it runs
+/// (sim::SimulationConfig::cancel).
+SampleRow RunSample(const SweepSpec& spec, std::size_t index, const std::atomic<bool>* cancel = nullptr);
 
 /// ValidateSpec, then loads every grid point's scenario once and checks the
 /// size of its runs (sim::CheckRunSize, without a time series), as RunSweep
@@ -60,6 +63,11 @@ struct SweepOptions {
   /// Called after each finished sample (and once at the start), serialised;
   /// keep it cheap (the progress bar throttles its own redraws).
   std::function<void(const SweepProgress&)> on_progress;
+  /// When set and it becomes true, no further sample starts, the running ones
+  /// stop at their next poll (sim::SimulationConfig::cancel) and RunSweep
+  /// throws sim::Cancelled without writing the final files: the journal keeps
+  /// the samples that finished, so the next call resumes from them.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 struct SweepReport {
