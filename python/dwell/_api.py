@@ -172,7 +172,8 @@ class Scenario:
         return sup
 
     def run(self, *, check: bool = True) -> "Result":
-        """Simulates the scenario (the C++ RunScenario, GIL released).
+        """Simulates the scenario (the C++ RunScenario, GIL released; Ctrl-C raises KeyboardInterrupt
+        within 1024 ticks).
 
         A run that diverges (x, x_hat or v not finite) stops at that tick; it raises
         :class:`DivergedError` (holding the Result) unless ``check=False``, which returns it.

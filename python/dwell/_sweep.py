@@ -127,10 +127,30 @@ def make_spec(spec: Any) -> SweepSpec:
     return out
 
 
-def run_sample_line(index: int, spec: SweepSpec) -> tuple[int, str]:
+def run_sample_line(index: int, spec: SweepSpec, cancel: Any = None) -> tuple[int, str]:
     """One sample's CSV line (the Dask task; also usable with any executor). A SweepSpec pickles
-    itself (its C++ bindings), so a task carries the spec as it is."""
-    return index, _sw.format_row(_sw.run_sample(spec, index))
+    itself (its C++ bindings), so a task carries the spec as it is. `cancel`, a ``_dwell.sim.CancelToken``
+    (local threads only), stops the sample at its next tick boundary polled."""
+    return index, _sw.format_row(_sw.run_sample(spec, index, cancel))
+
+
+def _run_local(spec: SweepSpec, count: int, jobs: int) -> list[tuple[int, str]]:
+    """The samples on `jobs` threads sharing one CancelToken: on Ctrl-C (KeyboardInterrupt in this thread,
+    which Python delivers while it waits) or any error, the token stops the running samples at their next
+    tick boundary polled, the queued ones never start, and the exception propagates once they have stopped."""
+    cancel = _dwell.sim.CancelToken()
+    if jobs == 1 or count <= 1:
+        return [run_sample_line(i, spec, cancel) for i in range(count)]
+    pool = ThreadPoolExecutor(max_workers=min(jobs, count))
+    try:
+        futures = [pool.submit(run_sample_line, i, spec, cancel) for i in range(count)]
+        return [future.result() for future in futures]
+    except BaseException:
+        cancel.cancel()
+        pool.shutdown(wait=True, cancel_futures=True)  # the running samples raise RuntimeError (cancelled)
+        raise
+    finally:
+        pool.shutdown(wait=True)
 
 
 class SweepResult:
@@ -221,7 +241,9 @@ def sweep(spec: Any, client: Any = None, *, jobs: int | None = None) -> SweepRes
     RuntimeWarning names how many, as ``dwell sweep`` exits with code 4.
     Samples whose base limited a command (``result.limited``) and samples
     that never left F (``result.no_excursion``) get a RuntimeWarning too, as
-    ``dwell sweep`` prints a line for them.
+    ``dwell sweep`` prints a line for them. Ctrl-C on local threads raises
+    KeyboardInterrupt once the running samples have stopped at their next
+    tick boundary polled; the rest never start.
     """
     spec = make_spec(spec)
     _sw.check_spec(spec)
@@ -239,11 +261,7 @@ def sweep(spec: Any, client: Any = None, *, jobs: int | None = None) -> SweepRes
             jobs = os.cpu_count() or 1
         if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
             raise ValueError(f"sweep: jobs = {jobs!r}; expected an integer >= 1")
-        if jobs == 1 or count <= 1:
-            lines = [run_sample_line(i, spec) for i in range(count)]
-        else:
-            with ThreadPoolExecutor(max_workers=min(jobs, count)) as pool:
-                lines = list(pool.map(lambda i: run_sample_line(i, spec), range(count)))
+        lines = _run_local(spec, count, jobs)
     result = SweepResult(spec, list(lines))
     diverged = result.diverged
     if diverged:

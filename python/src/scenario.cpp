@@ -1,13 +1,15 @@
 /// include/dwell/scenario/scenario.hpp: load (built-in name, YAML file or
 /// text), override ("key=value" as `dwell run --set`), run, and write the run
 /// directory. Validation errors are the CLI's one-line messages, raised as
-/// _dwell.InvalidParameter (a ValueError).
+/// _dwell.InvalidParameter (a ValueError). Runs release the GIL and stop on
+/// Ctrl-C (KeyboardInterrupt) or a cancelled CancelToken (interrupt.hpp).
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "common.hpp"
+#include "interrupt.hpp"
 #include "dwell/scenario/output_directory.hpp"
 #include "dwell/scenario/scenario.hpp"
 #include "dwell/sim/run_output.hpp"
@@ -21,6 +23,15 @@ namespace {
 /// summary.json without its "files" entry: the run's metadata, status, provenance and "metrics".
 py::object Summary(const scenario::Scenario& s, const sim::SimulationResult& r) {
   return JsonToPython(sim::RunSummary(r, s.metadata, s.yaml));
+}
+
+/// RunScenario on a copy of `s` whose simulation polls the cancel flag (interrupt.hpp).
+sim::SimulationResult RunCancellable(const scenario::Scenario& s, CancelToken* cancel) {
+  return RunInterruptibly(cancel, [&s](const std::atomic<bool>* flag) {
+    scenario::Scenario polled = s;
+    polled.simulation.cancel = flag;
+    return scenario::RunScenario(polled);
+  });
 }
 
 }  // namespace
@@ -55,13 +66,9 @@ void InitScenario(py::module_& m) {
       .def(
           "make_supervisor", [](const Scenario& s) { return scenario::MakeSupervisor(s); },
           "A fresh Supervisor with this scenario's design (call reset(0, x_hat0) before stepping).")
-      .def(
-          "run",
-          [](const Scenario& s) {
-            py::gil_scoped_release release;
-            return scenario::RunScenario(s);
-          },
-          "Builds the supervisor and runs the simulation (RunScenario); the GIL is released.")
+      .def("run", &RunCancellable, "cancel"_a = py::none(),
+           "Builds the supervisor and runs the simulation (RunScenario); the GIL is released. Ctrl-C raises\n"
+           "KeyboardInterrupt, `cancel` (a sim.CancelToken) RuntimeError, at the next tick boundary polled.")
       .def("summary", &Summary, "result"_a, "summary.json's content (metadata and metrics) without 'files'.")
       .def(
           "write_run_directory",
@@ -95,13 +102,9 @@ void InitScenario(py::module_& m) {
         "('key=value' each, dotted keys, value parsed as YAML, as `dwell run --set`).");
   m.def("load_scenario", &scenario::LoadScenario, "name_or_path"_a, "overrides"_a = std::vector<std::string>{},
         "A built-in name or a path to a YAML file, with overrides as parse_scenario.");
-  m.def(
-      "run_scenario",
-      [](const Scenario& s) {
-        py::gil_scoped_release release;
-        return scenario::RunScenario(s);
-      },
-      "scenario"_a, "Builds the supervisor and runs the simulation; the GIL is released.");
+  m.def("run_scenario", &RunCancellable, "scenario"_a, "cancel"_a = py::none(),
+        "Builds the supervisor and runs the simulation; the GIL is released. Ctrl-C raises KeyboardInterrupt,\n"
+        "`cancel` (a sim.CancelToken) RuntimeError, at the next tick boundary polled.");
 }
 
 }  // namespace dwell::python

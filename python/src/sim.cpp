@@ -1,6 +1,7 @@
 /// include/dwell/sim/: the closed-loop configuration, its results (time series
 /// table, switching cycles, metrics) and the run-directory writers, as the
-/// CLI's `dwell run` produces them. Simulations release the GIL.
+/// CLI's `dwell run` produces them. Simulations release the GIL and stop on
+/// Ctrl-C (KeyboardInterrupt) or a cancelled CancelToken (interrupt.hpp).
 
 #include <cstdint>
 #include <filesystem>
@@ -10,6 +11,7 @@
 
 #include "common.hpp"
 #include "fields.hpp"
+#include "interrupt.hpp"
 #include "dwell/sim/disturbance.hpp"
 #include "dwell/sim/plant.hpp"
 #include "dwell/sim/run_output.hpp"
@@ -244,15 +246,29 @@ void InitSim(py::module_& m) {
   m.def("cycles_to_csv", &CyclesToCsv, "cycles"_a);
   m.def(
       "metrics_to_json", [](const Metrics& metrics) { return JsonToPython(MetricsToJson(metrics)); }, "metrics"_a);
+  py::class_<CancelToken>(m, "CancelToken",
+                          "A flag that stops the runs given it (simulate, run_scenario, run_sample, run_sweep) at\n"
+                          "their next tick boundary polled; Ctrl-C in the calling thread sets it too. One token\n"
+                          "shared by several runs (threads) cancels them all.")
+      .def(py::init<>())
+      .def("cancel", [](CancelToken& t) { t.flag.store(true); }, "Stops every run holding this token.")
+      .def_property_readonly("cancelled", [](const CancelToken& t) { return t.flag.load(); });
+  m.attr("CANCEL_POLL_TICKS") = kCancelPollTicks;
+
   m.def(
       "simulate",
       [](const SimulationConfig& config, const models::Drift& plant, const regions::Region& region,
-         supervisor::Supervisor& sup, const Vec& x0, const Vec& x_hat0) {
-        py::gil_scoped_release release;
-        return Simulate(config, plant, region, sup, x0, x_hat0);
+         supervisor::Supervisor& sup, const Vec& x0, const Vec& x_hat0, CancelToken* cancel) {
+        return RunInterruptibly(cancel, [&](const std::atomic<bool>* flag) {
+          SimulationConfig polled = config;
+          polled.cancel = flag;
+          return Simulate(polled, plant, region, sup, x0, x_hat0);
+        });
       },
-      "config"_a, "plant"_a, "region"_a, "supervisor"_a, "x0"_a, "x_hat0"_a,
-      "Runs the sampled-data closed loop from x(0) = x0 with the supervisor reset to x_hat(0) = x_hat0.");
+      "config"_a, "plant"_a, "region"_a, "supervisor"_a, "x0"_a, "x_hat0"_a, "cancel"_a = py::none(),
+      "Runs the sampled-data closed loop from x(0) = x0 with the supervisor reset to x_hat(0) = x_hat0.\n"
+      "GIL released; Ctrl-C raises KeyboardInterrupt, `cancel` (a CancelToken) RuntimeError, within\n"
+      "CANCEL_POLL_TICKS ticks.");
 }
 
 }  // namespace dwell::python

@@ -2,7 +2,8 @@
 /// function (spec, index) -> SampleRow and FormatRow is the one place a row
 /// becomes text, so the Python package builds the results table from
 /// run_sample + format_row on any executor (local threads, Dask workers) and
-/// gets the bytes `dwell sweep` writes. run_sample and run_sweep release the GIL.
+/// gets the bytes `dwell sweep` writes. run_sample and run_sweep release the GIL
+/// and stop on Ctrl-C (KeyboardInterrupt) or a cancelled CancelToken (interrupt.hpp).
 
 #include <filesystem>
 #include <string>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "common.hpp"
+#include "interrupt.hpp"
 #include "dwell/scenario/scenario.hpp"
 #include "dwell/scenario/sweep.hpp"
 
@@ -133,14 +135,15 @@ void InitSweep(py::module_& m) {
 
   m.def(
       "run_sample",
-      [](const SweepSpec& s, std::size_t index) {
+      [](const SweepSpec& s, std::size_t index, CancelToken* cancel) {
         RequireIndex(s, index);
-        py::gil_scoped_release release;
-        return RunSample(s, index);
+        return RunInterruptibly(cancel, [&](const std::atomic<bool>* flag) { return RunSample(s, index, flag); });
       },
-      "spec"_a, "index"_a,
+      "spec"_a, "index"_a, "cancel"_a = py::none(),
       "Runs sample `index`: loads the scenario with sample_overrides(spec, index) and simulates it. Pure:\n"
-      "same arguments, same row, on any thread, process or machine with the same build. GIL released.");
+      "same arguments, same row, on any thread, process or machine with the same build. GIL released;\n"
+      "Ctrl-C raises KeyboardInterrupt, `cancel` (a sim.CancelToken, shared by the samples of a sweep)\n"
+      "RuntimeError, at the next tick boundary polled.");
   m.def("format_header", py::overload_cast<const SweepSpec&>(&FormatHeader), "spec"_a,
         "results.csv header (no newline).");
   m.def("format_header", py::overload_cast<const std::vector<std::string>&>(&FormatHeader), "grid_keys"_a);
@@ -188,7 +191,7 @@ void InitSweep(py::module_& m) {
   m.def(
       "run_sweep",
       [](const SweepSpec& s, const std::string& directory, std::size_t jobs, const Shard& which,
-         const std::optional<py::function>& on_progress) {
+         const std::optional<py::function>& on_progress, CancelToken* cancel) {
         SweepOptions options;
         options.jobs = jobs;
         options.shard = which;
@@ -202,12 +205,17 @@ void InitSweep(py::module_& m) {
             (*held)(p);
           };
         }
-        py::gil_scoped_release release;
-        return RunSweep(s, std::filesystem::path(directory), options);
+        return RunInterruptibly(cancel, [&](const std::atomic<bool>* flag) {
+          options.cancel = flag;
+          return RunSweep(s, std::filesystem::path(directory), options);
+        });
       },
       "spec"_a, "directory"_a, "jobs"_a = 1, "shard"_a = Shard{}, "on_progress"_a = py::none(),
+      "cancel"_a = py::none(),
       "The C++ sweep engine (as `dwell sweep`): runs or resumes `shard` into `directory` on `jobs` threads\n"
-      "(results.csv, timings.csv, summary.json/.csv, sweep.json). GIL released.");
+      "(results.csv, timings.csv, summary.json/.csv, sweep.json). GIL released. Ctrl-C (KeyboardInterrupt)\n"
+      "or `cancel` (a sim.CancelToken; RuntimeError) starts no further sample and stops the running ones:\n"
+      "the journal keeps the finished samples, the same call resumes from them.");
   m.def(
       "merge_sweeps",
       [](const std::vector<std::string>& shards, const std::string& output) {

@@ -8,12 +8,16 @@ directory; tests that damage one work on a copy.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
+import signal
 import subprocess
 import sys
+import threading
+import time
 from pathlib import Path
-from typing import Callable, Dict, List, Optional
+from typing import Callable, Dict, Iterator, List, Optional
 
 import pytest
 
@@ -110,3 +114,19 @@ def report_env(extra_path: Optional[str] = None) -> Dict[str, str]:
     env["PYTHONPATH"] = os.pathsep.join(parts)
     env.pop("DWELL_REPORT_PROG", None)
     return env
+
+
+@contextlib.contextmanager
+def sigint_after(delay_s: float) -> Iterator[Dict[str, float]]:
+    """Sends SIGINT to this process (as Ctrl-C does) from a timer thread `delay_s` after entering; yields a dict
+    whose "elapsed_s" is set on leaving to the seconds from entering. The timer is joined on leaving, so a signal
+    never outlives the test that asked for it."""
+    timing: Dict[str, float] = {}
+    timer = threading.Timer(delay_s, os.kill, (os.getpid(), signal.SIGINT))
+    start = time.monotonic()
+    timer.start()
+    try:
+        yield timing
+    finally:
+        timing["elapsed_s"] = time.monotonic() - start
+        timer.join()

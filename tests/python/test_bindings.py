@@ -13,11 +13,13 @@ import math
 import os
 import pickle
 import subprocess
+import threading
+import time
 from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import find_binary
+from conftest import find_binary, sigint_after
 
 _dwell = pytest.importorskip("_dwell")
 api = pytest.importorskip("dwell._api")
@@ -301,6 +303,51 @@ def test_a_run_too_large_for_memory_raises_invalid_parameter_before_it_starts():
     for duration in (1e308, 5e6):  # too many ticks; too much memory
         with pytest.raises(api.InvalidParameter, match="duration_s"):
             api.run("ch4-reset", duration_s=duration)
+
+
+# 1e4 s of ch3-sim at 1 kHz: 1e7 ticks, many seconds of computing, far longer than the tests below wait.
+LONG_OVERRIDES, LONG_DURATION_S = ["output.record_every=100000"], 1e4
+
+
+def test_ctrl_c_during_a_run_raises_keyboard_interrupt_at_the_next_tick_polled():
+    # Before: SIGINT waited for the whole C++ call, then raised.
+    s = api.load("ch3-sim", LONG_OVERRIDES, duration_s=LONG_DURATION_S)
+    sup = s.make_supervisor()
+    cpp = s.cpp
+    for run in (s.run, lambda: _dwell.sim.simulate(cpp.simulation, cpp.plant, cpp.region, sup, cpp.x0, cpp.x_hat0)):
+        with pytest.raises(KeyboardInterrupt), sigint_after(0.5) as timing:
+            run()
+        assert 0.4 < timing["elapsed_s"] < 5.0
+    # Afterwards the module runs as before, the same run giving the same bytes.
+    short = api.load("ch3-sim", duration_s=2)
+    assert short.run().timeseries_csv() == short.run().timeseries_csv()
+
+
+def test_a_cancel_token_stops_every_run_it_is_given_with_runtime_error():
+    token = _dwell.sim.CancelToken()
+    assert not token.cancelled
+    token.cancel()
+    assert token.cancelled
+    s = api.load("ch3-sim", duration_s=2).cpp
+    with pytest.raises(RuntimeError, match=r"^simulation: cancelled at t = 0\.000000 s$"):  # tick 0 is polled
+        _dwell.scenario.run_scenario(s, token)
+    with pytest.raises(RuntimeError, match=r"^simulation: cancelled"):
+        s.run(cancel=token)
+    with pytest.raises(RuntimeError, match=r"^simulation: cancelled"):
+        _dwell.sim.simulate(s.simulation, s.plant, s.region, s.make_supervisor(), s.x0, s.x_hat0, cancel=token)
+    # Cancelled from another thread while it runs: it stops at a tick boundary after t = 0.
+    long = api.load("ch3-sim", LONG_OVERRIDES, duration_s=LONG_DURATION_S).cpp
+    token = _dwell.sim.CancelToken()
+    timer = threading.Timer(0.3, token.cancel)
+    start = time.monotonic()
+    timer.start()
+    try:
+        with pytest.raises(RuntimeError, match=r"^simulation: cancelled at t = [1-9]"):
+            _dwell.scenario.run_scenario(long, token)
+    finally:
+        timer.join()
+    assert time.monotonic() - start < 5.0
+    assert _dwell.sim.CANCEL_POLL_TICKS == 1024
 
 
 # ---------------------------------------------------------------------------

@@ -12,11 +12,12 @@ from __future__ import annotations
 import os
 import pickle
 import subprocess
+import threading
 from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import find_binary
+from conftest import find_binary, sigint_after
 
 _dwell = pytest.importorskip("_dwell")
 dsweep = pytest.importorskip("dwell._sweep")
@@ -234,6 +235,46 @@ def test_samples_that_never_left_F_are_listed_warned_about_and_counted():
     assert [p["no_excursion_samples"] for p in summary] == [2, 0]
     assert [p["samples_with_violations"] for p in summary] == [0, 0]  # clean by violations alone
     assert result.table.splitlines()[0].split(",")[4] == "excursions"
+
+
+def test_ctrl_c_during_a_local_sweep_stops_its_samples_and_raises_keyboard_interrupt():
+    # Each sample is 1e4 s of ch3-sim (1e7 ticks, many seconds); before, Ctrl-C waited for every sample.
+    spec = {"scenario": "ch3-sim", "samples": 6, "duration_s": 1e4}
+    for jobs in (1, 2):
+        threads = threading.active_count()
+        with pytest.raises(KeyboardInterrupt), sigint_after(0.5) as timing:
+            dsweep.sweep(spec, jobs=jobs)
+        assert 0.4 < timing["elapsed_s"] < 5.0, jobs
+        assert threading.active_count() == threads  # the pool's threads ended: no sample runs on
+
+
+def test_ctrl_c_during_run_sweep_writes_no_results_and_keeps_the_journal(tmp_path):
+    spec = dsweep.make_spec({"scenario": "ch3-sim", "samples": 4, "duration_s": 1e4})
+    directory = tmp_path / "sweep"
+    with pytest.raises(KeyboardInterrupt), sigint_after(0.5) as timing:
+        _dwell.sweep.run_sweep(spec, str(directory), 2)
+    assert timing["elapsed_s"] < 5.0
+    assert not (directory / "results.csv").exists() and not (directory / "summary.json").exists()
+    assert (directory / "results.partial.csv").read_text().splitlines() == [_dwell.sweep.format_header(spec)]
+
+
+def test_a_cancelled_run_sweep_starts_no_further_sample_and_resumes_from_those_done(tmp_path):
+    spec = dsweep.make_spec({"scenario": "ch3-sim", "samples": 12, "duration_s": 1})
+    token = _dwell.sim.CancelToken()
+
+    def cancel_after_three(progress):
+        if progress.done >= 3:
+            token.cancel()
+
+    with pytest.raises(RuntimeError, match=r"^sweep: cancelled with 3 of 12 samples done"):
+        _dwell.sweep.run_sweep(spec, str(tmp_path / "a"), 1, on_progress=cancel_after_three, cancel=token)
+    assert not (tmp_path / "a" / "results.csv").exists()
+    report = _dwell.sweep.run_sweep(spec, str(tmp_path / "a"), 1)
+    assert (report.resumed, report.computed) == (3, 9)
+    _dwell.sweep.run_sweep(spec, str(tmp_path / "b"), 2)
+    assert (tmp_path / "a" / "results.csv").read_bytes() == (tmp_path / "b" / "results.csv").read_bytes()
+    with pytest.raises(RuntimeError, match=r"^simulation: cancelled"):
+        _dwell.sweep.run_sample(spec, 0, token)
 
 
 def test_a_sweep_too_large_for_memory_raises_in_the_caller():
