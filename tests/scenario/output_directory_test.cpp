@@ -21,18 +21,14 @@
 #include <vector>
 
 #include "dwell/error.hpp"
+#include "../support/test_helpers.hpp"
 
 namespace dwell::scenario {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using dwell::testing::ReadFile;
 
 void WriteFile(const fs::path& path, const std::string& text) {
   fs::create_directories(path.parent_path());

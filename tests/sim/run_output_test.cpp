@@ -28,18 +28,14 @@
 
 #include "dwell/scenario/scenario.hpp"
 #include "dwell/sim/provenance.hpp"
+#include "../support/test_helpers.hpp"
 
 namespace dwell::sim {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using dwell::testing::ReadFile;
 
 /// A fresh directory under the system temporary directory, removed at the end.
 class TempDir {

@@ -1,11 +1,14 @@
 #pragma once
-// Small helpers shared by the unit tests: a Vec from a list of numbers, and
-// the key and one-line message of the InvalidParameter (or other exception)
-// an expression throws.
+// Small helpers shared by the unit tests: a Vec from a list of numbers, the
+// key and one-line message of the InvalidParameter (or other exception) an
+// expression throws, and a whole file as a string.
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <initializer_list>
+#include <sstream>
 #include <string>
 #include <utility>
 
@@ -13,6 +16,14 @@
 #include "dwell/math/vector.hpp"
 
 namespace dwell::testing {
+
+/// The bytes of the file at `path` ("" when it cannot be read).
+inline std::string ReadFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
 
 inline Vec MakeVec(std::initializer_list<double> values) {
   Vec v(static_cast<Eigen::Index>(values.size()));
