@@ -1,9 +1,12 @@
 # Chapter 2 inside Theorem 2.1's hypotheses (issue 12's ch2-certified): the unicycle of ch2-sim with gentler
 # gains, a base whose speed limit v_max = 0.8 m/s is the c of lambda_u = 2c + 1 (2-38) (dwell.lipschitz: auto)
 # and that the commands never reach, a disturbance of 0.05 m/s (d_bar = 0.05: eps = d_bar^2 / 2), and a path
-# that swerves four times so that the landmark, 14 m ahead, leaves the camera's view for about 2 s each time,
-# inside the 2.66 s of (2-36). docs/VALIDATION.md: 1000 seeds, 0 violations; a narrower camera (0.9 rad) makes
-# every loss late (the negative control).
+# that swerves four times so that the landmark, 14 m ahead, leaves the camera's view for 1.7-2.1 s each time,
+# inside the 2.67 s of (2-36) that the run computes from its measured V_sigma(t_u) (about 2e-5). The check at
+# load assumes the worst case V_sigma(t_u) = V_T = 0.005, whose (2-36) is 1.74 s: it reports 3 of 4 losses over
+# (`--check-only` exits 5); `--set dwell.V_T=0.0016` certifies all four at load (docs/FIDELITY.md).
+# docs/VALIDATION.md: 1000 seeds, 0 violations; a narrower camera (0.9 rad) makes every loss late (the negative
+# control).
 name: ch2-certified
 description: "Chapter 2 within Theorem 2.1: a base under its speed limit, d_bar = 0.05, four short losses of the landmark"
 design: chapter2
