@@ -67,6 +67,10 @@ constexpr std::array<std::string_view, 7> kRunEntries = {"summary.json", "timese
                                                          "scenario.yaml", "relay_excursions.csv", "report.html",
                                                          "figures"};
 
+/// Of those, the files a sweep never writes: their presence marks a run's directory.
+constexpr std::array<std::string_view, 4> kRunOnlyEntries = {"timeseries.csv", "cycles.csv", "scenario.yaml",
+                                                             "relay_excursions.csv"};
+
 bool IsRunEntry(const std::string& name) {
   if (name.find(".tmp-") != std::string::npos || name.starts_with(".write-check-")) return true;  // temporaries
   return std::find(kRunEntries.begin(), kRunEntries.end(), name) != kRunEntries.end();
@@ -78,6 +82,22 @@ bool IsPrefixAndPid(const std::string& name, const std::string& prefix) {
   return std::all_of(name.begin() + static_cast<std::ptrdiff_t>(prefix.size()), name.end(),
                      [](char c) { return c >= '0' && c <= '9'; });
 }
+
+}  // namespace
+
+void CheckNotARunDirectory(const fs::path& directory, const std::string& kind) {
+  std::error_code ec;
+  if (!fs::is_directory(directory, ec)) return;
+  for (const std::string_view name : kRunOnlyEntries) {
+    if (!fs::exists(directory / name, ec)) continue;
+    throw InvalidParameter("-o", fmt::format("-o {}: holds {}, an earlier run's; a {} there would mix its files with "
+                                             "the run's: expected a new or empty directory or a sweep's (nothing was "
+                                             "changed)",
+                                             directory.string(), name, kind));
+  }
+}
+
+namespace {
 
 bool SyncDirectory(const fs::path& directory) {
   const int fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);

@@ -73,7 +73,10 @@ std::string TimingsText(const Journal& journal) {
   return text;
 }
 
-void CheckOutputPath(const fs::path& directory) { CheckOutputLocation(directory, "sweep directory"); }
+void CheckOutputPath(const fs::path& directory) {
+  CheckOutputLocation(directory, "sweep directory");
+  CheckNotARunDirectory(directory, "sweep");
+}
 
 void CheckSweepFormat(const fs::path& file, const nlohmann::json& stored, const std::string& key) {
   const std::string format = stored.is_object() ? stored.value("format", "") : "";

@@ -49,7 +49,8 @@ std::string TimingsText(const Journal& journal);
 
 /// Throws InvalidParameter("-o") unless `directory` is a directory or a path
 /// where one can be made: not empty, and neither it nor the nearest existing
-/// path above it is a file.
+/// path above it is a file; and, existing, it holds no file only a run writes
+/// (CheckNotARunDirectory).
 void CheckOutputPath(const std::filesystem::path& directory);
 
 /// Throws InvalidParameter (key `key`) unless `stored` (the sweep.json `file`)

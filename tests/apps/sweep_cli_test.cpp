@@ -165,6 +165,26 @@ TEST(DwellSweep, OutputThatIsAFileOrEmptyIsAUsageError) {
   EXPECT_EQ(Slurp(file), "keep me\n");
 }
 
+// Before: a sweep into a run's directory wrote its summary.json over the
+// run's and left the two mixed, exit 0.
+TEST(DwellSweep, ARunsDirectoryIsAUsageErrorAndLeftAsItWas) {
+  for (const std::string run_file : {"timeseries.csv", "cycles.csv", "scenario.yaml", "relay_excursions.csv"}) {
+    const fs::path dir = ScratchDir("run-" + run_file);
+    fs::create_directories(dir);
+    std::ofstream(dir / "summary.json") << "{\"the run's\": true}\n";
+    std::ofstream(dir / run_file) << "the run's\n";
+    const auto before = Snapshot(dir);
+    const Result r = RunBinary(Small({"-n", "1", "-o", dir.string()}));
+    ExpectUsageError(r, "-o " + dir.string() + ": holds " + run_file + ", an earlier run's", run_file);
+    EXPECT_EQ(Snapshot(dir), before) << run_file;
+    EXPECT_FALSE(fs::exists(dir / "sweep.lock")) << run_file;
+    // --merge checks its -o the same way, before it reads the shards.
+    const Result merge = RunBinary({"--merge", ScratchRoot().string(), "-o", dir.string()});
+    ExpectUsageError(merge, "-o " + dir.string() + ": holds " + run_file, "--merge " + run_file);
+    EXPECT_EQ(Snapshot(dir), before) << run_file;
+  }
+}
+
 TEST(DwellSweep, MergeRefusesAnotherSweepAndItsOwnInputs) {
   const fs::path s1 = ScratchDir("s1"), s2 = ScratchDir("s2"), other = ScratchDir("other"), merged = ScratchDir("m");
   ASSERT_EQ(RunBinary(Small({"-n", "2", "--shard", "1/2", "-o", s1.string()})).code, 0);

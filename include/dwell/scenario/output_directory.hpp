@@ -20,6 +20,13 @@ namespace dwell::scenario {
 /// names it in the message ("run directory", "sweep directory").
 void CheckOutputLocation(const std::filesystem::path& directory, const std::string& kind);
 
+/// Throws InvalidParameter("-o", "-o DIR: holds NAME, an earlier run's ...")
+/// when an existing `directory` holds a file that only a run writes
+/// (timeseries.csv, cycles.csv, scenario.yaml, relay_excursions.csv): a sweep
+/// there would write its summary.json over the run's and mix the two. Creates
+/// nothing; a missing directory passes.
+void CheckNotARunDirectory(const std::filesystem::path& directory, const std::string& kind);
+
 /// CheckOutputLocation, then creates `directory` (and its parents) and checks
 /// that a file can be created in it (a probe file, removed at once). Throws
 /// InvalidParameter("-o", "-o PATH: cannot create ... (reason)") otherwise.
