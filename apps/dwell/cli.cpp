@@ -4,8 +4,12 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <signal.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <ostream>
 #include <stdexcept>
@@ -33,6 +37,44 @@ const CLI::Validator& DecimalInteger() {
       "");
   return validator;
 }
+
+namespace {
+
+// Written by the signal handler: a lock-free atomic and a sig_atomic_t are what it may touch.
+std::atomic<bool> g_interrupted{false};
+volatile std::sig_atomic_t g_signal = 0;
+static_assert(std::atomic<bool>::is_always_lock_free);
+
+extern "C" void OnInterrupt(int signal) {
+  g_signal = signal;
+  g_interrupted.store(true, std::memory_order_relaxed);
+}
+
+struct sigaction g_previous_int {}, g_previous_term {};
+
+}  // namespace
+
+InterruptScope::InterruptScope() {
+  g_interrupted.store(false);
+  g_signal = 0;
+  struct sigaction action {};
+  action.sa_handler = OnInterrupt;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESETHAND;  // one-shot: the next signal takes the default action (stop at once)
+  ::sigaction(SIGINT, &action, &g_previous_int);
+  ::sigaction(SIGTERM, &action, &g_previous_term);
+}
+
+InterruptScope::~InterruptScope() {
+  ::sigaction(SIGINT, &g_previous_int, nullptr);
+  ::sigaction(SIGTERM, &g_previous_term, nullptr);
+}
+
+const std::atomic<bool>* InterruptScope::flag() const { return &g_interrupted; }
+
+int InterruptScope::ExitCode() const { return 128 + (g_signal != 0 ? static_cast<int>(g_signal) : SIGINT); }
+
+std::string InterruptScope::SignalName() const { return g_signal == SIGTERM ? "SIGTERM" : "SIGINT"; }
 
 namespace {
 

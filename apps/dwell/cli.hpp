@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <atomic>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -23,6 +24,25 @@ enum ExitCode : int {
   /// `run --check-only` (chapter 2): a predicted loss of the landmark along the nominal path lasts longer than
   /// Theorem 2.1's worst-case maximum loss dwell (2-36) (scenario/visibility_check.hpp)
   kLossOverBudget = 5,
+};
+
+/// Ctrl-C (SIGINT) or SIGTERM while a simulation runs. In scope, the first
+/// signal sets flag(), which the simulation polls (sim::SimulationConfig::cancel,
+/// every kCancelPollTicks ticks) and a sweep reads before each sample: the work
+/// stops with sim::Cancelled, the command cleans up (a run's staging directory;
+/// a sweep keeps its finished samples for the same call to resume) and exits
+/// ExitCode(), 128 + the signal as shells do. The handler is one-shot: a second
+/// signal stops the process at once. Out of scope the previous handlers are back.
+class InterruptScope {
+ public:
+  InterruptScope();
+  ~InterruptScope();
+  InterruptScope(const InterruptScope&) = delete;
+  InterruptScope& operator=(const InterruptScope&) = delete;
+
+  const std::atomic<bool>* flag() const;
+  int ExitCode() const;            ///< 130 after SIGINT, 143 after SIGTERM
+  std::string SignalName() const;  ///< "SIGINT" or "SIGTERM"
 };
 
 /// The transform of every seed and count option (--seed, --samples, --jobs):

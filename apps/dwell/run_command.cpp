@@ -15,6 +15,7 @@
 #include "dwell/scenario/scenario.hpp"
 #include "dwell/scenario/visibility_check.hpp"
 #include "dwell/sim/run_output.hpp"
+#include "dwell/sim/simulation.hpp"
 
 namespace dwell::cli {
 namespace {
@@ -137,7 +138,7 @@ std::function<int()> AddRunCommand(CLI::App& app, std::ostream& out, std::ostrea
     std::vector<std::string> overrides = o->overrides;
     if (o->seed) overrides.push_back(fmt::format("seed={}", *o->seed));
     if (o->duration_s) overrides.push_back(fmt::format("duration_s={}", *o->duration_s));
-    const scenario::Scenario s = scenario::LoadScenario(o->scenario, overrides);
+    scenario::Scenario s = scenario::LoadScenario(o->scenario, overrides);
     // Chapter 2: the nominal path's visibility against Theorem 2.1, before anything is simulated or created.
     const std::optional<scenario::VisibilityCheck> visibility = scenario::CheckVisibility(s);
     if (o->check_only) {
@@ -159,9 +160,23 @@ std::function<int()> AddRunCommand(CLI::App& app, std::ostream& out, std::ostrea
     // Checked, locked and staged before the simulation, not after it: the run is
     // written beside `dir` and swapped in whole, so a rerun that is killed or
     // fails leaves the earlier run, and a second run into `dir` meanwhile is refused.
+    // Ctrl-C (or SIGTERM) from here to the end of the simulation stops it at its
+    // next poll; the staging directory goes with `staged`. Installed before the
+    // staging directory exists, so that a signal while it is there is never the default kill.
+    std::optional<InterruptScope> interrupt(std::in_place);
+    s.simulation.cancel = interrupt->flag();
     scenario::StagedRunDirectory staged(dir, "run directory");
     if (visibility && !o->quiet) out << scenario::FormatVisibilityCheck(*visibility);
-    const sim::SimulationResult result = scenario::RunScenario(s);
+    sim::SimulationResult result;
+    try {
+      result = scenario::RunScenario(s);
+    } catch (const sim::Cancelled& e) {
+      err << fmt::format("dwell: interrupted by {}: {}; nothing was written to {} (an earlier run there is as it "
+                         "was)\n",
+                         interrupt->SignalName(), e.what(), dir);
+      return interrupt->ExitCode();
+    }
+    interrupt.reset();  // writing is not polled: a signal now takes its default action
     sim::WriteRunDirectory(staged.staging(), result, s.metadata, s.yaml);
     staged.Commit();
     if (o->quiet) {

@@ -18,6 +18,7 @@
 
 #include "cli.hpp"
 #include "dwell/error.hpp"
+#include "dwell/sim/simulation.hpp"
 #include "dwell/scenario/sweep.hpp"
 
 namespace dwell::cli {
@@ -216,11 +217,21 @@ std::function<int()> AddSweepCommand(CLI::App& app, std::ostream& out, std::ostr
       options.on_progress = [progress](const scenario::SweepProgress& p) { progress->Update(p); };
     }
     scenario::SweepReport report;
-    try {
-      report = scenario::RunSweep(spec, o->output, options);
-    } catch (...) {
-      if (progress) progress->Finish();
-      throw;
+    {
+      // Ctrl-C: no sample starts after it, the running ones stop at their next
+      // poll, and the finished ones stay in the journal for the same call to resume.
+      const InterruptScope interrupt;
+      options.cancel = interrupt.flag();
+      try {
+        report = scenario::RunSweep(spec, o->output, options);
+      } catch (const sim::Cancelled& e) {
+        if (progress) progress->Finish();
+        err << fmt::format("dwell: interrupted by {}: {}\n", interrupt.SignalName(), e.what());
+        return interrupt.ExitCode();
+      } catch (...) {
+        if (progress) progress->Finish();
+        throw;
+      }
     }
     if (progress) progress->Finish();
     if (o->quiet) {

@@ -380,7 +380,7 @@ std::vector<std::string> Names(const fs::path& dir) {
 }
 
 /// Starts the binary with `args` in the background (stdout and stderr to /dev/null); returns its pid.
-pid_t SpawnBinary(const std::vector<std::string>& args) {
+pid_t SpawnBinary(const std::vector<std::string>& args, const fs::path& stderr_file = "/dev/null") {
   std::vector<std::string> argv = {DWELL_BINARY};
   argv.insert(argv.end(), args.begin(), args.end());
   std::vector<char*> pointers;
@@ -389,7 +389,7 @@ pid_t SpawnBinary(const std::vector<std::string>& args) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, stderr_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   pid_t pid = -1;
   const int spawned = ::posix_spawn(&pid, DWELL_BINARY, &actions, nullptr, pointers.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
@@ -460,6 +460,41 @@ TEST(DwellRun, ARerunThatFailsToWriteOrIsKilledLeavesTheEarlierRunWhole) {
   ASSERT_EQ(next.code, 0) << next.err;
   EXPECT_TRUE(SameRun(refs / "seed2", dir));
   EXPECT_EQ(Names(root), std::vector<std::string>{"run"});
+}
+
+// Before: Ctrl-C killed the run where it stood, leaving its staging directory
+// beside -o until the next run, with no word of what happened.
+TEST(DwellRun, CtrlCOrSigtermStopsTheSimulationSaysSoAndLeavesTheEarlierRunWhole) {
+  const fs::path root = ScratchDir("interrupt");
+  const fs::path refs = ScratchDir("interrupt-refs");
+  const auto run = [](const fs::path& dir) {
+    return RunBinary({"run", "ch4-reset", "--duration", "5", "--no-report", "-q", "-o", dir.string()});
+  };
+  ASSERT_EQ(run(refs / "earlier").code, 0);
+  const fs::path dir = root / "run";
+  ASSERT_EQ(run(dir).code, 0);
+  for (const auto& [signal, name] : {std::pair{SIGINT, "SIGINT"}, std::pair{SIGTERM, "SIGTERM"}}) {
+    const fs::path err = ScratchDir("interrupt-stderr.txt");
+    // Long enough never to end before the signal (2 · 10^7 ticks, about a second of the release build).
+    const pid_t pid = SpawnBinary({"run", "ch4-reset", "--duration", "20000", "--set", "output.record_every=100",
+                                   "--no-report", "-q", "-o", dir.string()},
+                                  err);
+    ASSERT_GT(pid, 0);
+    const fs::path staging = root / fmt::format(".run.tmp-{}", static_cast<long>(pid));
+    ASSERT_TRUE(WaitFor(pid, [&] { return fs::is_directory(staging); })) << name;
+    ::kill(pid, signal);
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFEXITED(status)) << name << " killed the process (status " << status << ")";
+    EXPECT_EQ(WEXITSTATUS(status), 128 + signal) << name;
+    const std::string message = Slurp(err);
+    EXPECT_EQ(Lines(message), 1u) << message;
+    EXPECT_EQ(message.rfind(fmt::format("dwell: interrupted by {}: simulation: cancelled at t = ", name), 0), 0u)
+        << message;
+    EXPECT_NE(message.find("nothing was written to " + dir.string()), std::string::npos) << message;
+    EXPECT_TRUE(SameRun(refs / "earlier", dir)) << name;
+    EXPECT_EQ(Names(root), std::vector<std::string>{"run"}) << name;  // no staging directory left
+  }
 }
 
 TEST(DwellRun, ARerunWithoutTheReportLeavesNoFigureOfTheEarlierRun) {

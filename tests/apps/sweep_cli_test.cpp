@@ -2,17 +2,22 @@
 // output directories are one line on stderr with exit code 2 and write
 // nothing; --merge never replaces another sweep or one of its own inputs.
 #include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace {
@@ -62,6 +67,22 @@ Result RunBinary(const std::vector<std::string>& args, const fs::path& cwd = {})
   while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
   const int status = ::pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, Slurp(err_file)};
+}
+
+/// Starts the binary's `sweep` with `args`, stdout to /dev/null and stderr to `stderr_file`; the child's pid.
+pid_t SpawnSweep(const std::vector<std::string>& args, const fs::path& stderr_file) {
+  const pid_t pid = ::fork();
+  if (pid != 0) return pid;
+  std::vector<std::string> argv = {DWELL_BINARY, "sweep"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  std::vector<char*> pointers;
+  for (auto& a : argv) pointers.push_back(a.data());
+  pointers.push_back(nullptr);
+  const int out = ::open("/dev/null", O_WRONLY);
+  const int err = ::open(stderr_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (out < 0 || err < 0 || ::dup2(out, STDOUT_FILENO) < 0 || ::dup2(err, STDERR_FILENO) < 0) ::_exit(127);
+  ::execv(DWELL_BINARY, pointers.data());
+  ::_exit(127);
 }
 
 std::size_t Lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
@@ -183,6 +204,42 @@ TEST(DwellSweep, ARunsDirectoryIsAUsageErrorAndLeftAsItWas) {
     ExpectUsageError(merge, "-o " + dir.string() + ": holds " + run_file, "--merge " + run_file);
     EXPECT_EQ(Snapshot(dir), before) << run_file;
   }
+}
+
+// Before: Ctrl-C killed the sweep with no word; the journal kept the finished samples all the same.
+TEST(DwellSweep, CtrlCStopsTheSweepSaysHowFarItGotAndTheSameCallResumes) {
+  const fs::path dir = ScratchDir("interrupted");
+  const fs::path err = ScratchRoot() / "interrupted-stderr.txt";
+  const std::vector<std::string> args = {"ch4-reset", "--duration", "1000", "-n", "4", "-j", "1", "-q", "-o", dir.string()};
+  const pid_t pid = SpawnSweep(args, err);
+  ASSERT_GT(pid, 0);
+  // Once the first sample is in the journal (its header and one row), while the second runs.
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (Lines(Slurp(dir / "results.partial.csv")) < 2 && std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "SIGINT killed the process (status " << status << ")";
+  const std::string message = Slurp(err);
+  if (WEXITSTATUS(status) == 0) GTEST_SKIP() << "the sweep ended before the signal";
+  EXPECT_EQ(WEXITSTATUS(status), 130) << message;
+  EXPECT_EQ(Lines(message), 1u) << message;
+  EXPECT_EQ(message.rfind("dwell: interrupted by SIGINT: sweep: cancelled with ", 0), 0u) << message;
+  EXPECT_NE(message.find(" of 4 samples done"), std::string::npos) << message;
+  EXPECT_FALSE(fs::exists(dir / "results.csv"));  // nothing final written
+  // The same call, without -q to read the counts: the finished samples are resumed, the rest run.
+  std::vector<std::string> again = args;
+  again.erase(std::find(again.begin(), again.end(), "-q"));
+  const Result r = RunBinary(again);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::smatch counts;
+  ASSERT_TRUE(std::regex_search(r.out, counts, std::regex(R"(4 samples \(shard 1/1\): (\d+) run, (\d+) resumed)")))
+      << r.out;
+  EXPECT_GE(std::stoi(counts[2]), 1) << r.out;
+  EXPECT_EQ(std::stoi(counts[1]) + std::stoi(counts[2]), 4) << r.out;
+  EXPECT_TRUE(fs::exists(dir / "results.csv"));
 }
 
 TEST(DwellSweep, MergeRefusesAnotherSweepAndItsOwnInputs) {
