@@ -24,6 +24,7 @@ enum ExitCode : int {
   /// `run --check-only` (chapter 2): a predicted loss of the landmark along the nominal path lasts longer than
   /// Theorem 2.1's worst-case maximum loss dwell (2-36) (scenario/visibility_check.hpp)
   kLossOverBudget = 5,
+  // 128 + signal (130 SIGINT, 143 SIGTERM): interrupted while simulating (InterruptScope::ExitCode)
 };
 
 /// Ctrl-C (SIGINT) or SIGTERM while a simulation runs. In scope, the first
