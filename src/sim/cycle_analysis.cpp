@@ -1,17 +1,89 @@
 #include "dwell/sim/cycle_analysis.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <stdexcept>
 
 namespace dwell::sim {
 
+std::size_t CycleAnalysis::RetainedTicks(double control_period_s, double feedback_timeout_s,
+                                         std::int64_t expected_ticks) {
+  // The horizon: a plan's window begins at most a feedback timeout and a tick
+  // before the plan (its start, less the detection lag), and a t_u lies at
+  // most that far back; eight lags, and never less than kRetainedSeconds.
+  const double lag = std::max(0.0, feedback_timeout_s) + control_period_s;
+  const double seconds = std::max(kRetainedSeconds, 8.0 * lag);
+  const double wanted = std::min(std::ceil(seconds / control_period_s) + 2.0,
+                                 static_cast<double>(std::max<std::int64_t>(expected_ticks, 1)));
+  return std::bit_ceil(static_cast<std::size_t>(std::max(1.0, wanted)));
+}
+
 CycleAnalysis::CycleAnalysis(const DesignFacts& facts, double control_period_s, std::int64_t expected_ticks)
     : facts_(facts), T_(control_period_s) {
-  const auto n = static_cast<std::size_t>(expected_ticks > 0 ? expected_ticks : 0);
-  tick_value_at_exit_.reserve(n);
-  tick_bounded_.reserve(n);
-  tick_outside_.reserve(n);
-  tick_on_path_.reserve(n);
+  ring_.resize(RetainedTicks(control_period_s, facts.feedback_timeout_s, expected_ticks));
+  ring_ticks_ = static_cast<std::int64_t>(ring_.size());
+  mask_ = ring_.size() - 1;
+}
+
+std::int64_t CycleAnalysis::TickOf(double time_s) const {
+  return std::max<std::int64_t>(static_cast<std::int64_t>(std::ceil(time_s / T_ - 1e-9)), 0);
+}
+
+void CycleAnalysis::FoldOldest() {
+  ResolvePendingLoss();
+  const TickValues& tick = RetainedTick(next_fold_);
+  if (!windows_.empty() && next_fold_ >= windows_.back().begin_tick) {
+    windows_.back().Fold(tick, T_, facts_.upper_bound);
+  }
+  ++next_fold_;
+}
+
+void CycleAnalysis::ResolvePendingLoss() {
+  if (pending_loss_tick_ < 0 || pending_loss_tick_ >= ticks_) return;
+  loss_values_.back() = RetainedTick(pending_loss_tick_).value_at_exit;
+  pending_loss_tick_ = -1;
+}
+
+void CycleAnalysis::AddPlan(const PlannedExcursion& plan) {
+  // Window [start − lag, next start − lag): the supervisor detects a loss at
+  // most one feedback timeout plus a tick after its t_u.
+  const double lag = facts_.feedback_timeout_s + T_;
+  const std::int64_t begin = TickOf(std::max(0.0, plan.start_s - lag));
+  if (begin < next_fold_) {
+    throw std::logic_error(fmt::format(
+        "cycle analysis: the excursion planned by t = {} s began at {} s, its window at tick {}, before the ticks "
+        "it keeps (from tick {}): plans must come in order and within {} s of their start",
+        static_cast<double>(ticks_) * T_, plan.start_s, begin, next_fold_,
+        static_cast<double>(ring_ticks_) * T_));
+  }
+  // The open window ends where this one begins: its ticks before `begin` are folded now.
+  for (; next_fold_ < begin; ++next_fold_) {
+    if (!windows_.empty() && next_fold_ >= windows_.back().begin_tick) {
+      windows_.back().Fold(RetainedTick(next_fold_), T_, facts_.upper_bound);
+    }
+  }
+  plans_.push_back(plan);
+  windows_.push_back({begin});
+}
+
+void CycleAnalysis::AddFeedbackLoss(double t_u_s) {
+  ResolvePendingLoss();
+  const std::int64_t k = TickOf(t_u_s);
+  if (k < ticks_ - ring_ticks_) {
+    throw std::logic_error(fmt::format("cycle analysis: the loss of feedback found at t = {} s has t_u = {} s, older "
+                                       "than the {} s of ticks it keeps",
+                                       static_cast<double>(ticks_) * T_, t_u_s, static_cast<double>(ring_ticks_) * T_));
+  }
+  feedback_losses_.push_back(t_u_s);
+  loss_values_.push_back(0.0);
+  if (k < ticks_) {
+    loss_values_.back() = RetainedTick(k).value_at_exit;
+  } else {
+    pending_loss_tick_ = k;  // t_u at this tick or later (no feedback timeout): read once it is added
+  }
 }
 
 CycleReport CycleAnalysis::Finish() const {
@@ -22,9 +94,9 @@ CycleReport CycleAnalysis::Finish() const {
   m.threshold = facts_.threshold;
   m.crossing_overflow = crossing_overflow_;
   m.peak_V = peak_V_;
-  if (tick_bounded_.empty()) return report;
+  if (ticks_ == 0) return report;
   const double T = T_;
-  const auto ticks = static_cast<std::int64_t>(tick_bounded_.size()) - 1;  // index of the last tick
+  const std::int64_t ticks = ticks_ - 1;  // index of the last tick
 
   const auto rms = [](const PeakRms& acc, std::int64_t n) {
     return n > 0 ? std::sqrt(acc.sum_sq / static_cast<double>(n)) : 0.0;
@@ -35,6 +107,16 @@ CycleReport CycleAnalysis::Finish() const {
   m.peak_e_hat = e_hat_.peak, m.rms_e_hat = rms(e_hat_, m.ticks);
   m.peak_e_tilde = e_tilde_.peak, m.rms_e_tilde = rms(e_tilde_, m.ticks);
   m.peak_z = z_.peak, m.rms_z = rms(z_, m.ticks);
+
+  // The open window takes the ticks still in the ring; a loss still pending reads its tick.
+  std::vector<WindowTicks> windows = windows_;
+  for (std::int64_t k = next_fold_; k < ticks_; ++k) {
+    if (!windows.empty() && k >= windows.back().begin_tick) windows.back().Fold(RetainedTick(k), T, m.upper_bound);
+  }
+  std::vector<double> loss_values = loss_values_;
+  if (pending_loss_tick_ >= 0) {
+    loss_values.back() = RetainedTick(std::min(pending_loss_tick_, ticks)).value_at_exit;
+  }
 
   // Physical spells outside F: [exit, entry) from the localised crossings.
   struct Spell {
@@ -48,9 +130,6 @@ CycleReport CycleAnalysis::Finish() const {
       spells.back().entry_s = c.time_s;
     }
   }
-  const auto tick_of = [&](double time_s) {
-    return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::ceil(time_s / T - 1e-9)), 0, ticks);
-  };
   // A cycle is one planned excursion, matched within its window (from its
   // start, less the supervisor's detection lag, to the next start). Its exit
   // is the supervisor's t_u, the first loss of feedback in the window; its
@@ -79,7 +158,7 @@ CycleReport CycleAnalysis::Finish() const {
     if (t_u != feedback_losses_.end()) {
       c.exit_s = *t_u;
       // V_σ(z(t_u)) of (3-17), against V_T (2-34) (‖ê(t_u)‖ against ê_T in ch. 4).
-      c.value_at_exit = tick_value_at_exit_[static_cast<std::size_t>(tick_of(*t_u))];
+      c.value_at_exit = loss_values[static_cast<std::size_t>(t_u - feedback_losses_.begin())];
       c.threshold_violated = facts_.check_threshold && c.value_at_exit > m.threshold * (1.0 + 1e-9);
     }
     const double deadline = c.excursion_start_s + c.planned_max_dwell_s;
@@ -88,18 +167,11 @@ CycleReport CycleAnalysis::Finish() const {
       c.actual_outside_s = best->entry_s < 0.0 || c.exit_s < 0.0 ? 0.0 : best->entry_s - c.exit_s;
       c.late = best->entry_s < 0.0 ? m.simulated_s > deadline + 1e-9 : best->entry_s > deadline + 1e-9;
     }
-    const std::int64_t k0 = tick_of(std::max(0.0, window_begin));
-    const std::int64_t k1 = i + 1 < plans.size() ? tick_of(window_end) : ticks + 1;
-    for (std::int64_t k = k0; k < k1; ++k) {
-      const auto idx = static_cast<std::size_t>(k);
-      if (tick_on_path_[idx]) c.time_on_path_s += T;
-      if (!tick_outside_[idx]) continue;
-      c.peak_outside = std::max(c.peak_outside, tick_bounded_[idx]);
-      if (tick_bounded_[idx] > m.upper_bound) {
-        ++m.bound_violation_ticks;
-        c.bound_violated = true;
-      }
-    }
+    const WindowTicks& w = windows[i];
+    c.time_on_path_s = w.time_on_path_s;
+    c.peak_outside = w.peak_outside;
+    c.bound_violated = w.violation_ticks > 0;
+    m.bound_violation_ticks += w.violation_ticks;
     m.peak_bounded_value = std::max(m.peak_bounded_value, c.peak_outside);
     cycles.push_back(c);
   }

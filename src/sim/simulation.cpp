@@ -96,25 +96,20 @@ std::string CheckRunSize(const SimulationConfig& config, int dim) {
   const double ticks = std::round(config.duration_s / config.control_period_s) + 1.0;
   const double columns = static_cast<double>(Recorder(dim).columns().size());
   const double rows = std::floor((ticks - 1.0) / config.record_every) + 2.0;  // as Recorder::Reserve
-  const double analysis_bytes = ticks * kAnalysisBytesPerTick;
+  // The analysis keeps a ring of recent ticks (its length does not grow with the duration).
+  const double analysis_bytes =
+      static_cast<double>(CycleAnalysis::RetainedTicks(config.control_period_s, 0.0, static_cast<std::int64_t>(ticks)) *
+                          CycleAnalysis::kBytesPerRetainedTick);
   const double record_bytes = rows * columns * kBytesPerRecordedValue;
   if (analysis_bytes + record_bytes <= kMaxRunBytes) return {};
   const double gib = 1024.0 * 1024.0 * 1024.0;
-  if (analysis_bytes + 2.0 * columns * kBytesPerRecordedValue > kMaxRunBytes) {
-    const double max_ticks = std::floor(kMaxRunBytes / kAnalysisBytesPerTick) - 3.0;
-    return fmt::format("duration_s = {} at control_period_s = {} is {:.3g} ticks, whose cycle analysis needs {:.3g} GiB "
-                       "of memory; expected at most {:.0f} GiB (duration_s <= {:.6g} s at this control period)",
-                       config.duration_s, config.control_period_s, ticks, analysis_bytes / gib, kMaxRunBytes / gib,
-                       max_ticks * config.control_period_s);
-  }
   // The smallest record_every whose rows fit beside the analysis.
   const double room_rows = (kMaxRunBytes - analysis_bytes) / (columns * kBytesPerRecordedValue) - 2.0;
   const double needed = std::ceil((ticks - 1.0) / room_rows);
-  return fmt::format("output.record_every = {} keeps {:.3g} rows of {} columns in memory ({:.3g} GiB with the cycle "
-                     "analysis of {:.3g} ticks); expected at most {:.0f} GiB: set output.record_every >= {:.0f} or "
-                     "shorten duration_s",
-                     config.record_every, rows, columns, (analysis_bytes + record_bytes) / gib, ticks,
-                     kMaxRunBytes / gib, needed);
+  return fmt::format("output.record_every = {} keeps {:.3g} rows of {} columns in memory ({:.3g} GiB); expected at "
+                     "most {:.0f} GiB: set output.record_every >= {:.0f} or shorten duration_s",
+                     config.record_every, rows, columns, (analysis_bytes + record_bytes) / gib, kMaxRunBytes / gib,
+                     needed);
 }
 
 std::string Divergence::Message() const {

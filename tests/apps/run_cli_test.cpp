@@ -343,7 +343,7 @@ TEST(DwellRun, ARunTooLargeForMemoryIsRefusedBeforeAnythingIsMade) {
       {{"--duration", "1e308"}, {"duration_s = 1e+308", "expected at most 1e+09 ticks"}},
       {{"--duration", "1e9"}, {"duration_s = 1000000000", "expected at most 1e+09 ticks"}},
       {{"--set", "timing.control_period_s=1e-300"}, {"control_period_s = 1e-300", "ticks"}},
-      {{"--duration", "5e6"}, {"duration_s = 5000000", "GiB", "at most 4 GiB"}},
+      {{"--duration", "5e6"}, {"output.record_every = 1 keeps 5e+08 rows", "GiB", "at most 4 GiB"}},
       {{"--duration", "2e6"}, {"output.record_every = 1", "set output.record_every >= "}},
   };
   for (const auto& c : cases) {

@@ -22,9 +22,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <random>
+#include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -275,6 +279,173 @@ TEST(CycleAnalysis, GivenNoTicks_ThenTheReportIsEmpty) {
   EXPECT_TRUE(r.cycles.empty());
   EXPECT_EQ(r.metrics.ticks, 0);
   EXPECT_EQ(r.metrics.upper_bound, 1.0);
+}
+
+// ---- The law: the ring gives what a pass over every tick gives ----------------
+
+/// The analysis as it was defined before the ring: every tick's values kept,
+/// each cycle's window [start − lag, next start − lag) scanned at the end. The
+/// oracle of the law below.
+struct KeptTick {
+  double value_at_exit, bounded;
+  bool outside, on_path;
+};
+
+std::vector<Cycle> EveryTickCycles(const DesignFacts& facts, double T, const std::vector<PlannedExcursion>& plans,
+                                   const std::vector<double>& losses, const std::vector<Crossing>& crossings,
+                                   const std::vector<KeptTick>& kept, Metrics& m) {
+  const auto ticks = static_cast<std::int64_t>(kept.size()) - 1;
+  const double simulated_s = static_cast<double>(ticks) * T;
+  const auto tick_of = [&](double time_s) {
+    return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::ceil(time_s / T - 1e-9)), 0, ticks);
+  };
+  struct Spell {
+    double exit_s, entry_s;
+  };
+  std::vector<Spell> spells;
+  for (const Crossing& c : crossings) {
+    if (!c.entering) {
+      spells.push_back({c.time_s, -1.0});
+    } else if (!spells.empty() && spells.back().entry_s < 0.0) {
+      spells.back().entry_s = c.time_s;
+    }
+  }
+  const double lag = facts.feedback_timeout_s + T;
+  std::vector<Cycle> cycles;
+  for (std::size_t i = 0; i < plans.size(); ++i) {
+    Cycle c;
+    c.index = static_cast<int>(i);
+    c.excursion_start_s = plans[i].start_s;
+    c.planned_max_dwell_s = plans[i].max_dwell_s;
+    const double window_begin = plans[i].start_s - lag;
+    const double window_end = i + 1 < plans.size() ? plans[i + 1].start_s - lag : simulated_s + 1.0;
+    const Spell* best = nullptr;
+    for (const Spell& spell : spells) {
+      if (spell.exit_s < window_begin || spell.exit_s >= window_end) continue;
+      const double length = (spell.entry_s < 0.0 ? simulated_s : spell.entry_s) - spell.exit_s;
+      const double best_length = best ? (best->entry_s < 0.0 ? simulated_s : best->entry_s) - best->exit_s : -1.0;
+      if (length > best_length) best = &spell;
+    }
+    const auto t_u = std::find_if(losses.begin(), losses.end(), [&](double t) { return t >= window_begin && t < window_end; });
+    if (t_u != losses.end()) {
+      c.exit_s = *t_u;
+      c.value_at_exit = kept[static_cast<std::size_t>(tick_of(*t_u))].value_at_exit;
+    }
+    if (best != nullptr) c.entry_s = best->entry_s;
+    const std::int64_t k0 = tick_of(std::max(0.0, window_begin));
+    const std::int64_t k1 = i + 1 < plans.size() ? tick_of(window_end) : ticks + 1;
+    for (std::int64_t k = k0; k < k1; ++k) {
+      const KeptTick& tick = kept[static_cast<std::size_t>(k)];
+      if (tick.on_path) c.time_on_path_s += T;
+      if (!tick.outside) continue;
+      c.peak_outside = std::max(c.peak_outside, tick.bounded);
+      if (tick.bounded > facts.upper_bound) {
+        ++m.bound_violation_ticks;
+        c.bound_violated = true;
+      }
+    }
+    cycles.push_back(c);
+  }
+  return cycles;
+}
+
+// GIVEN random runs of 2 000 ticks (20 times the ring of 64 the analysis
+// keeps at T = 0.1 s), with plans, losses of feedback, crossings and per-tick
+// values as a supervisor and plant give them (plans in order, each starting
+// within a feedback timeout before the tick it is made; t_u a tick time one
+// timeout back) THEN every cycle's exit, entry, value at exit, time on path,
+// peak outside and violations, and the violation ticks, are those of a pass
+// over every tick, bit for bit.
+TEST(CycleAnalysis, GivenLongRandomRuns_ThenTheRingGivesWhatAPassOverEveryTickGives) {
+  const DesignFacts facts = ObserverFacts();  // timeout 0.05 s: the ring keeps max(5 s, 8 lags) = 52 -> 64 ticks
+  ASSERT_EQ(CycleAnalysis::RetainedTicks(kT, facts.feedback_timeout_s, 2001), 64u);
+  std::mt19937_64 rng(20261218);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int checked_cycles = 0, with_exit = 0, violated = 0;
+  for (int run = 0; run < 200; ++run) {
+    const std::int64_t last_tick = 2000;
+    CycleAnalysis analysis(facts, kT, last_tick + 1);
+    std::vector<PlannedExcursion> plans;
+    std::vector<double> losses;
+    std::vector<Crossing> crossings;
+    std::vector<KeptTick> kept;
+    bool inside = true;
+    double last_plan_s = -1.0, last_loss_s = -1.0;
+    const double plan_rate = 0.005 + 0.1 * unit(rng), loss_rate = 0.02 + 0.2 * unit(rng);
+    for (std::int64_t k = 0; k <= last_tick; ++k) {
+      const double t = static_cast<double>(k) * kT;
+      if (unit(rng) < plan_rate) {
+        // Starts within the feedback timeout and a tick before now, after the last one's.
+        const double start = std::max(last_plan_s, t - (facts.feedback_timeout_s + kT) * unit(rng));
+        const PlannedExcursion plan{start, 0.5 + 3.0 * unit(rng), 0.5 * unit(rng)};
+        plans.push_back(plan);
+        analysis.AddPlan(plan);
+        last_plan_s = start;
+      }
+      if (k > 0 && unit(rng) < loss_rate && t - kT > last_loss_s) {
+        const double t_u = t - kT;  // the tick before: its measurement was the last
+        losses.push_back(t_u);
+        analysis.AddFeedbackLoss(t_u);
+        last_loss_s = t_u;
+      }
+      TrueErrors e;
+      e.e = unit(rng), e.e_hat = unit(rng), e.e_tilde = unit(rng), e.z = unit(rng), e.V = unit(rng);
+      e.value_at_exit = 0.4 * unit(rng);
+      e.bounded = 1.2 * unit(rng);  // above the bound 1 now and then
+      const bool on_path = unit(rng) < 0.3;
+      analysis.AddTick(e, !inside, on_path);
+      kept.push_back({e.value_at_exit, e.bounded, !inside, on_path});
+      if (k == last_tick) break;
+      CrossingList step;
+      while (unit(rng) < 0.08 && step.size < 3) {
+        const Crossing c{t + kT * (0.1 + 0.3 * static_cast<double>(step.size) + 0.2 * unit(rng)), !inside};
+        step.push(c);
+        crossings.push_back(c);
+        inside = c.entering;
+      }
+      analysis.AddCrossings(step);
+    }
+    const CycleReport r = analysis.Finish();
+    Metrics oracle_metrics;
+    const std::vector<Cycle> oracle = EveryTickCycles(facts, kT, plans, losses, crossings, kept, oracle_metrics);
+    ASSERT_EQ(r.cycles.size(), oracle.size()) << "run " << run;
+    EXPECT_EQ(r.metrics.bound_violation_ticks, oracle_metrics.bound_violation_ticks) << "run " << run;
+    for (std::size_t i = 0; i < oracle.size(); ++i) {
+      const Cycle &a = r.cycles[i], &b = oracle[i];
+      SCOPED_TRACE(::testing::Message() << "run " << run << " cycle " << i);
+      EXPECT_EQ(a.excursion_start_s, b.excursion_start_s);
+      EXPECT_EQ(a.exit_s, b.exit_s);
+      EXPECT_EQ(a.entry_s, b.entry_s);
+      EXPECT_EQ(a.value_at_exit, b.value_at_exit);
+      EXPECT_EQ(a.time_on_path_s, b.time_on_path_s);
+      EXPECT_EQ(a.peak_outside, b.peak_outside);
+      EXPECT_EQ(a.bound_violated, b.bound_violated);
+      ++checked_cycles;
+      with_exit += a.exit_s >= 0.0 ? 1 : 0;
+      violated += a.bound_violated ? 1 : 0;
+    }
+  }
+  // The runs tested something: many cycles, most with an exit, some violated.
+  EXPECT_GT(checked_cycles, 2000);
+  EXPECT_GT(with_exit, checked_cycles / 2);
+  EXPECT_GT(violated, 100);
+}
+
+// GIVEN a plan whose window begins before the ticks the analysis still keeps
+// (a design that plans out of order, or long after the start) THEN it says so
+// instead of counting the window's ticks wrong.
+TEST(CycleAnalysis, GivenAPlanOlderThanTheKeptTicks_ThenItIsALogicErrorNamingBothTimes) {
+  CycleAnalysis analysis(ObserverFacts(), kT, 1000);
+  for (int k = 0; k < 200; ++k) analysis.AddTick(TrueErrors{}, false, false);
+  try {
+    analysis.AddPlan({1.0, 2.0, 0.5});  // at t = 20 s, 19 s back: beyond the 6.4 s kept
+    ADD_FAILURE() << "expected std::logic_error";
+  } catch (const std::logic_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("began at 1 s"), std::string::npos) << what;
+    EXPECT_NE(what.find("t = 20 s"), std::string::npos) << what;
+  }
+  EXPECT_THROW(analysis.AddFeedbackLoss(2.0), std::logic_error);
 }
 
 }  // namespace

@@ -547,15 +547,15 @@ TEST(RunSize, GivenARunWhoseRowsOrTicksDoNotFitInMemory_ThenCheckRunSizeNamesThe
   SimulationConfig c = ValidConfig();  // 100 Hz
   c.duration_s = 100.0;
   EXPECT_EQ(CheckRunSize(c, 3), "");
-  c.duration_s = 1e7;  // 1e9 ticks: the per-tick analysis alone is 18 GB
-  const std::string ticks = CheckRunSize(c, 3);
-  EXPECT_TRUE(ticks.starts_with("duration_s = ")) << ticks;
-  EXPECT_NE(ticks.find("at most 4 GiB"), std::string::npos) << ticks;
-  c.duration_s = 2e6;  // 2e8 ticks: 3.6 GB of analysis fits, 2e8 rows do not
+  c.duration_s = 2e6;  // 2e8 ticks: 2e8 rows do not fit
   const std::string rows = CheckRunSize(c, 3);
   EXPECT_TRUE(rows.starts_with("output.record_every = 1")) << rows;
+  EXPECT_NE(rows.find("at most 4 GiB"), std::string::npos) << rows;
   EXPECT_NE(rows.find("set output.record_every >= "), std::string::npos) << rows;
   c.record_every = std::numeric_limits<int>::max();  // as a sweep sample: no rows
+  EXPECT_EQ(CheckRunSize(c, 3), "");
+  // The cycle analysis does not grow with the run (before: 18 bytes a tick, 18 GB here).
+  c.duration_s = 1e7;  // 1e9 ticks, the most a run may have
   EXPECT_EQ(CheckRunSize(c, 3), "");
 }
 

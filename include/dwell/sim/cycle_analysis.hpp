@@ -4,11 +4,19 @@
 /// tick, the switching cycles (planned against actual dwell times, the value
 /// at exit, the peak outside) and the metrics the dissertation reports.
 ///
-/// Fed during the loop (AddPlan, AddFeedbackLoss, AddTick, AddCrossings:
-/// appends to arrays reserved for the run's ticks, no other work), evaluated
-/// once at the end (Finish). A world keeps one per agent. The metrics come
+/// Fed during the loop (AddPlan, AddFeedbackLoss, AddTick, AddCrossings),
+/// evaluated at the end (Finish). A world keeps one per agent. The metrics come
 /// from every tick, never from a decimated record. Not for a robot: it needs
 /// the true state.
+///
+/// Memory is flat in the run's length: the per-tick values are kept only for
+/// the last RetainedTicks() ticks (a ring), the horizon within which a plan's
+/// window may still begin or a t_u may still lie; older ticks are folded into
+/// the window they belong to as they leave it, in tick order, so the sums are
+/// those of a pass over every tick. Plans, losses and crossings (a few per
+/// cycle) are kept whole. A plan whose window begins before the horizon, or a
+/// t_u older than it, is a design's bug (plans come in order, within a
+/// feedback timeout of their start): std::logic_error naming both times.
 ///
 /// How a cycle is matched with what happened: a cycle is one planned
 /// excursion, with a window from its start less the detection lag (feedback
@@ -107,17 +115,25 @@ struct CycleReport {
 class CycleAnalysis {
  public:
   /// Ticks k = 0, 1, ... at t = k · control_period_s; `expected_ticks` (the
-  /// number of AddTick calls the run will make) only sizes the per-tick arrays.
+  /// number of AddTick calls the run will make, or more) only bounds the ring.
   CycleAnalysis(const DesignFacts& facts, double control_period_s, std::int64_t expected_ticks);
 
-  /// An excursion the planner began (in order of their starts).
-  void AddPlan(const PlannedExcursion& plan) { plans_.push_back(plan); }
+  /// Ticks the ring keeps for a run at `control_period_s` whose feedback timeout
+  /// is `feedback_timeout_s`: those of max(kRetainedSeconds, 8 (timeout + one tick)),
+  /// at most `expected_ticks`, rounded up to a power of two.
+  static std::size_t RetainedTicks(double control_period_s, double feedback_timeout_s, std::int64_t expected_ticks);
+  /// The seconds of ticks the ring keeps at least.
+  static constexpr double kRetainedSeconds = 5.0;
+  /// Bytes per retained tick.
+  static constexpr std::size_t kBytesPerRetainedTick = 2 * sizeof(double) + 8;
 
+  /// An excursion the planner began (in order of their starts); the window of
+  /// the one before ends where this one's begins.
+  void AddPlan(const PlannedExcursion& plan);
   /// The supervisor found feedback lost at this tick; `t_u_s` is its t_u, the
   /// time of the last measurement before (FeedbackMonitorState::last_exit_s).
-  /// In order of the ticks.
-  void AddFeedbackLoss(double t_u_s) { feedback_losses_.push_back(t_u_s); }
-
+  /// In order of the ticks. Reads the value at exit of t_u's tick.
+  void AddFeedbackLoss(double t_u_s);
   /// Tick k's true errors (called once per tick, in order). `outside`: the
   /// true state is outside F at the tick, as the crossings so far say;
   /// `on_path`: the planner is in its path phase.
@@ -128,18 +144,15 @@ class CycleAnalysis {
     e_tilde_.Add(errors.e_tilde);
     z_.Add(errors.z);
     peak_V_ = std::max(peak_V_, errors.V);
-    tick_value_at_exit_.push_back(errors.value_at_exit);
-    tick_bounded_.push_back(errors.bounded);
-    tick_outside_.push_back(static_cast<unsigned char>(outside));
-    tick_on_path_.push_back(static_cast<unsigned char>(on_path));
+    if (ticks_ - next_fold_ == ring_ticks_) FoldOldest();  // the slot this tick takes is next_fold_'s
+    ring_[static_cast<std::size_t>(ticks_) & mask_] = {errors.value_at_exit, errors.bounded, outside, on_path};
+    ++ticks_;
   }
-
   /// The crossings the plant localised in one step (in time order).
   void AddCrossings(const CrossingList& crossings) {
     crossing_overflow_ = crossing_overflow_ || crossings.overflowed;
     for (std::size_t i = 0; i < crossings.size; ++i) crossings_.push_back(crossings.items[i]);
   }
-
   /// The cycles and the metrics of the ticks added so far.
   CycleReport Finish() const;
 
@@ -152,6 +165,30 @@ class CycleAnalysis {
       sum_sq += v * v;
     }
   };
+  /// What a tick leaves for its window.
+  struct TickValues {
+    double value_at_exit = 0.0, bounded = 0.0;
+    bool outside = false, on_path = false;
+  };
+  /// The per-tick part of one cycle: its window's ticks [begin_tick, next plan's begin_tick).
+  struct WindowTicks {
+    std::int64_t begin_tick = 0;
+    double time_on_path_s = 0.0;
+    double peak_outside = 0.0;
+    int violation_ticks = 0;  ///< outside F with the bounded value above the upper bound
+    void Fold(const TickValues& tick, double T, double upper_bound) {
+      if (tick.on_path) time_on_path_s += T;
+      if (!tick.outside) return;
+      peak_outside = std::max(peak_outside, tick.bounded);
+      if (tick.bounded > upper_bound) ++violation_ticks;
+    }
+  };
+  std::int64_t TickOf(double time_s) const;  ///< the first tick at or after time_s (>= 0)
+  const TickValues& RetainedTick(std::int64_t k) const { return ring_[static_cast<std::size_t>(k) & mask_]; }
+  /// Folds tick next_fold_ into the open window (or drops it, before the first window) as it leaves the ring.
+  void FoldOldest();
+  /// Reads a pending loss's value once its tick is in the ring.
+  void ResolvePendingLoss();
 
   DesignFacts facts_;
   double T_;  ///< control period
@@ -159,10 +196,16 @@ class CycleAnalysis {
   double peak_V_ = 0.0;
   bool crossing_overflow_ = false;
   std::vector<PlannedExcursion> plans_;
+  std::vector<WindowTicks> windows_;     ///< one per plan; the last is open (its ticks still arriving)
   std::vector<double> feedback_losses_;  ///< t_u of each loss of feedback
+  std::vector<double> loss_values_;      ///< the true value at exit of each t_u's tick
   std::vector<Crossing> crossings_;
-  std::vector<double> tick_value_at_exit_, tick_bounded_;
-  std::vector<unsigned char> tick_outside_, tick_on_path_;
+  std::vector<TickValues> ring_;         ///< the last ring_ticks_ ticks, tick k at k & mask_
+  std::int64_t ring_ticks_ = 1;
+  std::size_t mask_ = 0;
+  std::int64_t pending_loss_tick_ = -1;  ///< a t_u's tick not added yet (the loss's value waits for it), or -1
+  std::int64_t ticks_ = 0;      ///< ticks added
+  std::int64_t next_fold_ = 0;  ///< ticks before it are folded (or before every window)
 };
 
 }  // namespace dwell::sim

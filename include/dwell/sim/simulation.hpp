@@ -79,11 +79,10 @@ struct SimulationConfig {
 /// counters are 32-bit, and at a microsecond a tick it is a quarter of an
 /// hour of computing.
 inline constexpr double kMaxTicks = 1e9;
-/// Most memory a run may reserve up front: the per-tick arrays of the cycle
-/// analysis (kAnalysisBytesPerTick) and the recorded rows, each value as a
-/// double and as the text of timeseries.csv (kBytesPerRecordedValue).
+/// Most memory a run may reserve up front: the recorded rows, each value as a
+/// double and as the text of timeseries.csv (kBytesPerRecordedValue), and the
+/// cycle analysis's ring of recent ticks (a few MB at most, whatever the duration).
 inline constexpr double kMaxRunBytes = 4.0 * 1024 * 1024 * 1024;  // 4 GiB
-inline constexpr double kAnalysisBytesPerTick = 2 * sizeof(double) + 2;  ///< cycle_analysis.hpp's four arrays
 inline constexpr double kBytesPerRecordedValue = sizeof(double) + 14;   ///< the double and its CSV text
 
 /// Ticks between two polls of SimulationConfig::cancel (a countdown, as the
