@@ -167,6 +167,9 @@ std::function<int()> AddRunCommand(CLI::App& app, std::ostream& out, std::ostrea
     s.simulation.cancel = interrupt->flag();
     scenario::StagedRunDirectory staged(dir, "run directory");
     if (visibility && !o->quiet) out << scenario::FormatVisibilityCheck(*visibility);
+    // timeseries.csv is written as the run goes: memory flat in the duration.
+    sim::CsvFileSink series(staged.staging() / "timeseries.csv");
+    s.simulation.series_sink = &series;
     sim::SimulationResult result;
     try {
       result = scenario::RunScenario(s);

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <utility>
 
 #include "dwell/error.hpp"
@@ -50,12 +51,33 @@ Recorder::Recorder(int dim, Options options)
   ListAgentColumns(collector);
   agent_width_ = table_.columns.size() - before;
   row_.resize(table_.columns.size() + kMaxStateDim);  // the room Record's padded copies write past the row
+  if (options_.sink != nullptr) {
+    hand_on_at_ = kSinkBlockRows * table_.columns.size();
+    options_.sink->Begin(table_.columns);
+  }
 }
 
 void Recorder::Reserve(std::int64_t last_tick) {
   if (last_tick < 0) return;
-  const auto rows = static_cast<std::size_t>(last_tick / options_.record_every + 2);
+  auto rows = static_cast<std::size_t>(last_tick / options_.record_every + 2);
+  if (options_.sink != nullptr) rows = std::min(rows, kSinkBlockRows);
   table_.values.reserve(rows * table_.columns.size());
+}
+
+void Recorder::HandOn() {
+  const std::size_t columns = table_.columns.size();
+  options_.sink->Rows(table_.values.data(), table_.values.size() / columns, columns);
+  table_.values.clear();  // the capacity stays: the next block reuses it
+}
+
+Table Recorder::TakeTable() {
+  if (options_.sink != nullptr && !sink_finished_) {
+    if (!table_.values.empty()) HandOn();
+    options_.sink->Finish();
+    sink_finished_ = true;
+    hand_on_at_ = static_cast<std::size_t>(-1);
+  }
+  return std::move(table_);
 }
 
 }  // namespace dwell::sim

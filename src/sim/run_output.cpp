@@ -152,20 +152,98 @@ void WriteFileAtomically(const std::filesystem::path& path, const std::string& t
   }
 }
 
-std::string TableToCsv(const Table& table) {
+std::string CsvHeader(const std::vector<std::string>& columns) {
   std::string out;
-  const std::size_t columns = table.columns.size();
-  for (std::size_t c = 0; c < columns; ++c) out += (c ? "," : "") + table.columns[c];
+  for (std::size_t c = 0; c < columns.size(); ++c) out += (c ? "," : "") + columns[c];
   out += '\n';
-  out.reserve(out.size() + table.values.size() * 14);
-  for (std::size_t r = 0; r < table.rows(); ++r) {
+  return out;
+}
+
+void AppendCsvRows(const double* values, std::size_t rows, std::size_t columns, std::string& out) {
+  out.reserve(out.size() + rows * columns * 14);
+  for (std::size_t r = 0; r < rows; ++r) {
     for (std::size_t c = 0; c < columns; ++c) {
       if (c) out += ',';
-      fmt::format_to(std::back_inserter(out), "{:.12g}", table.values[r * columns + c]);
+      fmt::format_to(std::back_inserter(out), "{:.12g}", values[r * columns + c]);
     }
     out += '\n';
   }
+}
+
+std::string TableToCsv(const Table& table) {
+  std::string out = CsvHeader(table.columns);
+  AppendCsvRows(table.values.data(), table.rows(), table.columns.size(), out);
   return out;
+}
+
+CsvFileSink::CsvFileSink(std::filesystem::path path)
+    : path_(std::move(path)), temporary_(path_.string() + fmt::format(".tmp-{}", static_cast<long>(::getpid()))) {
+  fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd_ < 0) {
+    const int error = errno;
+    throw std::runtime_error(fmt::format("cannot write {}: cannot create {} ({})", path_.string(), temporary_.string(),
+                                         std::strerror(error)));
+  }
+}
+
+CsvFileSink::~CsvFileSink() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    ::unlink(temporary_.c_str());
+  }
+}
+
+void CsvFileSink::Fail(const std::string& what, int error) {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  ::unlink(temporary_.c_str());
+  throw std::runtime_error(fmt::format("cannot write {}: {} ({})", path_.string(), what, std::strerror(error)));
+}
+
+void CsvFileSink::Write(const std::string& text) {
+  if (fd_ < 0) throw std::logic_error(fmt::format("CsvFileSink: {} written after it failed or finished", path_.string()));
+  for (std::size_t done = 0; done < text.size();) {
+    const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      Fail(fmt::format("writing {} failed after {} bytes", temporary_.string(), written_ + done), n < 0 ? errno : ENOSPC);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  written_ += text.size();
+}
+
+void CsvFileSink::Begin(const std::vector<std::string>& columns) { Write(CsvHeader(columns)); }
+
+void CsvFileSink::Rows(const double* values, std::size_t rows, std::size_t columns) {
+  buffer_.clear();  // its capacity stays: one block's text
+  AppendCsvRows(values, rows, columns, buffer_);
+  Write(buffer_);
+}
+
+void CsvFileSink::Finish() {
+  if (fd_ < 0) throw std::logic_error(fmt::format("CsvFileSink: {} finished after it failed or finished", path_.string()));
+  // On disk before the rename, as WriteFileAtomically.
+  if (::fsync(fd_) != 0) Fail(fmt::format("fsync of {} failed", temporary_.string()), errno);
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) {
+    const int error = errno;
+    ::unlink(temporary_.c_str());
+    throw std::runtime_error(fmt::format("cannot write {}: closing {} failed ({})", path_.string(), temporary_.string(),
+                                         std::strerror(error)));
+  }
+  if (::rename(temporary_.c_str(), path_.c_str()) != 0) {
+    const int error = errno;
+    ::unlink(temporary_.c_str());
+    throw std::runtime_error(fmt::format("cannot write {}: renaming {} to it failed ({})", path_.string(),
+                                         temporary_.string(), std::strerror(error)));
+  }
+  if (!SyncDirectory(path_.parent_path())) {
+    const int error = errno;
+    throw std::runtime_error(fmt::format("cannot write {}: fsync of its directory failed ({})", path_.string(),
+                                         std::strerror(error)));
+  }
 }
 
 std::string CyclesToCsv(const std::vector<Cycle>& cycles) {
@@ -219,7 +297,7 @@ void WriteRunDirectory(const std::filesystem::path& directory, const SimulationR
   if (error) throw std::runtime_error(fmt::format("cannot create {}: {}", directory.string(), error.message()));
   nlohmann::json summary = RunSummary(result, metadata, scenario_yaml);
   summary["files"] = {{"timeseries", "timeseries.csv"}, {"cycles", "cycles.csv"}, {"scenario", "scenario.yaml"}};
-  WriteFileAtomically(directory / "timeseries.csv", TableToCsv(result.series));
+  if (!result.series_streamed) WriteFileAtomically(directory / "timeseries.csv", TableToCsv(result.series));
   WriteFileAtomically(directory / "cycles.csv", CyclesToCsv(result.cycles));
   WriteFileAtomically(directory / "scenario.yaml", scenario_yaml);
   if (result.relay) {

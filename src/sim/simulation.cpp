@@ -43,6 +43,7 @@ SimulationResult FinishRun(CycleAnalysis& analysis, Recorder& recorder, const su
   CycleReport report = analysis.Finish();
   SimulationResult result;
   result.series = recorder.TakeTable();
+  result.series_streamed = recorder.streams();
   result.cycles = std::move(report.cycles);
   result.metrics = report.metrics;
   const supervisor::Status& last = supervisor.status();
@@ -144,6 +145,7 @@ SimulationResult Simulate(const SimulationConfig& config, const models::Drift& p
 
   Recorder::Options record;
   record.record_every = config.record_every;
+  record.sink = config.series_sink;
   Recorder recorder(n, record);
   std::optional<CycleAnalysis> reserved;
   try {
@@ -255,6 +257,7 @@ SimulationResult Simulate(const SimulationConfig& config, UnicyclePlant& plant, 
 
   Recorder::Options record;
   record.record_every = config.record_every;
+  record.sink = config.series_sink;
   record.input_dim = 2;
   Recorder recorder(n, record);
   recorder.Reserve(ticks);

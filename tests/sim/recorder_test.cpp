@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -141,6 +142,57 @@ TEST(Recorder, GivenRecordEvery3_WhenSevenTicksAreRecorded_ThenTicks0_3_6AreKept
   EXPECT_EQ(table.values[0], 0.0);
   EXPECT_EQ(table.values[width], 0.1 * 3);
   EXPECT_EQ(table.values[2 * width], 0.1 * 6);
+}
+
+/// A sink that keeps what it was given.
+struct KeepingSink : RowSink {
+  std::vector<std::string> columns;
+  std::vector<double> values;
+  std::vector<std::size_t> blocks;  ///< rows per Rows() call
+  int begun = 0, finished = 0;
+  void Begin(const std::vector<std::string>& c) override {
+    columns = c;
+    ++begun;
+  }
+  void Rows(const double* v, std::size_t rows, std::size_t n) override {
+    values.insert(values.end(), v, v + rows * n);
+    blocks.push_back(rows);
+  }
+  void Finish() override { ++finished; }
+};
+
+// GIVEN a sink WHEN 10 001 ticks are recorded THEN it gets the columns once,
+// the rows of a recorder without one in blocks of kSinkBlockRows, Finish once
+// at TakeTable; the recorder keeps one block at most and returns no rows.
+TEST(Recorder, GivenASink_ThenItGetsTheSameRowsInBlocksAndTheRecorderKeepsOneBlockAtMost) {
+  const Vec x = MakeVec({0.5, -0.5}), v = MakeVec({1.0, 2.0});
+  supervisor::Status s = MakeStatus();
+  TrueErrors errors = MakeErrors();
+  KeepingSink sink;
+  Recorder::Options with;
+  with.sink = &sink;
+  Recorder streamed(2, with), kept(2);
+  streamed.Reserve(10000);
+  ASSERT_EQ(sink.begun, 1);
+  EXPECT_TRUE(streamed.streams());
+  EXPECT_FALSE(kept.streams());
+  std::size_t most_kept = 0;
+  for (int k = 0; k <= 10000; ++k) {
+    errors.e = 0.001 * k;  // every row differs
+    const AgentTick tick{x, v, k % 3 == 0, s, errors};
+    streamed.Record(0.01 * k, tick);
+    kept.Record(0.01 * k, tick);
+    most_kept = std::max(most_kept, streamed.table().rows());
+  }
+  EXPECT_LT(most_kept, Recorder::kSinkBlockRows);
+  const Table none = streamed.TakeTable();
+  const Table all = kept.TakeTable();
+  EXPECT_EQ(sink.finished, 1);
+  EXPECT_EQ(none.columns, all.columns);
+  EXPECT_EQ(none.rows(), 0u);
+  EXPECT_EQ(sink.columns, all.columns);
+  EXPECT_EQ(sink.values, all.values);
+  EXPECT_EQ(sink.blocks, (std::vector<std::size_t>{4096, 4096, 1809}));
 }
 
 TEST(Recorder, GivenABadDimensionOrDecimation_ThenItIsRefusedNamingTheParameter) {

@@ -21,6 +21,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -208,6 +209,74 @@ TEST(WriteRunDirectory, UncreatableDirectoryThrowsWithThePath) {
   const std::string message =
       RuntimeErrorOf([&] { WriteRunDirectory(plain / "run", empty, nlohmann::json::object(), ""); });
   EXPECT_NE(message.find((plain / "run").string()), std::string::npos) << message;
+}
+
+// GIVEN a table WHEN its rows go to a CsvFileSink in uneven blocks THEN the
+// file has TableToCsv's bytes and no temporary is left; unfinished, the sink
+// leaves neither the file nor its temporary; a write that fails midway (the
+// disk full) names the file and the cause and leaves nothing.
+TEST(CsvFileSink, WritesTableToCsvsBytesBlockByBlockAndLeavesNothingWhenUnfinishedOrFailed) {
+  TempDir tmp("sink");
+  Table table;
+  table.columns = {"t", "x_0", "v_0"};
+  for (int r = 0; r < 1000; ++r) {
+    for (double v : {0.001 * r, std::sin(r) * 1e-7, r % 7 == 0 ? 1.0 / 3.0 : -2.5e10}) table.values.push_back(v);
+  }
+  const fs::path target = tmp.path() / "timeseries.csv";
+  {
+    CsvFileSink sink(target);
+    sink.Begin(table.columns);
+    std::size_t row = 0;
+    for (const std::size_t block : {1u, 0u, 400u, 599u}) {
+      sink.Rows(table.values.data() + row * 3, block, 3);
+      row += block;
+    }
+    EXPECT_FALSE(fs::exists(target));  // not before Finish
+    sink.Finish();
+  }
+  EXPECT_EQ(ReadFile(target), TableToCsv(table));
+  EXPECT_TRUE(TemporaryLeftovers(tmp.path()).empty());
+
+  const fs::path unfinished = tmp.path() / "unfinished.csv";
+  {
+    CsvFileSink sink(unfinished);
+    sink.Begin(table.columns);
+    sink.Rows(table.values.data(), 10, 3);
+  }
+  EXPECT_FALSE(fs::exists(unfinished));
+  EXPECT_TRUE(TemporaryLeftovers(tmp.path()).empty());
+
+  const std::string missing = RuntimeErrorOf([&] { CsvFileSink sink(tmp.path() / "no" / "such.csv"); });
+  EXPECT_TRUE(missing.starts_with("cannot write " + (tmp.path() / "no" / "such.csv").string())) << missing;
+
+  const fs::path full = tmp.path() / "full.csv";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{16 * 1024, 16 * 1024};
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+    int code = 10;
+    try {
+      CsvFileSink sink(full);
+      sink.Begin(table.columns);
+      for (int i = 0; i < 10; ++i) sink.Rows(table.values.data(), 1000, 3);
+      sink.Finish();
+    } catch (const std::runtime_error& e) {
+      const std::string message = e.what();
+      code = message.starts_with("cannot write " + full.string() + ": ") &&
+                     message.find("File too large") != std::string::npos
+                 ? 0
+                 : 11;
+    }
+    std::_Exit(code);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "10: no error, 11: the message lacks the file or the cause";
+  EXPECT_FALSE(fs::exists(full));
+  EXPECT_TRUE(TemporaryLeftovers(tmp.path()).empty());
 }
 
 TEST(TableToCsv, HeaderThenOneLinePerRowWithTwelveSignificantDigits) {

@@ -13,8 +13,12 @@
 ///
 /// Record() is called every tick and keeps tick 0 and then one tick in
 /// `record_every`; the only allocation is the table's growth (Reserve()
-/// avoids it for a run of known length). Not a metrics source: metrics come
-/// from every tick (cycle_analysis.hpp), never from the decimated record.
+/// avoids it for a run of known length). With a RowSink (Options::sink) the
+/// rows go to it in blocks of kSinkBlockRows as they are recorded, and the
+/// table keeps one block at most: memory flat in the run's length (a run
+/// directory's timeseries.csv, written as the run goes). Not a metrics
+/// source: metrics come from every tick (cycle_analysis.hpp), never from the
+/// decimated record.
 
 #include <algorithm>
 #include <cstring>
@@ -74,8 +78,22 @@ template <class Columns>
   columns.Scalar("budget_kind", [](const AgentTick& a) { return static_cast<double>(a.status.budget_kind); });
 }
 
+/// Where a Recorder with a sink sends its rows: the column names once, then
+/// blocks of whole rows in order, then Finish once after the last.
+class RowSink {
+ public:
+  virtual ~RowSink() = default;
+  virtual void Begin(const std::vector<std::string>& columns) = 0;
+  /// `rows` rows of `columns` values each, row-major.
+  virtual void Rows(const double* values, std::size_t rows, std::size_t columns) = 0;
+  virtual void Finish() = 0;
+};
+
 class Recorder {
  public:
+  /// Rows a Recorder with a sink keeps before it hands them on.
+  static constexpr std::size_t kSinkBlockRows = 4096;
+
   struct Options {
     /// Prepended to every agent column ("relay." gives relay.x_0); empty: the
     /// single-agent names. Not applied to "t", the world's clock.
@@ -85,6 +103,9 @@ class Recorder {
     bool time_column = true;
     int record_every = 1;  ///< keep tick 0 and then one tick in record_every (>= 1)
     int input_dim = 0;     ///< m, the width of the command columns v_*; 0: the state dimension n
+    /// When set, the rows go here (RowSink) and TakeTable() returns the columns without rows.
+    /// Not owned; it outlives the recorder's last TakeTable().
+    RowSink* sink = nullptr;
   };
 
   /// Agent of state dimension `dim` (1..kMaxStateDim). Throws
@@ -111,6 +132,7 @@ class Recorder {
     PaddedRowWriter writer{{tick, cell, dim_, input_dim_}};  // row_ has the padding's room
     ListAgentColumns(writer);
     table_.values.insert(table_.values.end(), row_.data(), writer.cell);
+    if (table_.values.size() >= hand_on_at_) HandOn();  // never without a sink
   }
 
   /// Records this tick if Record() (called first, for the same tick) skipped
@@ -128,9 +150,13 @@ class Recorder {
     return writer.cell;
   }
 
+  /// The rows kept (with a sink: those not handed on yet).
   const Table& table() const { return table_; }
-  /// Moves the table out; the recorder is empty afterwards.
-  Table TakeTable() { return std::move(table_); }
+  /// True when the rows go to a sink (Options::sink).
+  bool streams() const { return options_.sink != nullptr; }
+  /// Moves the table out; the recorder is empty afterwards. With a sink, the
+  /// rows kept go to it first, then its Finish(): the table has no rows.
+  Table TakeTable();
 
  private:
   struct RowWriter {
@@ -171,9 +197,14 @@ class Recorder {
     }
   };
 
+  /// Hands the rows kept to the sink.
+  void HandOn();
+
   int dim_;
   int input_dim_;
   Options options_;
+  std::size_t hand_on_at_ = static_cast<std::size_t>(-1);  ///< values kept when the rows go to the sink
+  bool sink_finished_ = false;
   std::size_t agent_width_ = 0;
   long countdown_ = 1;  ///< tick 0 is recorded
   std::vector<double> row_;

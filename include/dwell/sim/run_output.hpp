@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -54,10 +55,42 @@ void WriteFileAtomically(const std::filesystem::path& path, const std::string& t
 
 /// CSV of a table; numbers with 12 significant digits (deterministic).
 std::string TableToCsv(const Table& table);
+/// The header line of TableToCsv, and its rows appended to `out`.
+std::string CsvHeader(const std::vector<std::string>& columns);
+void AppendCsvRows(const double* values, std::size_t rows, std::size_t columns, std::string& out);
+
+/// A RowSink that writes the rows as `path` (TableToCsv's bytes) while the run
+/// goes: to PATH.tmp-PID, each block as it comes; Finish() does what
+/// WriteFileAtomically does last (fsync, rename, fsync of the directory).
+/// Throws std::runtime_error "cannot write PATH: ..." (as WriteFileAtomically)
+/// from the call that fails; destroyed unfinished, it removes the temporary.
+class CsvFileSink final : public RowSink {
+ public:
+  explicit CsvFileSink(std::filesystem::path path);
+  ~CsvFileSink() override;
+  CsvFileSink(const CsvFileSink&) = delete;
+  CsvFileSink& operator=(const CsvFileSink&) = delete;
+
+  void Begin(const std::vector<std::string>& columns) override;
+  void Rows(const double* values, std::size_t rows, std::size_t columns) override;
+  void Finish() override;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  void Write(const std::string& text);
+  [[noreturn]] void Fail(const std::string& what, int error);
+
+  std::filesystem::path path_, temporary_;
+  int fd_ = -1;
+  std::size_t written_ = 0;
+  std::string buffer_;
+};
 std::string CyclesToCsv(const std::vector<Cycle>& cycles);
 
 /// Writes the whole run directory (created if missing): summary.json is
-/// RunSummary plus "files"; `scenario_yaml` is saved as scenario.yaml. A
+/// RunSummary plus "files"; `scenario_yaml` is saved as scenario.yaml;
+/// timeseries.csv from result.series, unless result.series_streamed (a
+/// CsvFileSink wrote DIRECTORY/timeseries.csv during the run). A
 /// diverged run is written like any other (its series ends at the tick where
 /// it stopped); its summary says "status": "diverged".
 void WriteRunDirectory(const std::filesystem::path& directory, const SimulationResult& result,

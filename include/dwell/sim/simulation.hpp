@@ -70,6 +70,10 @@ struct SimulationConfig {
   /// *cancel true. The caller owns the flag and keeps it alive for the run;
   /// it never changes the arithmetic of a run that completes.
   const std::atomic<bool>* cancel = nullptr;
+  /// Not a scenario key: when set, the recorded rows go to this sink as the
+  /// run goes (Recorder::Options::sink; e.g. CsvFileSink, run_output.hpp) and
+  /// SimulationResult::series has the columns but no rows. Not owned.
+  RowSink* series_sink = nullptr;
   /// Empty when valid, else a one-line reason naming the field. Includes the
   /// number of ticks, duration_s / control_period_s <= kMaxTicks.
   std::string Validate() const;
@@ -131,7 +135,8 @@ inline constexpr double kDivergedCommand = 1e6;
 
 
 struct SimulationResult {
-  Table series;
+  Table series;  ///< the recorded rows; with SimulationConfig::series_sink, the columns only
+  bool series_streamed = false;  ///< the rows went to SimulationConfig::series_sink
   std::vector<Cycle> cycles;
   Metrics metrics;
   Divergence divergence;  ///< diverged == false for a run that reached duration_s
