@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <sys/statvfs.h>
+
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -14,11 +17,37 @@
 #include "dwell/scenario/output_directory.hpp"
 #include "dwell/scenario/scenario.hpp"
 #include "dwell/scenario/visibility_check.hpp"
+#include "dwell/sim/recorder.hpp"
 #include "dwell/sim/run_output.hpp"
 #include "dwell/sim/simulation.hpp"
 
 namespace dwell::cli {
 namespace {
+
+/// Empty when timeseries.csv (about kBytesPerRecordedValue − 8 bytes of text a
+/// value) fits in the space free on the file system that `dir` (or its nearest
+/// existing parent) lies on, else one line naming output.record_every.
+std::string CheckSeriesFitsOnDisk(const sim::SimulationConfig& config, int dim, const std::string& dir) {
+  std::filesystem::path probe = std::filesystem::absolute(dir);
+  std::error_code ec;
+  while (!std::filesystem::exists(probe, ec) && probe.has_parent_path() && probe != probe.parent_path()) {
+    probe = probe.parent_path();
+  }
+  struct statvfs fs {};
+  if (::statvfs(probe.c_str(), &fs) != 0) return {};  // the write itself will say what is wrong
+  const double free_bytes = static_cast<double>(fs.f_bavail) * static_cast<double>(fs.f_frsize);
+  const double ticks = std::round(config.duration_s / config.control_period_s) + 1.0;
+  const double rows = std::floor((ticks - 1.0) / config.record_every) + 2.0;
+  const double columns = static_cast<double>(sim::Recorder(dim).columns().size());
+  const double text_per_value = sim::kBytesPerRecordedValue - sizeof(double);
+  const double bytes = rows * columns * text_per_value;
+  if (bytes <= free_bytes) return {};
+  const double gb = 1e9;
+  const double needed = std::ceil((ticks - 1.0) * columns * text_per_value / std::max(free_bytes, 1.0));
+  return fmt::format("output.record_every = {} writes about {:.3g} GB of timeseries.csv ({:.3g} rows of {} columns); "
+                     "{} has {:.3g} GB free: set output.record_every >= {:.0f} or shorten duration_s",
+                     config.record_every, bytes / gb, rows, columns, probe.string(), free_bytes / gb, needed);
+}
 
 struct RunOptions {
   std::string scenario;
@@ -153,9 +182,12 @@ std::function<int()> AddRunCommand(CLI::App& app, std::ostream& out, std::ostrea
     }
     const std::string dir = o->output.empty() ? fmt::format("runs/{}-seed{}", s.name, s.simulation.seed) : o->output;
     // The size of the work, then the output, both before the simulation and before anything is created.
-    if (auto error = sim::CheckRunSize(s.simulation, s.dim); !error.empty()) {
-      throw InvalidParameter(error.starts_with("output.") ? "record_every" : "duration_s",
-                             fmt::format("{}: {}", s.source, error));
+    // (timeseries.csv is streamed to disk: its rows count against the free space, not the memory.)
+    if (auto error = sim::CheckRunSize(s.simulation, s.dim, /*rows_streamed=*/true); !error.empty()) {
+      throw InvalidParameter("duration_s", fmt::format("{}: {}", s.source, error));
+    }
+    if (auto error = CheckSeriesFitsOnDisk(s.simulation, s.dim, dir); !error.empty()) {
+      throw InvalidParameter("record_every", fmt::format("{}: {}", s.source, error));
     }
     // Checked, locked and staged before the simulation, not after it: the run is
     // written beside `dir` and swapped in whole, so a rerun that is killed or

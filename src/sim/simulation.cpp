@@ -92,8 +92,9 @@ std::string SimulationConfig::Validate() const {
   return {};
 }
 
-std::string CheckRunSize(const SimulationConfig& config, int dim) {
+std::string CheckRunSize(const SimulationConfig& config, int dim, bool rows_streamed) {
   if (auto error = config.Validate(); !error.empty()) return error;
+  if (rows_streamed || config.series_sink != nullptr) return {};  // the analysis's ring alone: a few MB
   const double ticks = std::round(config.duration_s / config.control_period_s) + 1.0;
   const double columns = static_cast<double>(Recorder(dim).columns().size());
   const double rows = std::floor((ticks - 1.0) / config.record_every) + 2.0;  // as Recorder::Reserve

@@ -343,8 +343,9 @@ TEST(DwellRun, ARunTooLargeForMemoryIsRefusedBeforeAnythingIsMade) {
       {{"--duration", "1e308"}, {"duration_s = 1e+308", "expected at most 1e+09 ticks"}},
       {{"--duration", "1e9"}, {"duration_s = 1000000000", "expected at most 1e+09 ticks"}},
       {{"--set", "timing.control_period_s=1e-300"}, {"control_period_s = 1e-300", "ticks"}},
-      {{"--duration", "5e6"}, {"output.record_every = 1 keeps 5e+08 rows", "GiB", "at most 4 GiB"}},
-      {{"--duration", "2e6"}, {"output.record_every = 1", "set output.record_every >= "}},
+      // timeseries.csv is written as the run goes: against the free disk space (1e9 rows, about 364 GB), not the memory.
+      {{"--duration", "1e7"}, {"output.record_every = 1 writes about 364 GB of timeseries.csv (1e+09 rows of 26 columns)",
+                               "GB free: set output.record_every >= "}},
   };
   for (const auto& c : cases) {
     std::vector<std::string> args = {"run", "ch4-reset", "--no-report", "-o", dir.string()};

@@ -106,10 +106,12 @@ class Cancelled : public std::runtime_error {
 
 /// Empty when `config` (Validate) with a state of dimension `dim` keeps at
 /// most kMaxRunBytes in memory, else one line naming the key to change
-/// (duration_s, or output.record_every for the recorded rows) and the limit.
-/// Simulate checks it before reserving anything; `dwell run` and sweeps
-/// check it before they create their output directory.
-std::string CheckRunSize(const SimulationConfig& config, int dim);
+/// (output.record_every for the recorded rows) and the limit. With
+/// `rows_streamed` (config.series_sink, or a caller that will set one) the
+/// rows are not kept and only Validate's limits apply. Simulate checks it
+/// before reserving anything; `dwell run` and sweeps check it before they
+/// create their output directory.
+std::string CheckRunSize(const SimulationConfig& config, int dim, bool rows_streamed = false);
 
 /// Where a run stopped because a signal was no longer finite. Simulate checks
 /// the true state x, the estimate x̂ and the command v once per tick, after
