@@ -186,9 +186,6 @@ std::function<int()> AddRunCommand(CLI::App& app, std::ostream& out, std::ostrea
     if (auto error = sim::CheckRunSize(s.simulation, s.dim, /*rows_streamed=*/true); !error.empty()) {
       throw InvalidParameter("duration_s", fmt::format("{}: {}", s.source, error));
     }
-    if (auto error = CheckSeriesFitsOnDisk(s.simulation, s.dim, dir); !error.empty()) {
-      throw InvalidParameter("record_every", fmt::format("{}: {}", s.source, error));
-    }
     // Checked, locked and staged before the simulation, not after it: the run is
     // written beside `dir` and swapped in whole, so a rerun that is killed or
     // fails leaves the earlier run, and a second run into `dir` meanwhile is refused.
@@ -198,6 +195,10 @@ std::function<int()> AddRunCommand(CLI::App& app, std::ostream& out, std::ostrea
     std::optional<InterruptScope> interrupt(std::in_place);
     s.simulation.cancel = interrupt->flag();
     scenario::StagedRunDirectory staged(dir, "run directory");
+    // -o is checked and staged: does its file system have room for the rows? (Refused, nothing stays.)
+    if (auto error = CheckSeriesFitsOnDisk(s.simulation, s.dim, dir); !error.empty()) {
+      throw InvalidParameter("record_every", fmt::format("{}: {}", s.source, error));
+    }
     if (visibility && !o->quiet) out << scenario::FormatVisibilityCheck(*visibility);
     // timeseries.csv is written as the run goes: memory flat in the duration.
     sim::CsvFileSink series(staged.staging() / "timeseries.csv");

@@ -49,6 +49,12 @@ Recorder::Recorder(int dim, Options options)
   const std::size_t before = table_.columns.size();
   NameCollector collector{table_.columns, options_.prefix, dim_, input_dim_};
   ListAgentColumns(collector);
+  if (options_.values.size() > supervisor::kMaxDesignValues) {
+    throw InvalidParameter("values", fmt::format("recorder: {} design values; expected at most {}",
+                                                 options_.values.size(), supervisor::kMaxDesignValues));
+  }
+  for (const std::string& name : options_.values) table_.columns.push_back(options_.prefix + name);
+  value_count_ = options_.values.size();
   agent_width_ = table_.columns.size() - before;
   row_.resize(table_.columns.size() + kMaxStateDim);  // the room Record's padded copies write past the row
   if (options_.sink != nullptr) {

@@ -36,6 +36,12 @@ long WholeTicks(double period_s, double control_period_s) {
   return rounded >= 1.0 && std::abs(k - rounded) < 1e-9 * rounded ? static_cast<long>(rounded) : 0;
 }
 
+/// The design values the time series records (DesignInfo::record_values), by name.
+std::vector<std::string> RecordedValues(const supervisor::Supervisor& supervisor) {
+  const supervisor::DesignInfo& info = supervisor.design().info();
+  return info.record_values ? info.value_names : std::vector<std::string>{};
+}
+
 /// The result of a finished or stopped loop (either plant): the recorded table,
 /// the cycles and metrics, and the inputs the supervisor refused, never silent.
 SimulationResult FinishRun(CycleAnalysis& analysis, Recorder& recorder, const supervisor::Supervisor& supervisor,
@@ -147,6 +153,7 @@ SimulationResult Simulate(const SimulationConfig& config, const models::Drift& p
   Recorder::Options record;
   record.record_every = config.record_every;
   record.sink = config.series_sink;
+  record.values = RecordedValues(supervisor);
   Recorder recorder(n, record);
   std::optional<CycleAnalysis> reserved;
   try {
@@ -259,6 +266,7 @@ SimulationResult Simulate(const SimulationConfig& config, UnicyclePlant& plant, 
   Recorder::Options record;
   record.record_every = config.record_every;
   record.sink = config.series_sink;
+  record.values = RecordedValues(supervisor);
   record.input_dim = 2;
   Recorder recorder(n, record);
   recorder.Reserve(ticks);

@@ -142,12 +142,13 @@ TEST(DwellSweep, BadNumbersAndGridsAreOneLineExitCode2AndWriteNothing) {
   }
 }
 
-TEST(DwellSweep, ARunTooLargeForMemoryLeavesNothingBehind) {
+TEST(DwellSweep, ARunTooLongLeavesNothingBehind) {
   // Before: "vector::reserve" from a worker, with the sweep directory and its journals made.
+  // (1e8 s at 100 Hz is 1e10 ticks, beyond the 1e9 a run may have; memory no longer limits a sample.)
   const fs::path root = ScratchDir("too-large");
   fs::create_directories(root);
   const fs::path dir = root / "out";
-  for (const char* duration : {"1e308", "1e7"}) {
+  for (const char* duration : {"1e308", "1e8"}) {
     const Result r = RunBinary({"ch4-reset", "--duration", duration, "-n", "2", "-o", dir.string()});
     ExpectUsageError(r, "duration_s", duration);
     EXPECT_EQ(r.err.find("reserve"), std::string::npos) << r.err;

@@ -179,6 +179,21 @@ def test_chapter2_draws_the_landmark_the_camera_and_the_bezier_path(reported: Ca
     assert summary["saturation"]["ticks"] == 0
 
 
+def test_the_relay_shows_its_learning_and_other_designs_do_not_list_it(reported: Callable[[str], Path]) -> None:
+    """Figs 5-5..5-7: the relay's time series records its design values, and its report draws them;
+    a design without them neither draws nor lists the figure as skipped."""
+    relay = reported("ch5-relay-learning")
+    header = (relay / "timeseries.csv").read_text().split("\n", 1)[0].split(",")
+    summary = json.loads((relay / "summary.json").read_text())
+    assert header[-len(summary["design_values"]):] == summary["design_values"]
+    assert (relay / "figures" / "learning.png").read_bytes().startswith(PNG_MAGIC)
+    assert "figures/learning.png" in references(relay / "report.html").refs
+    other = reported("ch4-reset")
+    assert not (other / "figures" / "learning.png").exists()
+    assert "learning" not in (other / "report.html").read_text()  # neither drawn nor listed as skipped
+    assert "W_hat_norm" not in (other / "timeseries.csv").read_text().split("\n", 1)[0]
+
+
 def test_an_explorer_run_shows_no_threshold_and_its_worst_case_reset_error(copy_run: Callable[..., Path]) -> None:
     """The chapter 5 explorer's metadata: threshold 0 (none) and e_tilde_r,I under its own name."""
     from dwell.report.tables import parameters_table
@@ -230,7 +245,7 @@ def test_only_remakes_some_figures_and_the_page_keeps_the_others(copy_run: Calla
 
 BAD_OPTIONS = {
     "unknown figure": (["--only", "trajectory,nope"], "--only 'trajectory,nope': unknown figure nope; expected a "
-                       "comma-separated list of: trajectory, errors, bounded, budget, dwell"),
+                       "comma-separated list of: trajectory, errors, bounded, budget, learning, dwell"),
     "no figure": (["--only", ""], "--only '': no figure given; expected a comma-separated list of: trajectory, "),
     "unknown format": (["--formats", "jpg"], "--formats 'jpg': unknown figure format jpg; expected a "
                        "comma-separated list of: png, svg, pdf"),
@@ -424,11 +439,12 @@ def test_parallel_rendering_writes_the_same_files(copy_run: Callable[..., Path],
 def test_plotted_lines_are_decimated_but_keep_the_peaks(make_run: Callable[..., Path]) -> None:
     from matplotlib.collections import LineCollection
 
-    from dwell.report.figures import FIGURES
+    from dwell.report.figures import figures_for
 
     run = load_run(make_run("ch3-sim"))
     e = run.series["e"]
-    for spec in FIGURES:
+    for spec, skipped in figures_for(run):
+        assert skipped is None, f"{spec.name}: {skipped}"
         fig = spec.build(run)
         for ax in fig.axes:
             for line in ax.get_lines():

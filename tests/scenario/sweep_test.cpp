@@ -462,11 +462,12 @@ TEST(Sweep, BadScenarioOrGridValueFailsBeforeAnySampleRuns) {
   EXPECT_FALSE(fs::exists(dir / "results.partial.csv"));
 }
 
-TEST(Sweep, ARunTooLargeForMemoryFailsBeforeAnythingIsWritten) {
+TEST(Sweep, ARunTooLongFailsBeforeAnythingIsWritten) {
   // Before: "vector::reserve" from a worker, after the directory was made.
+  // (1e8 s at 100 Hz is 1e10 ticks, beyond the 1e9 a run may have; memory no longer limits a sample.)
   SweepSpec spec = SmallSpec();
   const fs::path dir = Scratch("too-large");
-  for (const char* duration : {"duration_s=1e308", "duration_s=1e7"}) {
+  for (const char* duration : {"duration_s=1e308", "duration_s=1e8"}) {
     spec.overrides = {duration};
     EXPECT_THROW(RunSweep(spec, dir, Jobs(1)), InvalidParameter) << duration;
     EXPECT_THROW(CheckSweep(spec), InvalidParameter) << duration;

@@ -103,6 +103,9 @@ class Recorder {
     bool time_column = true;
     int record_every = 1;  ///< keep tick 0 and then one tick in record_every (>= 1)
     int input_dim = 0;     ///< m, the width of the command columns v_*; 0: the state dimension n
+    /// Status::design_values recorded as columns of these names (prefixed),
+    /// after the generic ones: DesignInfo::value_names when DesignInfo::record_values.
+    std::vector<std::string> values;
     /// When set, the rows go here (RowSink) and TakeTable() returns the columns without rows.
     /// Not owned; it outlives the recorder's last TakeTable().
     RowSink* sink = nullptr;
@@ -131,6 +134,7 @@ class Recorder {
     if (options_.time_column) *cell++ = t;
     PaddedRowWriter writer{{tick, cell, dim_, input_dim_}};  // row_ has the padding's room
     ListAgentColumns(writer);
+    writer.cell = WriteValues(tick, writer.cell);
     table_.values.insert(table_.values.end(), row_.data(), writer.cell);
     if (table_.values.size() >= hand_on_at_) HandOn();  // never without a sink
   }
@@ -147,7 +151,7 @@ class Recorder {
   double* WriteRow(const AgentTick& tick, double* cell) const {
     RowWriter writer{tick, cell, dim_, input_dim_};
     ListAgentColumns(writer);
-    return writer.cell;
+    return WriteValues(tick, writer.cell);
   }
 
   /// The rows kept (with a sink: those not handed on yet).
@@ -199,12 +203,18 @@ class Recorder {
 
   /// Hands the rows kept to the sink.
   void HandOn();
+  /// The design values' cells (Options::values), after ListAgentColumns's.
+  double* WriteValues(const AgentTick& tick, double* cell) const {
+    for (std::size_t i = 0; i < value_count_; ++i) *cell++ = tick.status.design_values[i];
+    return cell;
+  }
 
   int dim_;
   int input_dim_;
   Options options_;
   std::size_t hand_on_at_ = static_cast<std::size_t>(-1);  ///< values kept when the rows go to the sink
   bool sink_finished_ = false;
+  std::size_t value_count_ = 0;  ///< Options::values.size()
   std::size_t agent_width_ = 0;
   long countdown_ = 1;  ///< tick 0 is recorded
   std::vector<double> row_;

@@ -53,6 +53,11 @@ struct DesignInfo {
   /// (theory::OnlineForm::reset_bound_name: the explorer's ẽ_r,I), for the
   /// run metadata; empty otherwise.
   std::optional<double> reset_bound = std::nullopt;
+  /// The time series records Status::design_values as columns named
+  /// value_names, after the generic ones (sim::Recorder): on for the chapter 5
+  /// relay (‖Ŵ‖, λ_min, the budgets as it learns); off where the values follow
+  /// from recorded columns (V1, V2, V_ẽ of the error norms).
+  bool record_values = false;
 };
 
 /// A count or a total a design keeps over a run (e.g. how often chapter 2's

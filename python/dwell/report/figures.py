@@ -49,6 +49,8 @@ class FigureSpec:
     metadata: Tuple[str, ...] = ()         # summary.json keys it needs
     when: Optional[Callable[[Run], bool]] = None
     dissertation: str = ""                 # the figures it corresponds to
+    # False: the figure is not this design's at all (not made, not listed as skipped).
+    applies: Optional[Callable[[Run], bool]] = None
 
     def missing(self, run: Run) -> Optional[str]:
         """Why this figure does not apply to the run, or None if it does."""
@@ -82,7 +84,7 @@ def register_figure(name: str, title: str, order: int, caption: "str | Callable[
 
 def figures_for(run: Run) -> List[Tuple[FigureSpec, Optional[str]]]:
     """Every registered figure with the reason it is skipped (None: it applies)."""
-    return [(spec, spec.missing(run)) for spec in FIGURES]
+    return [(spec, spec.missing(run)) for spec in FIGURES if spec.applies is None or spec.applies(run)]
 
 
 # --- shared pieces ---------------------------------------------------------------
@@ -567,3 +569,92 @@ def dwell_figure(run: Run) -> Figure:
                      xytext=(-3, -3), textcoords="offset points", ha="right", va="top", fontsize=8, color=style.FEEDBACK)
     top.set_title(f"{run.title}: planned and actual dwell times")
     return fig
+
+
+# --- the chapter 5 relay's learning ---------------------------------------------------
+
+
+LEARNING_COLUMNS = ("W_hat_norm", "weight_error_bound", "lambda_min", "budget_to_target_s", "budget_in_F_s")
+
+
+def _learning_number(run: Run, section: str, key: str) -> Optional[float]:
+    value = run.summary.get(section, {}).get(key)
+    return float(value) if isinstance(value, (int, float)) else None
+
+
+@register_figure("learning", "The relay's learning", order=45, columns=("t",) + LEARNING_COLUMNS,
+                 caption=("The relay learning its drift (5-29): the norm of the network's weights ‖Ŵ‖_F against the "
+                          "projection's bound W̄, and the bound on the weight error ‖W̃‖ the budgets use (W̄ until the "
+                          "history stack is rich enough, λ_min ≥ λ̲, then the decaying bound of (5-43)/(5-45)) (top); "
+                          "λ_min of the stack Σ Y_l Y_lᵀ against λ̲ (middle); the two budgets of Theorem 5.1 an exit "
+                          "would get, to the target and until back in F (5-15) with (5-46), growing as the network "
+                          "learns (bottom). Background: mode; vertical marks: the crossings of ∂F."),
+                 dissertation="Figures 5-5, 5-6, 5-7",
+                 applies=lambda run: "W_hat_norm" in (run.summary.get("design_values") or []))
+def learning_figure(run: Run) -> Figure:
+    t = time_axis(run)
+    mode = run.series.get("mode")
+    fig = new_figure(6.4)
+    (weights, stack, budgets), legend_ax = stacked_axes(fig, 3, legend_height=0.3)
+    handles: List[Any] = []
+    have_crossings = False
+    for ax in (weights, stack, budgets):
+        shade_modes(ax, t, mode)
+        have_crossings = draw_crossings(ax, run) or have_crossings
+    w_hat = plot_signal(weights, t, run.series["W_hat_norm"], color=style.ESTIMATE, linewidth=1.1, zorder=3,
+                        label=r"$\Vert \hat{W}\Vert_F$")[0]
+    w_tilde = plot_signal(weights, t, run.series["weight_error_bound"], color=style.WORST_CASE, linewidth=1.1,
+                          zorder=3, label=r"bound on $\Vert \tilde{W}\Vert_F$")[0]
+    handles += [w_hat, w_tilde]
+    w_bar = _learning_number(run, "learning", "weight_bound")
+    w_true = _learning_number(run, "plant", "weight_norm")  # the simulator's true ‖W‖_F, for comparison
+    levels = [finite_max(run.series["W_hat_norm"]), finite_max(run.series["weight_error_bound"])]
+    if w_bar is not None:
+        weights.axhline(w_bar, **style.LINE["bound"])
+        handles.append(Line2D([], [], label=r"$\bar{W}$", **style.LINE["bound"]))
+        levels.append(w_bar)
+    if w_true is not None and w_true > 0:
+        weights.axhline(w_true, **style.LINE["desired"])
+        handles.append(Line2D([], [], label=r"true $\Vert W\Vert_F$", **style.LINE["desired"]))
+        levels.append(w_true)
+    # The weights and their error bound span decades: a log axis, from the smallest positive value.
+    values = np.concatenate([run.series["W_hat_norm"], run.series["weight_error_bound"], np.array(levels)])
+    positive = values[np.isfinite(values) & (values > 0)]
+    if len(positive) and positive.max() > 50 * positive.min():
+        weights.set_yscale("log")
+        weights.set_ylim(0.5 * positive.min(), 2.0 * positive.max())
+        weights.yaxis.set_major_formatter(FuncFormatter(power_of_ten))
+    else:
+        top = max(levels)
+        weights.set_ylim(0.0, 1.08 * top if top > 0 else 1.0)
+    weights.set_ylabel("weights")
+    lam = plot_signal(stack, t, run.series["lambda_min"], color=style.REFERENCE, linewidth=1.1, zorder=3,
+                      label=r"$\lambda_{\min}(\Sigma Y_l Y_l^\top)$")[0]
+    handles.append(lam)
+    lam_bar = _learning_number(run, "learning", "excitation_threshold")
+    lam_top = finite_max(run.series["lambda_min"])
+    if lam_bar is not None:
+        stack.axhline(lam_bar, **style.LINE["threshold"])
+        handles.append(Line2D([], [], label="excitation threshold λ̲", **style.LINE["threshold"]))
+        lam_top = max(lam_top, lam_bar)
+    stack.set_ylim(0.0, 1.08 * lam_top if lam_top > 0 else 1.0)
+    stack.set_ylabel("stack")
+    to_target = plot_signal(budgets, t, run.series["budget_to_target_s"], color=style.DENIED, linewidth=1.1,
+                            zorder=3, label="budget to the target")[0]
+    in_f = plot_signal(budgets, t, run.series["budget_in_F_s"], color=style.FEEDBACK, linewidth=1.1, zorder=3,
+                       label=r"budget until back in $\mathcal{F}$")[0]
+    handles += [to_target, in_f]
+    b_top = max(finite_max(run.series["budget_to_target_s"]), finite_max(run.series["budget_in_F_s"]))
+    budgets.set_ylim(0.0, 1.08 * b_top if b_top > 0 else 1.0)
+    budgets.set_ylabel("budget (s)")
+    for ax in (weights, stack, budgets):
+        finish_time_axis(ax, t)
+    budgets.set_xlabel("t (s)")
+    weights.set_title(f"{run.title}: learning and budgets")
+    if mode is not None:
+        handles += mode_handles()
+    if have_crossings:
+        handles.append(crossing_handle(run))
+    legend_below(legend_ax, handles, ncols=4)
+    return fig
+

@@ -100,6 +100,7 @@ RelayDesign::RelayDesign(const RelayDesignConfig& config)
             "ICL history stack; budgets (5-15) with (5-46), " + std::string(ToString(config.rates)) + " rates",
             {"W_hat_norm", "lambda_min", "excited", "weight_error_bound", "budget_to_target_s", "budget_in_F_s",
              "lambda_r_u", "delta_r_u"}} {
+  info_.record_values = true;  // ‖Ŵ‖, λ_min and the budgets over time (Figs 5-5..5-7)
   if (config_.initial_weights.size() > 0) (void)learner_.MakeState(config_.initial_weights);  // checks its shape
 }
 
