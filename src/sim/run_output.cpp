@@ -55,7 +55,7 @@ nlohmann::json DesignMetadata(const supervisor::Supervisor& supervisor) {
       {"design_values", design.info().value_names},
   };
   if (!form.reset_bound_name.empty()) {
-    // The explorer (thm5.2, rem5.1): no threshold; the worst-case reset error ẽ_r,I under its own name.
+    // Chapter 5 (the relay's thm5.1, the explorer's thm5.2, rem5.1): no threshold; ẽ_r,I under its own name.
     metadata["bound_names"]["reset"] = std::string(form.reset_bound_name);
     if (design.info().reset_bound) metadata["reset_bound"] = *design.info().reset_bound;
   }

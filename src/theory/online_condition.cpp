@@ -167,7 +167,7 @@ constexpr std::array<OnlineForm, 11> kForms{{
     {DwellCondition::kThm21, kV2, ThresholdQuantity::kDesignLyapunovValue, "V_sigma", "V_M", "V_T", "", false, "chapter2",
      Chapter2Rates, Chapter2MinDwell, Thm21MaxDwell, Thm21WorstCase},
     {DwellCondition::kThm51, BoundedQuantity::kEstimationError, ThresholdQuantity::kNone, "|e_tilde_r|", "e_M", "",
-     "", true, "chapter5-relay", NoFixedRates, NoMinDwell, Thm51MaxDwell, Thm51WorstCase},
+     "etilde_r_I", true, "chapter5-relay", NoFixedRates, NoMinDwell, Thm51MaxDwell, Thm51WorstCase},
     {DwellCondition::kThm52, BoundedQuantity::kEstimationError, ThresholdQuantity::kNone, "|e_tilde_e|", "e_M", "",
      "etilde_r_I", true, "chapter5-explorer", ExplorerRates, NoMinDwell, ExplorerMaxDwell, ExplorerWorstCase},
     {DwellCondition::kRem51, BoundedQuantity::kEstimationError, ThresholdQuantity::kNone, "|e_tilde_e|", "e_M", "",

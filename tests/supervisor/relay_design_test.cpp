@@ -1,7 +1,9 @@
 // Chapter 5's relay design driven by hand through a Supervisor (no simulator; the §5.5 setup of
 // tests/support/relay_setup.hpp): outside F with Ŵ frozen (t < T, case 2 of (5-29)) ê_r decays
 // at k̄_r = k_r + (ε̄ + d̄_r)²/ϵ (5-31); the reset φ_r puts x̂_r on x_r at every measured tick in
-// F; Step never allocates, in F (learning, stack events) and outside it.
+// F; Step never allocates, in F (learning, stack events) and outside it; there is no threshold:
+// ẽ_r,I is named apart (the policy, the status, the run metadata) and still bounds the budget to
+// the target.
 #include "dwell/supervisor/designs/relay_design.hpp"
 
 #include <gtest/gtest.h>
@@ -9,7 +11,9 @@
 #include <cmath>
 
 #include "../support/relay_setup.hpp"
+#include "dwell/sim/run_output.hpp"
 #include "dwell/supervisor/supervisor.hpp"
+#include "dwell/theory/relay_budget.hpp"
 
 // Allocation counting (tests/support: malloc & co. and operator new/delete)
 #include "../support/allocation_counter.hpp"
@@ -94,6 +98,55 @@ TEST(RelayDesign, ResetPutsXHatOnTheMeasurementAtEveryMeasuredTick) {
     }
   }
   EXPECT_GT(measured, 0);
+}
+
+TEST(RelayDesign, HasNoThresholdAndNamesTheTargetErrorBoundApart) {
+  // GIVEN a relay whose ẽ_r,I (0.15) differs from every other bound (ẽ_r,M = 0.6, exit_threshold 0.1)
+  RelayDesignConfig c = testing::RelayConfig(false);
+  c.etilde_I = 0.15;
+  const auto design = std::make_shared<const RelayDesign>(c);
+  // THEN Theorem 5.1 has no threshold, and ẽ_r,I travels under its own name, read from etilde_I
+  EXPECT_EQ(design->policy().Threshold(), 0.0);
+  EXPECT_EQ(design->policy().config().ehat_T, 0.0);
+  EXPECT_EQ(design->policy().form().threshold_name, "");
+  EXPECT_EQ(design->policy().form().reset_bound_name, "etilde_r_I");
+  EXPECT_EQ(design->TargetErrorBound(), 0.15);
+  ASSERT_TRUE(design->info().reset_bound.has_value());
+  EXPECT_EQ(*design->info().reset_bound, 0.15);
+  for (RelayRatesMode mode : {RelayRatesMode::kOnline, RelayRatesMode::kPrinted}) {
+    c.rates = mode;
+    EXPECT_EQ(RelayDesign(c).policy().Threshold(), 0.0) << ToString(mode);
+  }
+  c.rates = RelayRatesMode::kOnline;
+  // WHEN it runs in F, the status has no threshold either, and the budget to the target an exit now
+  // would get is (5-15) to ẽ_r,I with the status's rates (5-46)
+  Supervisor sup(design, testing::kRelayFeedbackTimeoutS);
+  const Vec x = Vec::Zero(3);
+  sup.Reset(0.0, x);
+  Measurement m;
+  Vec v = Vec::Zero(3);
+  for (int k = 0; k < 200; ++k) {
+    m.time_s = static_cast<double>(k) * kDt;
+    m.state = x;
+    sup.Step(m.time_s, &m, nullptr, v);
+  }
+  const Status& status = sup.status();
+  EXPECT_EQ(status.threshold, 0.0);
+  const theory::RelayRates rates{status.design_values[RelayDesign::kLambdaRU],
+                                 status.design_values[RelayDesign::kDeltaRU]};
+  ASSERT_GT(rates.delta_r_u, 0.0);
+  const theory::RelayBudgets budgets = theory::RelayBudgetsAtExit(rates, 0.15, 0.6, 0.0);
+  EXPECT_EQ(status.design_values[RelayDesign::kBudgetToTarget], budgets.to_target_s);
+  EXPECT_EQ(status.design_values[RelayDesign::kBudgetInF], budgets.in_F_by_s);
+  EXPECT_LT(budgets.to_target_s, budgets.in_F_by_s);
+  // AND the run metadata names it apart from the (absent) threshold
+  const nlohmann::json metadata = sim::DesignMetadata(sup);
+  EXPECT_EQ(metadata.at("threshold"), 0.0);
+  EXPECT_EQ(metadata.at("threshold_quantity"), "none");
+  EXPECT_EQ(metadata.at("bound_names").at("threshold"), "");
+  EXPECT_EQ(metadata.at("bound_names").at("reset"), "etilde_r_I");
+  EXPECT_EQ(metadata.at("reset_bound"), 0.15);
+  EXPECT_EQ(metadata.at("upper_bound"), 0.6);
 }
 
 TEST(RelayDesign, StepNeverAllocates) {

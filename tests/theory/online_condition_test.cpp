@@ -210,9 +210,14 @@ TEST(ExplorerOnlineForms, DescribeTheExplorer) {
     EXPECT_EQ(f.reset_bound_name, "etilde_r_I");    // the worst-case reset error, named apart
     EXPECT_EQ(ConditionOf(id).online, &f);
   }
+  // The relay (thm5.1) names the same bound, ẽ_r,I at its target, and has no threshold either.
+  const OnlineForm& relay = OnlineFormOf(DwellCondition::kThm51);
+  EXPECT_EQ(relay.threshold_name, "");
+  EXPECT_EQ(relay.threshold_quantity, ThresholdQuantity::kNone);
+  EXPECT_EQ(relay.reset_bound_name, "etilde_r_I");
   // No other condition names a reset bound.
   for (const BudgetCondition* c : OnlineConditions()) {
-    if (c->online->design != "chapter5-explorer") {
+    if (c->online->design != "chapter5-explorer" && c->online->design != "chapter5-relay") {
       EXPECT_EQ(c->online->reset_bound_name, "") << c->name;
     }
   }

@@ -25,9 +25,10 @@ namespace dwell::sim {
 /// "bound_names", "phases" (the planner phase of each `phase` value),
 /// "budget_kinds" (the meaning of each `budget_kind` value) and
 /// "design_values" (the names of the design's monitor values). For the chapter
-/// 5 explorer (a condition with a reset_bound_name, theory/online_condition.hpp),
-/// which has no threshold (0), also bound_names "reset" ("etilde_r_I") and its
-/// value "reset_bound", the worst-case reset error ẽ_r,I.
+/// 5 relay and explorer (a condition with a reset_bound_name,
+/// theory/online_condition.hpp), which have no threshold (0), also bound_names
+/// "reset" ("etilde_r_I") and its value "reset_bound", ẽ_r,I: the relay's bound
+/// on ‖ẽ_r‖ at its target, the explorer's worst-case reset error.
 nlohmann::json DesignMetadata(const supervisor::Supervisor& supervisor);
 
 /// A real for summary.json: the number when finite, else the string "inf",

@@ -90,10 +90,13 @@ struct OnlineForm {
   std::string_view bounded_symbol;    ///< "V_sigma" | "|e|" (chapter 2: "V_sigma")
   std::string_view upper_bound_name;  ///< "V_M" | "e_M"
   std::string_view threshold_name;    ///< "V_T" | "ehat_T" | "" (reset maps, chapter 5: no threshold)
-  /// The explorer (thm5.2, rem5.1) only: "etilde_r_I", the worst-case reset
-  /// error ẽ_r,I (V_r̃,I, the offline conditions' V_rI) that an update without
-  /// the relay's bound assumes. Its value is the design's (not a threshold:
-  /// the policy's Threshold() is 0). "" for the other conditions.
+  /// Chapter 5 only (thm5.1, thm5.2, rem5.1): "etilde_r_I", ẽ_r,I (V_r̃,I,
+  /// the offline conditions' V_rI), the bound on the relay's ‖ẽ_r‖ when it
+  /// reaches its target, which is the explorer's reset error at contact
+  /// (proof of Theorem 5.2). The relay's (5-15) budget to the target is taken
+  /// to it; the explorer's update without the relay's bound assumes it. Its
+  /// value is the design's (DesignInfo::reset_bound), not a threshold: the
+  /// policy's Threshold() is 0. "" for the other conditions.
   std::string_view reset_bound_name;
   bool reset_map;                     ///< x̂ ← x on entry (§4.3): no minimum dwell
   std::string_view design;            ///< the design this condition belongs to, e.g. "chapter3"
@@ -135,7 +138,9 @@ struct OnlineForm {
 /// x̂_r is reset in F, so there is no minimum dwell and no threshold; its
 /// rates are per exit, read from ErrorNorms::relay_lambda_u, relay_delta_u
 /// (the design fills them, theory/relay_budget.hpp); max_dwell is (5-15) to
-/// ẽ_r,M from ‖ẽ_r(t_u)‖, worst_case is (5-17).
+/// ẽ_r,M from ‖ẽ_r(t_u)‖, worst_case is (5-17). The other bound Theorem 5.1
+/// is applied with, ẽ_r,I (‖ẽ_r‖ when the target is reached, (5-15) with
+/// V_r̃,T := V_r̃,I), is named reset_bound_name ("etilde_r_I"), not a threshold.
 ///
 /// thm5.2 and rem5.1 (the explorer, §5.3.2, §5.4.2): bound V_ẽ = ‖ẽ_e‖ by
 /// e_M = ẽ_e,M between the relay's updates. The "exit" is the update t_e,j^a

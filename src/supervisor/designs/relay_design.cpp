@@ -34,8 +34,10 @@ DwellPolicyConfig RelayPolicyConfig(const RelayDesignConfig& c) {
   DwellPolicyConfig p;
   p.condition = DwellCondition::kThm51;
   p.d_bar = c.d_bar_r;
-  p.e_M = c.etilde_M;     // ẽ_r,M: the bound on V_r̃ = ‖ẽ_r‖ until back in F
-  p.ehat_T = c.etilde_I;  // ẽ_r,I, kept for reports (thm5.1 has no exit threshold)
+  p.e_M = c.etilde_M;  // ẽ_r,M: the bound on V_r̃ = ‖ẽ_r‖ until back in F
+  // No threshold (ehat_T stays 0): Theorem 5.1 has no exit threshold. ẽ_r,I, the bound on ‖ẽ_r‖ when the
+  // target is reached ((5-15) with V_r̃,T := V_r̃,I), is RelayDesign::TargetErrorBound, the value of the
+  // condition's reset_bound_name (DesignInfo::reset_bound).
   return p;
 }
 
@@ -99,7 +101,9 @@ RelayDesign::RelayDesign(const RelayDesignConfig& config)
             "reset map x_hat <- x in F (Section 5.3), predictor (5-28), controller (5-27), learning (5-29) with an "
             "ICL history stack; budgets (5-15) with (5-46), " + std::string(ToString(config.rates)) + " rates",
             {"W_hat_norm", "lambda_min", "excited", "weight_error_bound", "budget_to_target_s", "budget_in_F_s",
-             "lambda_r_u", "delta_r_u"}} {
+             "lambda_r_u", "delta_r_u"},
+            "",
+            config.etilde_I} {
   if (config_.initial_weights.size() > 0) (void)learner_.MakeState(config_.initial_weights);  // checks its shape
 }
 
@@ -240,7 +244,7 @@ void RelayDesign::Act(const TickEvents& tick, const BudgetClock& clock, BudgetCl
 
   // The budgets an exit now would get: (5-46), (5-15) for ẽ_r,I and ẽ_r,M (x̂_r = x_r after the reset).
   s.now_rates = RatesAtExit(s, errors.e_hat);
-  s.now_budgets = theory::RelayBudgetsAtExit(s.now_rates, config_.etilde_I, config_.etilde_M, 0.0);
+  s.now_budgets = theory::RelayBudgetsAtExit(s.now_rates, TargetErrorBound(), config_.etilde_M, 0.0);
 
   bool replanned = false;
   const SwitchingPhase phase = s.sample.phase;
@@ -282,7 +286,7 @@ void RelayDesign::Act(const TickEvents& tick, const BudgetClock& clock, BudgetCl
     const theory::ErrorNorms& at = s.last_measured_errors;
     const theory::RelayRates rates = RatesAtExit(s, at.e_hat);
     replanned = begin_excursion(monitor.last_measurement_s, rates,
-                                theory::RelayBudgetsAtExit(rates, config_.etilde_I, config_.etilde_M, 0.0), at);
+                                theory::RelayBudgetsAtExit(rates, TargetErrorBound(), config_.etilde_M, 0.0), at);
   }
   if (replanned) {
     s.sample = trajectory.Evaluate(t, s.schedule, s.x_sigma, s.x_sigma_dot);

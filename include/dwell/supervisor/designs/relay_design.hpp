@@ -34,6 +34,12 @@
 /// excursion is under way until the first measurement after the exit), its
 /// worst case (5-17) on ‖ẽ_r‖.
 ///
+/// There is no threshold (the policy's and the status's is 0: Theorem 5.1 has
+/// none; the exit rule on ‖e_r‖ above is the cycle's, exit_threshold). ẽ_r,I,
+/// the bound on ‖ẽ_r‖ when the target is reached, is named by the condition's
+/// reset_bound_name ("etilde_r_I": the explorer's reset error at contact), the
+/// run metadata's bound_names.reset and reset_bound (DesignInfo::reset_bound).
+///
 /// Design values (DesignInfo::value_names): W_hat_norm (‖Ŵ‖_F), lambda_min (of
 /// Σ Y_l Y_lᵀ), excited (1 once t >= T), weight_error_bound (‖W̃‖'s bound),
 /// budget_to_target_s and budget_in_F_s (those of the excursion under way;
@@ -74,7 +80,7 @@ struct RelayDesignConfig {
   double epsilon = 0.01;              ///< ϵ ∈ (0, 1] of (5-27)
   double eps_bar = 0.0;               ///< ε̄, bound on the approximation error ‖ε(x)‖ (5-23), >= 0
   double d_bar_r = 0.01;              ///< d̄_r, bound on ‖d_r‖ (Assumption 5.1), >= 0
-  double etilde_I = 0.2;              ///< ẽ_r,I: ‖ẽ_r‖ bound when the target is reached
+  double etilde_I = 0.2;              ///< ẽ_r,I: ‖ẽ_r‖ bound when the target is reached (not a threshold)
   double etilde_M = 0.6;              ///< ẽ_r,M: ‖ẽ_r‖ bound until back in F
   RelayRatesMode rates = RelayRatesMode::kOnline;
   double printed_to_target_s = 6.97;  ///< the text's budgets (§5.5), for kPrinted
@@ -149,6 +155,9 @@ class RelayDesign final : public Design {
   const theory::RelayWeightErrorBound& weight_error_bound() const { return bound_; }
   /// The printed mode's rates (theory::PrintedRelayRates of the config's budgets).
   const theory::RelayRates& printed_rates() const { return printed_; }
+  /// ẽ_r,I (m): the bound on ‖ẽ_r‖ when the target is reached, the budget to the target's (5-15)
+  /// bound (config etilde_I; the condition's reset_bound_name). Not a threshold: Threshold() is 0.
+  double TargetErrorBound() const { return config_.etilde_I; }
 
   std::unique_ptr<DesignState> MakeState() const override;
   void Reset(double t0, const Vec& x_hat0, DesignState& state) const override;
