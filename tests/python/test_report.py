@@ -194,6 +194,27 @@ def test_an_explorer_run_shows_no_threshold_and_its_worst_case_reset_error(copy_
     assert float(rows["worst-case reset error ẽ_r,I (etilde_r_I)"][0]) == 0.2
 
 
+def test_a_relay_run_shows_no_threshold_and_its_bound_at_the_target(make_run: Callable[..., Path]) -> None:
+    """The chapter 5 relay: threshold 0 (none: Theorem 5.1 has none) and e_tilde_r,I as the bound at the target."""
+    from dwell.report.figures import implied_limits
+    from dwell.report.tables import parameters_table
+    directory = make_run("ch5-relay-learning")
+    summary = json.loads((directory / "summary.json").read_text())
+    assert summary["design"] == "chapter5-relay"
+    assert summary["threshold"] == 0.0 and summary["threshold_quantity"] == "none"
+    assert summary["bound_names"]["threshold"] == "" and summary["bound_names"]["reset"] == "etilde_r_I"
+    assert summary["reset_bound"] == 0.2 and summary["upper_bound"] == 0.6
+    assert summary["metrics"]["threshold"] == 0.0
+    run = load_run(directory)
+    assert run.threshold is None
+    assert all(limit.kind != "threshold" for signal in ("e", "e_hat", "e_tilde") for limit in implied_limits(run, signal))
+    rows = {row[0]: row[1:] for row in parameters_table(run).rows}
+    assert rows["threshold ê_T"] == ["none", ""]
+    assert not any(label.startswith("worst-case reset error") for label in rows)
+    assert rows["bound on ‖ẽ_r‖ at the target ẽ_r,I (etilde_r_I)"][1] == "m"
+    assert float(rows["bound on ‖ẽ_r‖ at the target ẽ_r,I (etilde_r_I)"][0]) == 0.2
+
+
 def test_figures_are_skipped_not_failed_when_the_run_lacks_what_they_need(copy_run: Callable[..., Path]) -> None:
     directory = copy_run("ch3-sim")
     summary = json.loads((directory / "summary.json").read_text())

@@ -131,9 +131,11 @@ def parameters_table(run: Run) -> TableData:
     add(f"upper bound {names[0]}", s.get("upper_bound"), unit)
     add(f"threshold {names[1]}", s.get("threshold") if run.threshold is not None else "none", unit if run.threshold else "")
     if s.get("reset_bound") is not None:
-        # The chapter 5 explorer: no threshold; the worst-case reset error an update without the relay's bound assumes.
+        # Chapter 5, no threshold: ẽ_r,I, for the relay the bound on ‖ẽ_r‖ when it reaches its target ((5-15)
+        # with V_r̃,I), for the explorer the worst-case reset error an update without the relay's bound assumes.
         reset_name = (s.get("bound_names") or {}).get("reset") or "reset bound"
-        add(f"worst-case reset error ẽ_r,I ({reset_name})", s.get("reset_bound"), "m")
+        what = "bound on ‖ẽ_r‖ at the target" if s.get("design") == "chapter5-relay" else "worst-case reset error"
+        add(f"{what} ẽ_r,I ({reset_name})", s.get("reset_bound"), "m")
     if "bound_mapping" in s:
         add("bound mapping", s.get("bound_mapping"))
     add("disturbance bound d̄", s.get("d_bar"), "m/s")
