@@ -409,14 +409,27 @@ bool WaitFor(pid_t pid, F&& ready, double seconds = 60.0) {
   return false;
 }
 
+// The simulated time of each run below: 600 s (an 18 MB timeseries.csv, about
+// 0.3 s of CPU in the release build), 100 s under AddressSanitizer, where a run
+// is some 20 times slower: the windows the kills aim at, while simulating and
+// while writing, stay wider than the release build's, and the 3 MB timeseries
+// still far exceeds the file size limit below. The test records whether each
+// kill landed (killed_while_simulating, killed_while_writing).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr const char* kRerunDuration = "100";
+#else
+constexpr const char* kRerunDuration = "600";
+#endif
+
 TEST(DwellRun, ARerunThatFailsToWriteOrIsKilledLeavesTheEarlierRunWhole) {
   // Before: files written one by one over the earlier run's, so a rerun that
   // stopped midway left seed 2's timeseries.csv beside seed 1's summary.json.
   const fs::path root = ScratchDir("rerun");
   const fs::path refs = ScratchDir("rerun-refs");
   const auto run = [](const std::string& seed, const fs::path& dir, const std::string& prefix = "") {
-    return RunBinary({"run", "ch4-reset", "--duration", "600", "--seed", seed, "--no-report", "-q", "-o", dir.string()},
-                     prefix);
+    return RunBinary(
+        {"run", "ch4-reset", "--duration", kRerunDuration, "--seed", seed, "--no-report", "-q", "-o", dir.string()},
+        prefix);
   };
   ASSERT_EQ(run("1", refs / "seed1").code, 0);
   ASSERT_EQ(run("2", refs / "seed2").code, 0);
@@ -439,8 +452,8 @@ TEST(DwellRun, ARerunThatFailsToWriteOrIsKilledLeavesTheEarlierRunWhole) {
   // SIGKILL while it simulates and once it has begun writing (if it gets
   // there before the kill, its run is whole): the old run or the new, whole.
   for (const bool while_writing : {false, true}) {
-    const pid_t pid = SpawnBinary({"run", "ch4-reset", "--duration", "600", "--seed", "2", "--no-report", "-q", "-o",
-                                   dir.string()});
+    const pid_t pid = SpawnBinary({"run", "ch4-reset", "--duration", kRerunDuration, "--seed", "2", "--no-report", "-q",
+                                   "-o", dir.string()});
     ASSERT_GT(pid, 0);
     const fs::path staging = root / fmt::format(".run.tmp-{}", static_cast<long>(pid));
     const bool reached = WaitFor(pid, [&] {

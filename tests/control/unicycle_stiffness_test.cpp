@@ -121,19 +121,33 @@ void Print(const char* title, const std::vector<Result>& results) {
   }
 }
 
+// The two variants that are only printed (the sgn term alone, the disturbance
+// without it) are half the test's run time; under AddressSanitizer, where the
+// test checks memory safety of the same loop and not its numbers, they are not
+// run. What is asserted below runs in every build.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kRunPrintedOnlyVariants = false;
+#else
+constexpr bool kRunPrintedOnlyVariants = true;
+#endif
+
 TEST(UnicycleStiffness, Section2_4AsPrintedAt1To100kHz) {
   std::vector<Result> printed, calm, sgn_only, d_only;
   for (const double rate : {1e3, 1e4, 1e5}) {
     printed.push_back(RunLoop(rate, true, 1.5));
     calm.push_back(RunLoop(rate, false, 0.0));
-    sgn_only.push_back(RunLoop(rate, false, 1.5));
-    d_only.push_back(RunLoop(rate, true, 0.0));
+    if (kRunPrintedOnlyVariants) {
+      sgn_only.push_back(RunLoop(rate, false, 1.5));
+      d_only.push_back(RunLoop(rate, true, 0.0));
+    }
   }
   Print("§2.4 as printed (d truncated normal, d̄ = 1.5 in the sgn term); diverged: time of the first non-finite value:",
         printed);
   Print("no disturbance, d̄ = 0 (sgn term off):", calm);
-  Print("no disturbance, d̄ = 1.5 (the sgn term alone):", sgn_only);
-  Print("disturbance, d̄ = 0 (the observer without its sgn term):", d_only);
+  if (kRunPrintedOnlyVariants) {
+    Print("no disturbance, d̄ = 1.5 (the sgn term alone):", sgn_only);
+    Print("disturbance, d̄ = 0 (the observer without its sgn term):", d_only);
+  }
   for (const Result& r : printed) RecordProperty("max_angle_rate_" + std::to_string(int(r.rate_hz)), std::to_string(r.max_angle_rate));
   // The stiffness itself: once δ_d nears ε1 the z_d rate reaches 10³ rad/s and more.
   EXPECT_GT(printed.back().max_angle_rate, 1e3);
