@@ -21,10 +21,12 @@ if(DWELL_SANITIZE)
 endif()
 install(TARGETS dwell_options EXPORT dwellTargets)
 
-# dwell_add_layer(<layer> SOURCES ... DEPENDS ...): one library per layer of
-# DESIGN.md, exported as dwell::<layer>.
+# dwell_add_layer(<layer> SOURCES ... DEPENDS ... [PRECOMPILE <header>]): one
+# library per layer of DESIGN.md, exported as dwell::<layer>. Its sources reuse
+# the precompiled header of src/precompiled/layers.hpp (target dwell_pch), or
+# precompile <header> of their own.
 function(dwell_add_layer layer)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "" "PRECOMPILE" "SOURCES;DEPENDS" ${ARGN})
   set(target dwell_${layer})
   add_library(${target} ${ARG_SOURCES})
   add_library(dwell::${layer} ALIAS ${target})
@@ -34,6 +36,14 @@ function(dwell_add_layer layer)
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PUBLIC dwell_options ${ARG_DEPENDS})
+  # Build time only: precompiled third-party and standard headers
+  # (src/precompiled/); -Winvalid-pch names a source that cannot use them.
+  if(ARG_PRECOMPILE)
+    target_precompile_headers(${target} PRIVATE ${ARG_PRECOMPILE})
+  else()
+    target_precompile_headers(${target} REUSE_FROM dwell_pch)
+  endif()
+  target_compile_options(${target} PRIVATE -Winvalid-pch)
   install(TARGETS ${target} EXPORT dwellTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -11,6 +11,11 @@ target_compile_definitions(dwell_cli PRIVATE DWELL_PYTHON_DIR="${PROJECT_SOURCE_
 file(RELATIVE_PATH dwell_python_from_bin "/prefix/${CMAKE_INSTALL_BINDIR}" "/prefix/${DWELL_INSTALL_PYTHONDIR}")
 target_compile_definitions(dwell_cli PRIVATE DWELL_INSTALLED_PYTHON_DIR="${dwell_python_from_bin}")
 
+# No precompiled header here: measured, one of CLI11, nlohmann/json, yaml-cpp
+# and the layers' headers (10 s to build) saved 1 to 2 s in each of the five
+# command files and cost main.cpp and budget_examples.cpp more than that
+# (CLI11's namespace-scope validators are constructed in every file that sees it).
+
 add_executable(dwell main.cpp)
 target_link_libraries(dwell PRIVATE dwell_cli)
 install(TARGETS dwell RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -15,9 +15,16 @@ dwell_embed_files(${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp
   NAMESPACE dwell::scenario FUNCTION BuiltinScenarios FILES ${builtin_scenarios})
 dwell_add_layer(scenario
   SOURCES yaml_reader.cpp output_directory.cpp scenario.cpp chapter2_scenario.cpp chapter5_scenario.cpp sweep_text.cpp sweep_spec.cpp sweep_table.cpp sweep_journal.cpp sweep.cpp visibility_check.cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp
-  DEPENDS dwell::sim dwell::supervisor dwell::learning dwell::planning dwell::regions dwell::models yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
+  DEPENDS dwell::sim dwell::supervisor dwell::learning dwell::planning dwell::regions dwell::models yaml-cpp fmt::fmt nlohmann_json::nlohmann_json
+  PRECOMPILE ${PROJECT_SOURCE_DIR}/src/precompiled/scenario.hpp)
 # The loaders' and the sweep runner's own code at -O0 under the sanitizers (the
 # asan preset), as the CLI's: they parse, check and write, and the loops they
 # start are in the layer libraries, built with the preset's flags. (-O0 compiles
 # chapter5_scenario.cpp in 24 s against 34 s at -O1 with ASan and UBSan.)
 target_compile_options(dwell_scenario PRIVATE $<$<CONFIG:Debug>:-O0>)
+# The embedded scenario files are one array: the precompiled header
+# (src/precompiled/scenario.hpp) would only add to their compile time.
+set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+# With it GCC 12 inlines FormatVisibilityCheck's string appends further and
+# warns (-Warray-bounds, a false positive inside std::string); without, no warning.
+set_source_files_properties(visibility_check.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)

@@ -57,3 +57,8 @@ set_source_files_properties(provenance.cpp PROPERTIES COMPILE_DEFINITIONS
 # The run's files (JSON and CSV writers) at -O0 under the sanitizers, as the
 # scenario layer's; the per-tick code of this layer keeps the preset's flags.
 set_source_files_properties(run_output.cpp relay_report.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Debug>:-O0>")
+# Neither uses the layers' precompiled header (src/precompiled/layers.hpp): under
+# Debug it is built at another -O level, and in release it changes what GCC
+# inlines in these writers (same results, other machine code), where the rest
+# of the layer compiles to the same code with or without it.
+set_source_files_properties(run_output.cpp relay_report.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
