@@ -22,6 +22,11 @@ dwell_add_layer(scenario
 # start are in the layer libraries, built with the preset's flags. (-O0 compiles
 # chapter5_scenario.cpp in 24 s against 34 s at -O1 with ASan and UBSan.)
 target_compile_options(dwell_scenario PRIVATE $<$<CONFIG:Debug>:-O0>)
+# Not under Debug (the asan preset): measured there at -O0, the layer's own
+# precompiled header cost more than it saved (110 s of compile CPU before, 121 s with it).
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  set_target_properties(dwell_scenario PROPERTIES DISABLE_PRECOMPILE_HEADERS ON)
+endif()
 # The embedded scenario files are one array: the precompiled header
 # (src/precompiled/scenario.hpp) would only add to their compile time.
 set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
