@@ -10,7 +10,7 @@ packages=(
   libeigen3-dev libboost-dev libboost-math-dev
   libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
-  python3 python3-numpy python3-matplotlib python3-pytest
+  python3 python3-numpy python3-matplotlib python3-pytest python3-pytest-xdist
   python3-dev pybind11-dev python3-pandas python3-distributed python3-yaml
   libroscpp-dev libgeometry-msgs-dev libnav-msgs-dev libdiagnostic-msgs-dev libros-rosgraph-msgs-dev
   python3-rosmaster python3-rospy python3-geometry-msgs python3-diagnostic-msgs python3-rosgraph-msgs

@@ -13,6 +13,7 @@
 #include <cstring>
 #include <ostream>
 #include <stdexcept>
+#include <utility>
 
 #include "budget_command.hpp"
 #include "dwell/scenario/yaml_reader.hpp"
@@ -61,8 +62,11 @@ InterruptScope::InterruptScope() {
   action.sa_handler = OnInterrupt;
   sigemptyset(&action.sa_mask);
   action.sa_flags = SA_RESETHAND;  // one-shot: the next signal takes the default action (stop at once)
-  ::sigaction(SIGINT, &action, &g_previous_int);
-  ::sigaction(SIGTERM, &action, &g_previous_term);
+  for (auto [signal, previous] : {std::pair{SIGINT, &g_previous_int}, std::pair{SIGTERM, &g_previous_term}}) {
+    ::sigaction(signal, nullptr, previous);
+    // A signal ignored when dwell started stays ignored (a shell's background job ignores SIGINT).
+    if (previous->sa_handler != SIG_IGN) ::sigaction(signal, &action, nullptr);
+  }
 }
 
 InterruptScope::~InterruptScope() {

@@ -33,7 +33,9 @@ enum ExitCode : int {
 /// stops with sim::Cancelled, the command cleans up (a run's staging directory;
 /// a sweep keeps its finished samples for the same call to resume) and exits
 /// ExitCode(), 128 + the signal as shells do. The handler is one-shot: a second
-/// signal stops the process at once. Out of scope the previous handlers are back.
+/// signal stops the process at once. A signal ignored when the scope begins
+/// (a shell's background job ignores SIGINT) stays ignored. Out of scope the
+/// previous handlers are back.
 class InterruptScope {
  public:
   InterruptScope();

@@ -33,12 +33,21 @@ struct Result {
   std::string err;
 };
 
+fs::path ScratchRoot() { return fs::temp_directory_path() / ("dwell-run-cli-" + std::to_string(::getpid())); }
+
 fs::path ScratchDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("dwell-run-cli-" + std::to_string(::getpid())) / name;
+  const fs::path dir = ScratchRoot() / name;
   fs::remove_all(dir);
   fs::create_directories(dir.parent_path());
   return dir;
 }
+
+/// Removes this process's scratch directories after the last test (before: one left in /tmp per test run).
+class RemoveScratch : public ::testing::Environment {
+ public:
+  void TearDown() override { fs::remove_all(ScratchRoot()); }
+};
+[[maybe_unused]] ::testing::Environment* const kRemoveScratch = ::testing::AddGlobalTestEnvironment(new RemoveScratch);
 
 std::string Slurp(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -391,9 +400,19 @@ pid_t SpawnBinary(const std::vector<std::string>& args, const fs::path& stderr_f
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
   posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, stderr_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  // SIGINT and SIGTERM at their defaults in the child, whatever this process inherited (a background job ignores SIGINT).
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  sigset_t defaults;
+  sigemptyset(&defaults);
+  sigaddset(&defaults, SIGINT);
+  sigaddset(&defaults, SIGTERM);
+  posix_spawnattr_setsigdefault(&attributes, &defaults);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGDEF);
   pid_t pid = -1;
-  const int spawned = ::posix_spawn(&pid, DWELL_BINARY, &actions, nullptr, pointers.data(), environ);
+  const int spawned = ::posix_spawn(&pid, DWELL_BINARY, &actions, &attributes, pointers.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attributes);
   return spawned == 0 ? pid : -1;
 }
 

@@ -81,6 +81,7 @@ pid_t SpawnSweep(const std::vector<std::string>& args, const fs::path& stderr_fi
   const int out = ::open("/dev/null", O_WRONLY);
   const int err = ::open(stderr_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (out < 0 || err < 0 || ::dup2(out, STDOUT_FILENO) < 0 || ::dup2(err, STDERR_FILENO) < 0) ::_exit(127);
+  ::signal(SIGINT, SIG_DFL);  // whatever this process inherited (a background job ignores SIGINT)
   ::execv(DWELL_BINARY, pointers.data());
   ::_exit(127);
 }

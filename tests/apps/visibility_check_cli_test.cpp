@@ -27,12 +27,21 @@ struct Result {
   std::string err;
 };
 
+fs::path ScratchRoot() { return fs::temp_directory_path() / ("dwell-check-cli-" + std::to_string(::getpid())); }
+
 fs::path ScratchDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("dwell-check-cli-" + std::to_string(::getpid())) / name;
+  const fs::path dir = ScratchRoot() / name;
   fs::remove_all(dir);
   fs::create_directories(dir.parent_path());
   return dir;
 }
+
+/// Removes this process's scratch directories after the last test (before: one left in /tmp per test run).
+class RemoveScratch : public ::testing::Environment {
+ public:
+  void TearDown() override { fs::remove_all(ScratchRoot()); }
+};
+[[maybe_unused]] ::testing::Environment* const kRemoveScratch = ::testing::AddGlobalTestEnvironment(new RemoveScratch);
 
 std::string Slurp(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);

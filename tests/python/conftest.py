@@ -120,8 +120,10 @@ def report_env(extra_path: Optional[str] = None) -> Dict[str, str]:
 def sigint_after(delay_s: float) -> Iterator[Dict[str, float]]:
     """Sends SIGINT to this process (as Ctrl-C does) from a timer thread `delay_s` after entering; yields a dict
     whose "elapsed_s" is set on leaving to the seconds from entering. The timer is joined on leaving, so a signal
-    never outlives the test that asked for it."""
+    never outlives the test that asked for it. Python's own SIGINT handler is in place meanwhile: a process
+    started in the background by a non-interactive shell inherits SIGINT ignored, and Python then installs none."""
     timing: Dict[str, float] = {}
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(delay_s, os.kill, (os.getpid(), signal.SIGINT))
     start = time.monotonic()
     timer.start()
@@ -130,3 +132,4 @@ def sigint_after(delay_s: float) -> Iterator[Dict[str, float]]:
     finally:
         timing["elapsed_s"] = time.monotonic() - start
         timer.join()
+        signal.signal(signal.SIGINT, previous)

@@ -656,3 +656,21 @@ def test_config_attributes_are_the_described_fields():
     odometry = sim.OdometryConfig(enabled=True)
     odometry.noise_std = 0.5
     assert odometry.enabled and odometry.noise_std == 0.5
+
+
+def test_a_relay_run_returns_its_learning_signals():
+    """Issue 13: dwell.run of the relay returns ‖Ŵ‖_F, λ_min of the stack and the budgets per recorded tick,
+    named as summary.json's design_values; a holonomic run has none of them."""
+    result = api.run("ch5-relay-learning", duration_s=30)
+    names = result.summary["design_values"]
+    assert result.columns[-len(names):] == names
+    w_hat, lam, excited = result.W_hat_norm, result.lambda_min, result.excited
+    assert len(w_hat) == len(result.t)
+    bound = result.summary["learning"]["weight_bound"]
+    assert np.all(w_hat <= bound * (1 + 1e-9))  # the projection keeps ‖Ŵ‖_F <= W̄ (5-29)
+    assert np.all(np.diff(lam) >= -1e-12)  # λ_min never decreases under replacement
+    assert excited[0] == 0 and excited[-1] == 1  # T is reached within 30 s, and latched
+    assert np.all(np.diff(excited) >= 0)
+    assert result.budget_in_F_s[-1] > result.budget_in_F_s[0]  # the budgets grow as it learns
+    other = api.run("ch4-reset", duration_s=2)
+    assert not any(name in other.columns for name in names)
