@@ -12,7 +12,7 @@ machine is shared). Best-of and median are both shown.
 Two dwell configurations:
   rk4     timing.plant_integrator=rk4: the plant takes one RK4 step per 1 ms
           tick, as the numpy baseline does: the like-for-like comparison, on
-          which the 300x target is judged;
+          which the bar (dwell >= 200x numpy) is judged;
   dopri5  the scenario's default plant, adaptive Dormand-Prince 5(4) with dense
           output (more work per tick than the baseline).
 Both search for crossings only in ticks that can reach the region boundary and
@@ -27,7 +27,8 @@ models, regions and paths, Odeint steppers) are from it.
 Usage: /usr/bin/python3 bench/compare_numpy.py [--build DIR] [--repetitions R] [--duration S]
   --build DIR   the build tree holding bench/sim_bench and bench/ch3_sim_plain_bench (default build/helper-bench,
                 else build/release)
-Exit status 0 always when both ran; the target (dwell >= 300x) is reported, not enforced.
+Exit status 0 always when both ran; the bars (dwell rk4 >= 200x numpy and within 2.5x of the plain C++
+loop; issue 3's 300x was withdrawn, issue 10 restates the bar) are reported, not enforced.
 """
 
 import argparse
@@ -39,7 +40,8 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-TARGET_RATIO = 300.0
+NUMPY_BAR = 200.0  # dwell rk4 at least this many times the numpy loop
+PLAIN_BAR = 2.5    # dwell rk4 at most this many times slower than the hand-fused C++ loop
 
 
 def find_sim_bench(build):
@@ -129,12 +131,13 @@ def main(argv):
     numpy_median = statistics.median(numpy_wall)
     like = statistics.median(dwell["rk4"][0]) / numpy_median
     default = statistics.median(dwell["dopri5"][0]) / numpy_median
-    verdict = "meets" if like >= TARGET_RATIO else "misses"
+    verdict = "meets" if like >= NUMPY_BAR else "misses"
     plain = statistics.median(dwell["plain"][0]) / numpy_median
-    print(f"wall-clock median ratio, same integrator as the baseline (rk4): {like:.0f}x {verdict} the target of "
-          f"{TARGET_RATIO:.0f}x; with dwell's default dopri5 plant: {default:.0f}x")
-    print(f"plain hand-fused C++ of the same loop: {plain:.0f}x numpy, {plain / like:.2f}x dwell rk4 "
-          f"(the target needs dwell within {plain / TARGET_RATIO:.2f}x of it)")
+    plain_verdict = "meets" if plain / like <= PLAIN_BAR else "misses"
+    print(f"wall-clock median ratio, same integrator as the baseline (rk4): {like:.0f}x {verdict} the bar of "
+          f"{NUMPY_BAR:.0f}x; with dwell's default dopri5 plant: {default:.0f}x")
+    print(f"plain hand-fused C++ of the same loop: {plain:.0f}x numpy, {plain / like:.2f}x dwell rk4: "
+          f"{plain_verdict} the bar of {PLAIN_BAR:.1f}x")
     return 0
 
 
