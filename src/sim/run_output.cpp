@@ -118,38 +118,75 @@ bool SyncDirectory(const std::filesystem::path& directory) {
 
 }  // namespace
 
-void WriteFileAtomically(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path temporary = path.string() + fmt::format(".tmp-{}", static_cast<long>(::getpid()));
-  // Every error path below removes the temporary (disk full used to leave one per try).
-  const auto fail = [&](const std::string& what, int error, int fd) {
-    if (fd >= 0) ::close(fd);
-    ::unlink(temporary.c_str());
-    throw std::runtime_error(fmt::format("cannot write {}: {} ({})", path.string(), what, std::strerror(error)));
-  };
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-  if (fd < 0) {
+AtomicFile::AtomicFile(std::filesystem::path path)
+    : path_(std::move(path)), temporary_(path_.string() + fmt::format(".tmp-{}", static_cast<long>(::getpid()))) {
+  fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd_ < 0) {
     const int error = errno;
-    throw std::runtime_error(fmt::format("cannot write {}: cannot create {} ({})", path.string(), temporary.string(),
+    throw std::runtime_error(fmt::format("cannot write {}: cannot create {} ({})", path_.string(), temporary_.string(),
                                          std::strerror(error)));
   }
+}
+
+AtomicFile::~AtomicFile() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    ::unlink(temporary_.c_str());
+  }
+}
+
+// Every error path removes the temporary (disk full used to leave one per try).
+void AtomicFile::Fail(const std::string& what, int error) {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  ::unlink(temporary_.c_str());
+  throw std::runtime_error(fmt::format("cannot write {}: {} ({})", path_.string(), what, std::strerror(error)));
+}
+
+void AtomicFile::Write(const std::string& text) {
+  if (fd_ < 0) throw std::logic_error(fmt::format("AtomicFile: {} written after it failed or was committed", path_.string()));
   for (std::size_t done = 0; done < text.size();) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) fail(fmt::format("writing {} failed after {} of {} bytes", temporary.string(), done, text.size()),
-                     n < 0 ? errno : ENOSPC, fd);
+    if (n <= 0) {
+      Fail(fmt::format("writing {} failed after {} of {} bytes", temporary_.string(), written_ + done,
+                       written_ + text.size()),
+           n < 0 ? errno : ENOSPC);
+    }
     done += static_cast<std::size_t>(n);
   }
+  written_ += text.size();
+}
+
+void AtomicFile::Commit() {
+  if (fd_ < 0) throw std::logic_error(fmt::format("AtomicFile: {} committed after it failed or was committed", path_.string()));
   // On disk before the rename: a crash never leaves a renamed file with missing data.
-  if (::fsync(fd) != 0) fail(fmt::format("fsync of {} failed", temporary.string()), errno, fd);
-  if (::close(fd) != 0) fail(fmt::format("closing {} failed", temporary.string()), errno, -1);
-  if (::rename(temporary.c_str(), path.c_str()) != 0) {
-    fail(fmt::format("renaming {} to it failed", temporary.string()), errno, -1);
-  }
-  if (!SyncDirectory(path.parent_path())) {
+  if (::fsync(fd_) != 0) Fail(fmt::format("fsync of {} failed", temporary_.string()), errno);
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) {
     const int error = errno;
-    throw std::runtime_error(fmt::format("cannot write {}: fsync of its directory failed ({})", path.string(),
+    ::unlink(temporary_.c_str());
+    throw std::runtime_error(fmt::format("cannot write {}: closing {} failed ({})", path_.string(), temporary_.string(),
                                          std::strerror(error)));
   }
+  if (::rename(temporary_.c_str(), path_.c_str()) != 0) {
+    const int error = errno;
+    ::unlink(temporary_.c_str());
+    throw std::runtime_error(fmt::format("cannot write {}: renaming {} to it failed ({})", path_.string(),
+                                         temporary_.string(), std::strerror(error)));
+  }
+  if (!SyncDirectory(path_.parent_path())) {
+    const int error = errno;
+    throw std::runtime_error(fmt::format("cannot write {}: fsync of its directory failed ({})", path_.string(),
+                                         std::strerror(error)));
+  }
+}
+
+void WriteFileAtomically(const std::filesystem::path& path, const std::string& text) {
+  AtomicFile file(path);
+  file.Write(text);
+  file.Commit();
 }
 
 std::string CsvHeader(const std::vector<std::string>& columns) {
@@ -176,74 +213,10 @@ std::string TableToCsv(const Table& table) {
   return out;
 }
 
-CsvFileSink::CsvFileSink(std::filesystem::path path)
-    : path_(std::move(path)), temporary_(path_.string() + fmt::format(".tmp-{}", static_cast<long>(::getpid()))) {
-  fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-  if (fd_ < 0) {
-    const int error = errno;
-    throw std::runtime_error(fmt::format("cannot write {}: cannot create {} ({})", path_.string(), temporary_.string(),
-                                         std::strerror(error)));
-  }
-}
-
-CsvFileSink::~CsvFileSink() {
-  if (fd_ >= 0) {
-    ::close(fd_);
-    ::unlink(temporary_.c_str());
-  }
-}
-
-void CsvFileSink::Fail(const std::string& what, int error) {
-  if (fd_ >= 0) ::close(fd_);
-  fd_ = -1;
-  ::unlink(temporary_.c_str());
-  throw std::runtime_error(fmt::format("cannot write {}: {} ({})", path_.string(), what, std::strerror(error)));
-}
-
-void CsvFileSink::Write(const std::string& text) {
-  if (fd_ < 0) throw std::logic_error(fmt::format("CsvFileSink: {} written after it failed or finished", path_.string()));
-  for (std::size_t done = 0; done < text.size();) {
-    const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      Fail(fmt::format("writing {} failed after {} bytes", temporary_.string(), written_ + done), n < 0 ? errno : ENOSPC);
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  written_ += text.size();
-}
-
-void CsvFileSink::Begin(const std::vector<std::string>& columns) { Write(CsvHeader(columns)); }
-
 void CsvFileSink::Rows(const double* values, std::size_t rows, std::size_t columns) {
-  buffer_.clear();  // its capacity stays: one block's text
+  buffer_.clear();
   AppendCsvRows(values, rows, columns, buffer_);
-  Write(buffer_);
-}
-
-void CsvFileSink::Finish() {
-  if (fd_ < 0) throw std::logic_error(fmt::format("CsvFileSink: {} finished after it failed or finished", path_.string()));
-  // On disk before the rename, as WriteFileAtomically.
-  if (::fsync(fd_) != 0) Fail(fmt::format("fsync of {} failed", temporary_.string()), errno);
-  const int fd = fd_;
-  fd_ = -1;
-  if (::close(fd) != 0) {
-    const int error = errno;
-    ::unlink(temporary_.c_str());
-    throw std::runtime_error(fmt::format("cannot write {}: closing {} failed ({})", path_.string(), temporary_.string(),
-                                         std::strerror(error)));
-  }
-  if (::rename(temporary_.c_str(), path_.c_str()) != 0) {
-    const int error = errno;
-    ::unlink(temporary_.c_str());
-    throw std::runtime_error(fmt::format("cannot write {}: renaming {} to it failed ({})", path_.string(),
-                                         temporary_.string(), std::strerror(error)));
-  }
-  if (!SyncDirectory(path_.parent_path())) {
-    const int error = errno;
-    throw std::runtime_error(fmt::format("cannot write {}: fsync of its directory failed ({})", path_.string(),
-                                         std::strerror(error)));
-  }
+  file_.Write(buffer_);
 }
 
 std::string CyclesToCsv(const std::vector<Cycle>& cycles) {

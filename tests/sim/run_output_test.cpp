@@ -168,25 +168,25 @@ TEST(WriteFileAtomically, FailedRenameRemovesTheTemporaryAndNamesTheTarget) {
   EXPECT_TRUE(TemporaryLeftovers(tmp.path()).empty());
 }
 
-TEST(WriteFileAtomically, AWriteThatFailsMidwayRemovesTheTemporaryAndNamesTheCause) {
-  // The disk full, portably: a child with a 64 KiB file size limit and SIGXFSZ
-  // ignored, so write(2) fails with EFBIG part of the way (before: the
-  // temporary, 64 KiB of it, stayed behind at every try).
-  TempDir tmp("full");
-  const fs::path target = tmp.path() / "timeseries.csv";
-  WriteFileAtomically(target, "the earlier file\n");
+/// Runs `write` in a child whose files may not grow past `limit_bytes`, with
+/// SIGXFSZ ignored, so write(2) fails with EFBIG part of the way (the disk
+/// full, portably). The child's exit code: 0 when `write` threw "cannot write
+/// PATH: ..." naming "File too large", 10 when it did not throw, 11 when the
+/// message lacks the file or the cause.
+template <class Write>
+int ExitCodeOfAWriteThatOverflows(rlim_t limit_bytes, const fs::path& path, Write&& write) {
   const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
+  if (pid < 0) return -1;
   if (pid == 0) {
     ::signal(SIGXFSZ, SIG_IGN);
-    const rlimit limit{64 * 1024, 64 * 1024};
+    const rlimit limit{limit_bytes, limit_bytes};
     ::setrlimit(RLIMIT_FSIZE, &limit);
     int code = 10;
     try {
-      WriteFileAtomically(target, std::string(1 << 20, 'x'));
+      write();
     } catch (const std::runtime_error& e) {
       const std::string message = e.what();
-      code = message.starts_with("cannot write " + target.string() + ": ") &&
+      code = message.starts_with("cannot write " + path.string() + ": ") &&
                      message.find("File too large") != std::string::npos
                  ? 0
                  : 11;
@@ -194,9 +194,20 @@ TEST(WriteFileAtomically, AWriteThatFailsMidwayRemovesTheTemporaryAndNamesTheCau
     std::_Exit(code);
   }
   int status = 0;
-  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0) << "10: no error, 11: the message lacks the file or the cause";
+  if (::waitpid(pid, &status, 0) != pid || !WIFEXITED(status)) return -1;
+  return WEXITSTATUS(status);
+}
+
+TEST(WriteFileAtomically, AWriteThatFailsMidwayRemovesTheTemporaryAndNamesTheCause) {
+  // The disk full, portably: a child with a 64 KiB file size limit and SIGXFSZ
+  // ignored, so write(2) fails with EFBIG part of the way (before: the
+  // temporary, 64 KiB of it, stayed behind at every try).
+  TempDir tmp("full");
+  const fs::path target = tmp.path() / "timeseries.csv";
+  WriteFileAtomically(target, "the earlier file\n");
+  EXPECT_EQ(ExitCodeOfAWriteThatOverflows(64 * 1024, target, [&] { WriteFileAtomically(target, std::string(1 << 20, 'x')); }),
+            0)
+      << "10: no error, 11: the message lacks the file or the cause";
   EXPECT_EQ(ReadFile(target), "the earlier file\n");
   EXPECT_TRUE(TemporaryLeftovers(tmp.path()).empty());
 }
@@ -250,31 +261,15 @@ TEST(CsvFileSink, WritesTableToCsvsBytesBlockByBlockAndLeavesNothingWhenUnfinish
   EXPECT_TRUE(missing.starts_with("cannot write " + (tmp.path() / "no" / "such.csv").string())) << missing;
 
   const fs::path full = tmp.path() / "full.csv";
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    ::signal(SIGXFSZ, SIG_IGN);
-    const rlimit limit{16 * 1024, 16 * 1024};
-    ::setrlimit(RLIMIT_FSIZE, &limit);
-    int code = 10;
-    try {
-      CsvFileSink sink(full);
-      sink.Begin(table.columns);
-      for (int i = 0; i < 10; ++i) sink.Rows(table.values.data(), 1000, 3);
-      sink.Finish();
-    } catch (const std::runtime_error& e) {
-      const std::string message = e.what();
-      code = message.starts_with("cannot write " + full.string() + ": ") &&
-                     message.find("File too large") != std::string::npos
-                 ? 0
-                 : 11;
-    }
-    std::_Exit(code);
-  }
-  int status = 0;
-  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0) << "10: no error, 11: the message lacks the file or the cause";
+  EXPECT_EQ(ExitCodeOfAWriteThatOverflows(16 * 1024, full,
+                                          [&] {
+                                            CsvFileSink sink(full);
+                                            sink.Begin(table.columns);
+                                            for (int i = 0; i < 10; ++i) sink.Rows(table.values.data(), 1000, 3);
+                                            sink.Finish();
+                                          }),
+            0)
+      << "10: no error, 11: the message lacks the file or the cause";
   EXPECT_FALSE(fs::exists(full));
   EXPECT_TRUE(TemporaryLeftovers(tmp.path()).empty());
 }

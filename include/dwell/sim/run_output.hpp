@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -60,31 +61,43 @@ std::string TableToCsv(const Table& table);
 std::string CsvHeader(const std::vector<std::string>& columns);
 void AppendCsvRows(const double* values, std::size_t rows, std::size_t columns, std::string& out);
 
-/// A RowSink that writes the rows as `path` (TableToCsv's bytes) while the run
-/// goes: to PATH.tmp-PID, each block as it comes; Finish() does what
-/// WriteFileAtomically does last (fsync, rename, fsync of the directory).
-/// Throws std::runtime_error "cannot write PATH: ..." (as WriteFileAtomically)
-/// from the call that fails; destroyed unfinished, it removes the temporary.
-class CsvFileSink final : public RowSink {
+/// The file WriteFileAtomically writes, in pieces: PATH.tmp-PID is created at
+/// construction, Write appends, Commit does fsync, rename to PATH and fsync of
+/// the directory. Every failure throws std::runtime_error "cannot write PATH:
+/// ..." naming the step and the cause, and removes the temporary; so does the
+/// destructor of a file never committed.
+class AtomicFile {
  public:
-  explicit CsvFileSink(std::filesystem::path path);
-  ~CsvFileSink() override;
-  CsvFileSink(const CsvFileSink&) = delete;
-  CsvFileSink& operator=(const CsvFileSink&) = delete;
+  explicit AtomicFile(std::filesystem::path path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
 
-  void Begin(const std::vector<std::string>& columns) override;
-  void Rows(const double* values, std::size_t rows, std::size_t columns) override;
-  void Finish() override;
-  const std::filesystem::path& path() const { return path_; }
+  void Write(const std::string& text);
+  void Commit();
 
  private:
-  void Write(const std::string& text);
   [[noreturn]] void Fail(const std::string& what, int error);
 
   std::filesystem::path path_, temporary_;
   int fd_ = -1;
   std::size_t written_ = 0;
-  std::string buffer_;
+};
+
+/// A RowSink that writes the rows as `path` (TableToCsv's bytes) while the run
+/// goes, each block as it comes, through an AtomicFile; Finish() commits it.
+/// Destroyed unfinished (a run that stopped), it leaves nothing.
+class CsvFileSink final : public RowSink {
+ public:
+  explicit CsvFileSink(std::filesystem::path path) : file_(std::move(path)) {}
+
+  void Begin(const std::vector<std::string>& columns) override { file_.Write(CsvHeader(columns)); }
+  void Rows(const double* values, std::size_t rows, std::size_t columns) override;
+  void Finish() override { file_.Commit(); }
+
+ private:
+  AtomicFile file_;
+  std::string buffer_;  ///< one block's text; its capacity stays
 };
 std::string CyclesToCsv(const std::vector<Cycle>& cycles);
 
