@@ -325,7 +325,7 @@ const BudgetCondition& FindOnlineCondition(const std::string& name) {
 Budget ComputeBudget(const BudgetCondition& condition, const ParameterValues& given) {
   for (const auto& [name, value] : given) {
     const bool known = std::any_of(condition.parameters.begin(), condition.parameters.end(),
-                                   [&](const BudgetParameter& p) { return p.name == name; });
+                                   [&key = name](const BudgetParameter& p) { return p.name == key; });
     if (!known) {
       std::string names;
       for (const auto& p : condition.parameters) names += (names.empty() ? "" : ", ") + p.name;

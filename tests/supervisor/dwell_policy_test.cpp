@@ -20,7 +20,6 @@
 
 #include <cmath>
 #include <random>
-#include <source_location>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -287,52 +286,51 @@ TEST(DwellPolicyBound, BoundedValueAndLimitsFollowTheChapter) {
 // ---------------------------------------------------------------------------
 // 3. Validation and names
 
-/// A failure names the case: the caller's line and the field it expects.
-void ExpectInvalid(const DwellPolicyConfig& c, const std::string& field,
-                   const std::source_location where = std::source_location::current()) {
-  const ::testing::ScopedTrace trace(where.file_name(), static_cast<int>(where.line()),
-                                     ToString(c.condition) + ": " + field);
+/// A failure names the case: the caller's line (EXPECT_INVALID) and the field it expects.
+void ExpectInvalidAt(const DwellPolicyConfig& c, const std::string& field, const char* file, int line) {
+  const ::testing::ScopedTrace trace(file, line, ToString(c.condition) + ": " + field);
   const std::string error = c.Validate();
   EXPECT_NE(error.find(field), std::string::npos) << "'" << error << "' should name " << field;
   EXPECT_EQ(error.find('\n'), std::string::npos);
   EXPECT_THROW(DwellPolicy{c}, std::invalid_argument);
 }
+#define EXPECT_INVALID(config, field) ExpectInvalidAt(config, field, __FILE__, __LINE__)
 
 TEST(DwellPolicyValidate, NamesTheBrokenRule) {
   for (DwellCondition condition : AllConditions()) EXPECT_EQ(ConfigFor(condition).Validate(), "") << ToString(condition);
 
   DwellPolicyConfig c = Chapter3(DwellCondition::kThm31);
   c.V_T = c.V_M;  // V_T >= V_M
-  ExpectInvalid(c, "V_T");
+  EXPECT_INVALID(c, "V_T");
   c.V_T = 2.0 * c.V_M;
-  ExpectInvalid(c, "V_T");
+  EXPECT_INVALID(c, "V_T");
   c = Chapter3(DwellCondition::kThm31);
   c.observer_gain = c.lipschitz;  // k2 > c needed (Theorem 3.1)
-  ExpectInvalid(c, "observer_gain");
+  EXPECT_INVALID(c, "observer_gain");
   c = Chapter3(DwellCondition::kRem31);
   c.tracking_gain = 0.0;
-  ExpectInvalid(c, "tracking_gain");
+  EXPECT_INVALID(c, "tracking_gain");
   c = Chapter3(DwellCondition::kThm31);
   c.V_M = -1.0;
-  ExpectInvalid(c, "V_M");
+  EXPECT_INVALID(c, "V_M");
 
   c = Chapter4(DwellCondition::kThm41);
   c.observer_gain = 0.2;  // <= c = 0.3
-  ExpectInvalid(c, "observer_gain");
+  EXPECT_INVALID(c, "observer_gain");
   c = Chapter4(DwellCondition::kRem42);
   c.ehat_T = 0.5;  // e_M = 0.9 < 2 ê_T = 1.0 (§4.3)
-  ExpectInvalid(c, "e_M");
+  EXPECT_INVALID(c, "e_M");
   c.ehat_T = 0.45;  // e_M = 2 ê_T exactly is allowed
   EXPECT_EQ(c.Validate(), "");
   c = Chapter4(DwellCondition::kRem41);
   c.e_M = 0.0;
-  ExpectInvalid(c, "e_M");
+  EXPECT_INVALID(c, "e_M");
   c = Chapter4(DwellCondition::kThm41);
   c.d_bar = -0.01;
-  ExpectInvalid(c, "d_bar");
+  EXPECT_INVALID(c, "d_bar");
   c = Chapter4(DwellCondition::kThm41);
   c.lipschitz = std::nan("");
-  ExpectInvalid(c, "lipschitz");
+  EXPECT_INVALID(c, "lipschitz");
 
   // Reset maps need neither an observer gain nor ê_T.
   c = Chapter4(DwellCondition::kThm41Reset);
@@ -340,7 +338,7 @@ TEST(DwellPolicyValidate, NamesTheBrokenRule) {
   c.ehat_T = 0.0;
   EXPECT_EQ(c.Validate(), "");
   c.e_M = -1.0;
-  ExpectInvalid(c, "e_M");
+  EXPECT_INVALID(c, "e_M");
 }
 
 TEST(DwellConditionNames, RoundTripAndClassify) {
