@@ -251,6 +251,7 @@ EVENT_COLUMNS = (
     ("exit_s", "exit_s", np.float64),
     ("entry_s", "entry_s", np.float64),
     ("actual_outside_s", "actual_outside_s", np.float64),
+    ("value_at_start", "value_at_start", np.float64),
     ("value_at_exit", "value_at_exit", np.float64),
     ("peak_outside", "peak_outside", np.float64),
     ("time_on_path_s", "time_on_path_s", np.float64),

@@ -191,7 +191,9 @@ void InitSim(py::module_& m) {
       .def_readonly("entry_s", &Cycle::entry_s)
       .def_readonly("actual_inside_s", &Cycle::actual_inside_s)
       .def_readonly("actual_outside_s", &Cycle::actual_outside_s)
-      .def_readonly("value_at_exit", &Cycle::value_at_exit)
+      .def_readonly("value_at_start", &Cycle::value_at_start,
+                    "the true bounded value where the budget starts, checked against the threshold")
+      .def_readonly("value_at_exit", &Cycle::value_at_exit, "the true bounded value at t_u")
       .def_readonly("peak_outside", &Cycle::peak_outside)
       .def_readonly("time_on_path_s", &Cycle::time_on_path_s)
       .def_readonly("late", &Cycle::late)

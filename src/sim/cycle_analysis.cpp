@@ -33,7 +33,8 @@ std::int64_t CycleAnalysis::TickOf(double time_s) const {
 }
 
 void CycleAnalysis::FoldOldest() {
-  ResolvePendingLoss();
+  Resolve(loss_values_, pending_loss_tick_);
+  Resolve(start_values_, pending_start_tick_);
   const TickValues& tick = RetainedTick(next_fold_);
   if (!windows_.empty() && next_fold_ >= windows_.back().begin_tick) {
     windows_.back().Fold(tick, T_, facts_.upper_bound);
@@ -41,10 +42,20 @@ void CycleAnalysis::FoldOldest() {
   ++next_fold_;
 }
 
-void CycleAnalysis::ResolvePendingLoss() {
-  if (pending_loss_tick_ < 0 || pending_loss_tick_ >= ticks_) return;
-  loss_values_.back() = RetainedTick(pending_loss_tick_).value_at_exit;
-  pending_loss_tick_ = -1;
+void CycleAnalysis::Resolve(std::vector<double>& values, std::int64_t& pending) {
+  if (pending < 0 || pending >= ticks_) return;
+  values.back() = RetainedTick(pending).value_at_exit;
+  pending = -1;
+}
+
+void CycleAnalysis::Read(std::int64_t tick, std::vector<double>& values, std::int64_t& pending) {
+  Resolve(values, pending);
+  values.push_back(0.0);
+  if (tick < ticks_) {
+    values.back() = RetainedTick(tick).value_at_exit;
+  } else {
+    pending = tick;  // this tick or later: read once it is added
+  }
 }
 
 void CycleAnalysis::AddPlan(const PlannedExcursion& plan) {
@@ -67,10 +78,11 @@ void CycleAnalysis::AddPlan(const PlannedExcursion& plan) {
   }
   plans_.push_back(plan);
   windows_.push_back({begin});
+  // The value the budget (3-17)/(4-11) starts from; the start lies within the ring (checked above).
+  Read(TickOf(plan.start_s), start_values_, pending_start_tick_);
 }
 
 void CycleAnalysis::AddFeedbackLoss(double t_u_s) {
-  ResolvePendingLoss();
   const std::int64_t k = TickOf(t_u_s);
   if (k < ticks_ - ring_ticks_) {
     throw std::logic_error(fmt::format("cycle analysis: the loss of feedback found at t = {} s has t_u = {} s, older "
@@ -78,12 +90,7 @@ void CycleAnalysis::AddFeedbackLoss(double t_u_s) {
                                        static_cast<double>(ticks_) * T_, t_u_s, static_cast<double>(ring_ticks_) * T_));
   }
   feedback_losses_.push_back(t_u_s);
-  loss_values_.push_back(0.0);
-  if (k < ticks_) {
-    loss_values_.back() = RetainedTick(k).value_at_exit;
-  } else {
-    pending_loss_tick_ = k;  // t_u at this tick or later (no feedback timeout): read once it is added
-  }
+  Read(k, loss_values_, pending_loss_tick_);  // t_u may be this tick (no feedback timeout)
 }
 
 CycleReport CycleAnalysis::Finish() const {
@@ -113,10 +120,9 @@ CycleReport CycleAnalysis::Finish() const {
   for (std::int64_t k = next_fold_; k < ticks_; ++k) {
     if (!windows.empty() && k >= windows.back().begin_tick) windows.back().Fold(RetainedTick(k), T, m.upper_bound);
   }
-  std::vector<double> loss_values = loss_values_;
-  if (pending_loss_tick_ >= 0) {
-    loss_values.back() = RetainedTick(std::min(pending_loss_tick_, ticks)).value_at_exit;
-  }
+  std::vector<double> loss_values = loss_values_, start_values = start_values_;
+  if (pending_loss_tick_ >= 0) loss_values.back() = RetainedTick(std::min(pending_loss_tick_, ticks)).value_at_exit;
+  if (pending_start_tick_ >= 0) start_values.back() = RetainedTick(std::min(pending_start_tick_, ticks)).value_at_exit;
 
   // Physical spells outside F: [exit, entry) from the localised crossings.
   struct Spell {
@@ -153,13 +159,16 @@ CycleReport CycleAnalysis::Finish() const {
       const double best_length = best ? (best->entry_s < 0.0 ? m.simulated_s : best->entry_s) - best->exit_s : -1.0;
       if (length > best_length) best = &spell;
     }
+    c.value_at_start = start_values[i];
     const auto t_u = std::find_if(feedback_losses_.begin(), feedback_losses_.end(),
                                   [&](double t) { return t >= window_begin && t < window_end; });
     if (t_u != feedback_losses_.end()) {
       c.exit_s = *t_u;
-      // V_σ(z(t_u)) of (3-17), against V_T (2-34) (‖ê(t_u)‖ against ê_T in ch. 4).
       c.value_at_exit = loss_values[static_cast<std::size_t>(t_u - feedback_losses_.begin())];
-      c.threshold_violated = facts_.check_threshold && c.value_at_exit > m.threshold * (1.0 + 1e-9);
+      // A switch to u: V_σ(z) where its budget (3-17) starts, against V_T (2-34) (‖ê‖ against ê_T for (4-11)).
+      const double threshold = m.threshold * (1.0 + 1e-9);
+      c.threshold_violated = facts_.check_threshold && c.value_at_start > threshold;
+      m.exits_above_threshold += facts_.check_threshold && !c.threshold_violated && c.value_at_exit > threshold;
     }
     const double deadline = c.excursion_start_s + c.planned_max_dwell_s;
     if (best != nullptr) {

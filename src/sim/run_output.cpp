@@ -91,6 +91,7 @@ nlohmann::json MetricsToJson(const Metrics& m) {
       {"bound_violation_ticks", m.bound_violation_ticks},
       {"bound_violation_cycles", m.bound_violation_cycles},
       {"threshold_violations", m.threshold_violations},
+      {"exits_above_threshold", m.exits_above_threshold},
       {"late_reentries", m.late_reentries},
       {"min_dwell_shortfalls", m.min_dwell_shortfalls},
       {"violations", m.violations()},
@@ -222,11 +223,14 @@ void CsvFileSink::Rows(const double* values, std::size_t rows, std::size_t colum
 std::string CyclesToCsv(const std::vector<Cycle>& cycles) {
   std::string out =
       "cycle,inside_start_s,planned_min_dwell_s,actual_inside_s,excursion_start_s,planned_max_dwell_s,exit_s,entry_s,"
-      "actual_outside_s,value_at_exit,peak_outside,time_on_path_s,late,threshold_violated,bound_violated,min_dwell_shortfall\n";
+      "actual_outside_s,value_at_start,value_at_exit,peak_outside,time_on_path_s,late,threshold_violated,bound_violated,"
+      "min_dwell_shortfall\n";
   for (const Cycle& c : cycles) {
-    fmt::format_to(std::back_inserter(out), "{},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{},{},{},{}\n",
+    fmt::format_to(std::back_inserter(out),
+                   "{},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{},{},{},{}\n",
                    c.index, c.inside_start_s, c.planned_min_dwell_s, c.actual_inside_s, c.excursion_start_s,
-                   c.planned_max_dwell_s, c.exit_s, c.entry_s, c.actual_outside_s, c.value_at_exit, c.peak_outside,
+                   c.planned_max_dwell_s, c.exit_s, c.entry_s, c.actual_outside_s, c.value_at_start, c.value_at_exit,
+                   c.peak_outside,
                    c.time_on_path_s, int(c.late), int(c.threshold_violated), int(c.bound_violated), int(c.min_dwell_shortfall));
   }
   return out;

@@ -209,6 +209,37 @@ TEST(CycleAnalysis, GivenAnOutboundGrazeAfterTheFeedbackWasLost_ThenTheExitIsThe
   EXPECT_EQ(r.metrics.violations(), 0);
 }
 
+// GIVEN an excursion whose budget started with the value under the threshold
+// (the planner left at tick 10) and whose t_u (1.3 s) reads it above (a
+// sampled-data bump while feedback still held), and one that started above it
+// and was below again at t_u WHEN analysed THEN the threshold (2-34) is judged
+// where each budget (3-17) starts: the first is no violation but counted as an
+// exit above the threshold, the second is a violation.
+TEST(CycleAnalysis, GivenTheValueAboveTheThresholdAtTuOnly_ThenItIsCountedButNoViolation) {
+  Script s;
+  s.last_tick = 80;
+  s.plans = {{10, {1.0, 3.0, 0.5}}, {50, {5.0, 2.0, 0.5}}};
+  s.crossings = {{1.35, false}, {3.5, true}, {5.25, false}, {6.5, true}};
+  s.losses = {{15, 1.3}, {53, 5.2}};
+  s.errors = [](std::int64_t k) {
+    TrueErrors e;
+    e.value_at_exit = (k >= 12 && k <= 14) || k == 50 ? 0.3 : 0.1;  // threshold 0.2
+    e.bounded = 0.5;
+    return e;
+  };
+  const CycleReport r = Play(ObserverFacts(), s);
+  ASSERT_EQ(r.cycles.size(), 2u);
+  EXPECT_EQ(r.cycles[0].value_at_start, 0.1);
+  EXPECT_EQ(r.cycles[0].value_at_exit, 0.3);
+  EXPECT_FALSE(r.cycles[0].threshold_violated);
+  EXPECT_EQ(r.cycles[1].value_at_start, 0.3);
+  EXPECT_EQ(r.cycles[1].value_at_exit, 0.1);
+  EXPECT_TRUE(r.cycles[1].threshold_violated);
+  EXPECT_EQ(r.metrics.threshold_violations, 1);
+  EXPECT_EQ(r.metrics.exits_above_threshold, 1);
+  EXPECT_EQ(r.metrics.violations(), 1);
+}
+
 // GIVEN an excursion during which the supervisor never found feedback lost
 // (the agent's spells outside F all shorter than the timeout) WHEN analysed
 // THEN the cycle has no exit (-1), nothing is read against the threshold, and
@@ -326,10 +357,12 @@ std::vector<Cycle> EveryTickCycles(const DesignFacts& facts, double T, const std
       const double best_length = best ? (best->entry_s < 0.0 ? simulated_s : best->entry_s) - best->exit_s : -1.0;
       if (length > best_length) best = &spell;
     }
+    c.value_at_start = kept[static_cast<std::size_t>(tick_of(plans[i].start_s))].value_at_exit;
     const auto t_u = std::find_if(losses.begin(), losses.end(), [&](double t) { return t >= window_begin && t < window_end; });
     if (t_u != losses.end()) {
       c.exit_s = *t_u;
       c.value_at_exit = kept[static_cast<std::size_t>(tick_of(*t_u))].value_at_exit;
+      c.threshold_violated = c.value_at_start > facts.threshold * (1.0 + 1e-9);
     }
     if (best != nullptr) c.entry_s = best->entry_s;
     const std::int64_t k0 = tick_of(std::max(0.0, window_begin));
@@ -416,7 +449,9 @@ TEST(CycleAnalysis, GivenLongRandomRuns_ThenTheRingGivesWhatAPassOverEveryTickGi
       EXPECT_EQ(a.excursion_start_s, b.excursion_start_s);
       EXPECT_EQ(a.exit_s, b.exit_s);
       EXPECT_EQ(a.entry_s, b.entry_s);
+      EXPECT_EQ(a.value_at_start, b.value_at_start);
       EXPECT_EQ(a.value_at_exit, b.value_at_exit);
+      EXPECT_EQ(a.threshold_violated, b.threshold_violated);
       EXPECT_EQ(a.time_on_path_s, b.time_on_path_s);
       EXPECT_EQ(a.peak_outside, b.peak_outside);
       EXPECT_EQ(a.bound_violated, b.bound_violated);

@@ -283,7 +283,7 @@ TEST(TableToCsv, HeaderThenOneLinePerRowWithTwelveSignificantDigits) {
   EXPECT_EQ(TableToCsv(Table{}), "\n");  // no columns, no rows
 }
 
-TEST(CyclesToCsv, HasAHeaderAndFifteenFieldsPerCycle) {
+TEST(CyclesToCsv, HasAHeaderAndSeventeenFieldsPerCycle) {
   Cycle c;
   c.index = 2;
   c.planned_max_dwell_s = 16.25;
@@ -293,7 +293,7 @@ TEST(CyclesToCsv, HasAHeaderAndFifteenFieldsPerCycle) {
   std::string line;
   int n = 0;
   while (std::getline(lines, line)) {
-    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 15) << line;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 16) << line;
     if (n == 0) {
       EXPECT_TRUE(line.ends_with(",late,threshold_violated,bound_violated,min_dwell_shortfall")) << line;
     } else {

@@ -20,11 +20,16 @@
 ///
 /// How a cycle is matched with what happened: a cycle is one planned
 /// excursion, with a window from its start less the detection lag (feedback
-/// timeout + one tick) to the next excursion's start less the lag. Its exit is
-/// the supervisor's t_u: the first loss of feedback in the window (the time of
-/// the last measurement before the monitor switched to mode u), the switching
-/// time of σ at which (3-17) and the threshold (2-34) read V_σ(z(t_u)); a
-/// graze of ∂F shorter than the timeout is no loss of feedback, and the
+/// timeout + one tick) to the next excursion's start less the lag. Its start
+/// is where the supervisor's budget Δt_u (3-17)/(4-11) counts from, so the
+/// threshold (2-34) is checked there, on the true value at the start's tick
+/// (the planner left, or the last measurement when feedback was lost first).
+/// Its exit is the supervisor's t_u: the first loss of feedback in the window
+/// (the time of the last measurement before the monitor switched to mode u);
+/// the true value there is reported (value_at_exit) and counted when above
+/// the threshold, but it is no violation: between the start and t_u feedback
+/// still holds, so V_σ grows no faster than the budget allows (docs/FIDELITY.md).
+/// A graze of ∂F shorter than the timeout is no loss of feedback, and the
 /// monitor's later losses in the window (an outbound graze back into F) do not
 /// move it. Its spell outside F is physical: the longest spell [exit, entry)
 /// of the localised crossings whose exit lies in the window; the spell's entry
@@ -53,11 +58,13 @@ struct Cycle {
   double entry_s = -1.0;           ///< physical re-entry t_{i+1}^a (crossing time), -1 if none
   double actual_inside_s = 0.0;    ///< Δt_i^a = t_u − inside_start_s, 0 without a t_u
   double actual_outside_s = 0.0;   ///< Δt_i^u = entry_s − exit_s, 0 unless both are known
-  double value_at_exit = 0.0;      ///< true V_σ (ch. 3) or ‖ê‖ (ch. 4) at t_u, vs the threshold
+  /// True V_σ (ch. 3) or ‖ê‖ (ch. 4) where the budget starts (excursion_start_s), vs the threshold (2-34).
+  double value_at_start = 0.0;
+  double value_at_exit = 0.0;      ///< the same at t_u (reported; above the threshold is no violation)
   double peak_outside = 0.0;       ///< peak true bounded value (V_σ or ‖e‖) while outside
   double time_on_path_s = 0.0;     ///< time the trajectory spent in u2 (on the path)
   bool late = false;               ///< re-entered after excursion_start + Δt_u (or never)
-  bool threshold_violated = false; ///< value_at_exit > threshold
+  bool threshold_violated = false; ///< value_at_start > threshold (checked designs only)
   bool bound_violated = false;     ///< peak_outside > upper bound
   /// Left F before the planned minimum dwell was served (counted by Metrics::min_dwell_shortfalls).
   bool min_dwell_shortfall = false;
@@ -87,7 +94,10 @@ struct Metrics {
   double peak_over_bound = 0.0;            ///< peak_bounded_value / upper_bound
   int bound_violation_ticks = 0;           ///< ticks outside F with the true bounded value above its bound
   int bound_violation_cycles = 0;          ///< excursions with such a tick
-  int threshold_violations = 0;            ///< exits with the value at t_u above the threshold
+  int threshold_violations = 0;            ///< excursions whose budget started above the threshold
+  /// Exits whose value at t_u was above the threshold, the start's below it (not a violation: the
+  /// budget counts from the start; a sampled-data bump between the two, docs/FIDELITY.md).
+  int exits_above_threshold = 0;
   int late_reentries = 0;                  ///< excursions that overran Δt_u (incl. one never ended)
   /// Exits after less time in F than the planned minimum dwell (the agent
   /// drifted out before the inside phase ended). Not a violation by itself:
@@ -128,7 +138,7 @@ class CycleAnalysis {
   static constexpr std::size_t kBytesPerRetainedTick = 2 * sizeof(double) + 8;
 
   /// An excursion the planner began (in order of their starts); the window of
-  /// the one before ends where this one's begins.
+  /// the one before ends where this one's begins. Reads the value at its start's tick.
   void AddPlan(const PlannedExcursion& plan);
   /// The supervisor found feedback lost at this tick; `t_u_s` is its t_u, the
   /// time of the last measurement before (FeedbackMonitorState::last_exit_s).
@@ -187,8 +197,11 @@ class CycleAnalysis {
   const TickValues& RetainedTick(std::int64_t k) const { return ring_[static_cast<std::size_t>(k) & mask_]; }
   /// Folds tick next_fold_ into the open window (or drops it, before the first window) as it leaves the ring.
   void FoldOldest();
-  /// Reads a pending loss's value once its tick is in the ring.
-  void ResolvePendingLoss();
+  /// A value read at a tick that may not have been added yet: read now if it
+  /// has been, or once it is (the tick of a t_u or of a plan's start).
+  /// `values.back()` takes it; `pending` is the tick still to come, or -1.
+  void Read(std::int64_t tick, std::vector<double>& values, std::int64_t& pending);
+  void Resolve(std::vector<double>& values, std::int64_t& pending);
 
   DesignFacts facts_;
   double T_;  ///< control period
@@ -197,13 +210,15 @@ class CycleAnalysis {
   bool crossing_overflow_ = false;
   std::vector<PlannedExcursion> plans_;
   std::vector<WindowTicks> windows_;     ///< one per plan; the last is open (its ticks still arriving)
+  std::vector<double> start_values_;     ///< the true value at each plan's start tick
   std::vector<double> feedback_losses_;  ///< t_u of each loss of feedback
   std::vector<double> loss_values_;      ///< the true value at exit of each t_u's tick
   std::vector<Crossing> crossings_;
   std::vector<TickValues> ring_;         ///< the last ring_ticks_ ticks, tick k at k & mask_
   std::int64_t ring_ticks_ = 1;
   std::size_t mask_ = 0;
-  std::int64_t pending_loss_tick_ = -1;  ///< a t_u's tick not added yet (the loss's value waits for it), or -1
+  std::int64_t pending_loss_tick_ = -1;   ///< a t_u's tick not added yet (its value waits for it), or -1
+  std::int64_t pending_start_tick_ = -1;  ///< a plan's start tick not added yet, or -1
   std::int64_t ticks_ = 0;      ///< ticks added
   std::int64_t next_fold_ = 0;  ///< ticks before it are folded (or before every window)
 };

@@ -78,7 +78,8 @@ METRICS: List[tuple] = [
     ("peak_over_bound", "peak outside F / upper bound", "%"),
     ("bound_violation_ticks", "ticks over the bound", ""),
     ("bound_violation_cycles", "cycles over the bound", ""),
-    ("threshold_violations", "exits above the threshold", ""),
+    ("threshold_violations", "budgets started above the threshold", ""),
+    ("exits_above_threshold", "above the threshold at t_u only (no violation)", ""),
     ("late_reentries", "late re-entries", ""),
     ("min_dwell_shortfalls", "exits before the planned minimum dwell", ""),
     ("violations", "violations (all kinds)", ""),
@@ -207,7 +208,8 @@ def dwell_table(run: Run) -> Optional[TableData]:
             "excursion); actual times run from the true state's entry into F to the supervisor's t_u (exit: the last "
             "measurement before it found feedback lost) and from t_u to the true state's re-entry. 'budget used' is time "
             "outside over "
-            f"the planned maximum. Flags: late re-entry, {value_name} above the threshold at exit, bound exceeded outside, "
+            f"the planned maximum. Flags: late re-entry, {value_name} above the threshold where the budget started "
+            "(the planner left, or the last measurement), bound exceeded outside, "
             "left F before the planned minimum dwell was served (the cycles counted by min_dwell_shortfalls). Means "
             "of actual times are over the completed cycles, as in the summary metrics.")
     return TableData("Dwell times per cycle (as Table 3-1)", header, rows, footer, note=note,
