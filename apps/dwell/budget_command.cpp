@@ -36,8 +36,8 @@ struct BudgetFile {
 };
 
 [[noreturn]] void FileError(const std::string& source, int line, const std::string& message) {
-  throw std::invalid_argument(line > 0 ? fmt::format("{}:{}: {}", source, line, message)
-                                       : fmt::format("{}: {}", source, message));
+  throw std::invalid_argument(OneLine(line > 0 ? fmt::format("{}:{}: {}", source, line, message)
+                                               : fmt::format("{}: {}", source, message)));
 }
 
 BudgetFile ParseBudgetYaml(const std::string& source, const std::string& text) {
@@ -144,6 +144,21 @@ std::string DefaultText(const theory::BudgetParameter& p) {
   return " (required)";
 }
 
+/// The budget of `condition` for the file's values and the flags' (which win), with an invalid
+/// parameter that came from the file named at its line.
+Budget ComputeFromFileAndFlags(const BudgetCondition& condition, const std::optional<BudgetFile>& file,
+                               const ParameterValues& flags) {
+  ParameterValues values = file ? file->values : ParameterValues{};
+  for (const auto& [k, v] : flags) values[k] = v;
+  try {
+    return theory::ComputeBudget(condition, values);
+  } catch (const InvalidParameter& e) {
+    const bool from_file = file && file->line_of.contains(e.parameter()) && !flags.contains(e.parameter());
+    if (from_file) FileError(file->source, file->line_of.at(e.parameter()), e.what());
+    throw;
+  }
+}
+
 struct BudgetOptions {
   std::string config;
   std::string example;
@@ -153,6 +168,11 @@ struct BudgetOptions {
 };
 
 }  // namespace
+
+Budget BudgetFromYaml(const std::string& text, const std::string& source) {
+  const BudgetFile file = ParseBudgetYaml(source, text);
+  return ComputeFromFileAndFlags(theory::FindBudgetCondition(file.condition), file, {});
+}
 
 std::function<int()> AddBudgetCommand(CLI::App& app, std::ostream& out, std::ostream& err) {
   auto options = std::make_shared<BudgetOptions>();
@@ -224,17 +244,7 @@ std::function<int()> AddBudgetCommand(CLI::App& app, std::ostream& out, std::ost
           "dwell budget needs a condition (dwell budget --help lists them), --config FILE or --example NAME");
     }
     const BudgetCondition& condition = theory::FindBudgetCondition(condition_name);
-    ParameterValues values = file ? file->values : ParameterValues{};
-    for (const auto& [k, v] : options->flag_values[condition_name]) values[k] = v;
-    Budget result;
-    try {
-      result = theory::ComputeBudget(condition, values);
-    } catch (const InvalidParameter& e) {
-      const bool from_file = file && file->line_of.contains(e.parameter()) &&
-                             !options->flag_values[condition_name].contains(e.parameter());
-      if (from_file) FileError(file->source, file->line_of.at(e.parameter()), e.what());
-      throw;
-    }
+    const Budget result = ComputeFromFileAndFlags(condition, file, options->flag_values[condition_name]);
     if (options->json) {
       PrintJson(out, result);
     } else {

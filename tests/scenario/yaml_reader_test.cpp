@@ -97,6 +97,22 @@ TEST(LoadYaml, NonScalarKeysDepthAndSyntaxGetTheirOwnMessage) {
   EXPECT_EQ(ErrorOf([] { LoadYaml("a: [1, 2\n", "s.yaml"); }).rfind("s.yaml:2: not valid YAML: ", 0), 0u);
 }
 
+// GIVEN YAML whose error echoes a control character (a bad escape naming a
+// raw byte 0x01, a quoted key holding a newline) THEN the message is still one
+// line, the character written as its escape (found by fuzz/scenario_fuzz).
+TEST(LoadYaml, AMessageEchoingAControlCharacterIsOneLine) {
+  const std::string escape = ErrorOf([] { LoadYaml("a: \"\\\x01\"\n", "s.yaml"); });
+  EXPECT_EQ(escape.rfind("s.yaml:1: not valid YAML: unknown escape character: \\x01", 0), 0u) << escape;
+  const std::string key = ErrorOf([] {
+    const YAML::Node root = LoadYaml("\"a\\nb\": 1\n", "s.yaml");
+    YamlReader reader(root, "s.yaml");
+    reader.RejectUnknownKeys();
+  });
+  EXPECT_NE(key.find("a\\nb"), std::string::npos) << key;
+  for (const std::string& message : {escape, key}) EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  EXPECT_EQ(OneLine("x\ty\r\x7f"), "x\\ty\\r\\x7f");
+}
+
 TEST(ParseDecimalUint64, DecimalDigitsOnlyInRange) {
   EXPECT_EQ(ParseDecimalUint64("0"), 0u);
   EXPECT_EQ(ParseDecimalUint64("010"), 10u);  // not octal

@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# Fuzzes what reads a user's text (fuzz/README.md): each libFuzzer target of
+# fuzz/ runs RUNS executions from its committed corpus (fuzz/corpus/NAME),
+# keeping what it finds new in build/asan/fuzz/corpus/NAME, and prints
+# libFuzzer's final statistics. A finding (crash, sanitizer report, an
+# exception other than a one-line std::invalid_argument, a hang over 10 s,
+# memory over 2 GB) stops that target, is saved as
+# build/asan/fuzz/artifacts/NAME-*, and makes this script exit 1.
+#
+#   bash scripts/fuzz.sh                      # scenario, overrides, budget: 10^6 runs each
+#   bash scripts/fuzz.sh --runs 100000 budget
+#   bash scripts/fuzz.sh --merge              # then fold the new inputs into fuzz/corpus (minimised)
+#
+# Needs the asan preset's build (clang, DWELL_FUZZ=ON): cmake --preset asan &&
+# cmake --build --preset asan --target scenario_fuzz overrides_fuzz budget_fuzz
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+runs=1000000
+merge=0
+targets=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --runs) runs="${2:?--runs needs a number}"; shift 2 ;;
+    --merge) merge=1; shift ;;
+    scenario|overrides|budget) targets+=("$1"); shift ;;
+    *) echo "fuzz.sh: unknown argument '$1'; expected --runs N, --merge or a target (scenario, overrides, budget)" >&2; exit 2 ;;
+  esac
+done
+[ ${#targets[@]} -gt 0 ] || targets=(scenario overrides budget)
+case "$runs" in ''|*[!0-9]*) echo "fuzz.sh: --runs $runs: expected a whole number of executions" >&2; exit 2 ;; esac
+
+build=build/asan/fuzz
+status=0
+for t in "${targets[@]}"; do
+  binary="$build/${t}_fuzz"
+  if [ ! -x "$binary" ]; then
+    echo "fuzz.sh: no $binary (build it: cmake --preset asan && cmake --build --preset asan --target ${t}_fuzz)" >&2
+    exit 2
+  fi
+  mkdir -p "$build/corpus/$t" "$build/artifacts"
+  echo "== $t: $runs runs"
+  start=$(date +%s)
+  if ! "$binary" -runs="$runs" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+      -artifact_prefix="$build/artifacts/$t-" "$build/corpus/$t" "fuzz/corpus/$t" 2>"$build/$t.log"; then
+    echo "fuzz.sh: $t: FINDING (log $build/$t.log, input under $build/artifacts/)" >&2
+    tail -n 30 "$build/$t.log" >&2
+    status=1
+    continue
+  fi
+  grep -E "^stat::(number_of_executed_units|peak_rss_mb|new_units_added)" "$build/$t.log" || true
+  echo "$t: $(($(date +%s) - start)) s, 0 findings"
+  if [ "$merge" -eq 1 ]; then
+    "$binary" -merge=1 "fuzz/corpus/$t" "$build/corpus/$t" 2>>"$build/$t.log"
+    echo "$t: corpus $(ls "fuzz/corpus/$t" | wc -l) files"
+  fi
+done
+exit "$status"
