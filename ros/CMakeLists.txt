@@ -3,10 +3,11 @@
 # found by pkg-config (no catkin workspace). Added by the top-level
 # CMakeLists.txt when DWELL_ROS is ON, or AUTO and the packages are found.
 
-# The ROS-free half (bridge.hpp): unit-tested without a master.
-add_library(dwell_ros_bridge STATIC src/bridge.cpp src/node_api.cpp)
+# The ROS-free half (bridge.hpp, bag_export.hpp): unit-tested without a master.
+add_library(dwell_ros_bridge STATIC src/bridge.cpp src/node_api.cpp src/bag_export.cpp)
 target_include_directories(dwell_ros_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(dwell_ros_bridge PUBLIC dwell::scenario dwell::sim dwell::supervisor fmt::fmt)
+target_link_libraries(dwell_ros_bridge PUBLIC dwell::scenario dwell::sim dwell::supervisor fmt::fmt
+                      PRIVATE nlohmann_json::nlohmann_json)
 
 foreach(node dwell_node dwell_sim_node)
   add_executable(${node} src/${node}.cpp)
@@ -16,6 +17,43 @@ foreach(node dwell_node dwell_sim_node)
   set_target_properties(${node} PROPERTIES CXX_STANDARD 17)
   install(TARGETS ${node} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
+
+# dwell_bag_export: a run directory as a bag (rosbag::Bag, librosbag-dev), run by
+# `dwell export --bag`. Debian 12's rosbag_storage.pc requires a pluginlib.pc
+# that Debian's pluginlib (ROS 2's, which rosbag/bag.h includes) does not ship:
+# the library and the include directories bag.h needs are found one by one.
+find_library(DWELL_ROSBAG_STORAGE_LIB rosbag_storage)
+find_library(DWELL_CONSOLE_BRIDGE_LIB console_bridge)
+set(dwell_rosbag_includes "")
+set(dwell_rosbag_missing "")
+foreach(header pluginlib/class_loader.hpp class_loader/class_loader.hpp rcutils/allocator.h
+               rcpputils/filesystem_helper.hpp ament_index_cpp/get_package_prefix.hpp)
+  string(REGEX REPLACE "/.*" "" package "${header}")
+  string(MAKE_C_IDENTIFIER "DWELL_INCLUDE_${package}" var)
+  find_path(${var} ${header} PATH_SUFFIXES ${package})
+  if(${var})
+    list(APPEND dwell_rosbag_includes ${${var}})
+  else()
+    list(APPEND dwell_rosbag_missing ${header})
+  endif()
+endforeach()
+pkg_check_modules(DWELL_ROS1_BAG QUIET IMPORTED_TARGET visualization_msgs tf2_msgs)
+if(NOT DWELL_ROSBAG_STORAGE_LIB OR NOT DWELL_CONSOLE_BRIDGE_LIB OR dwell_rosbag_missing OR NOT DWELL_ROS1_BAG_FOUND)
+  message(FATAL_ERROR "ros/: dwell_bag_export needs librosbag-dev, libvisualization-msgs-dev and libtf2-msgs-dev "
+                      "(scripts/install-deps.sh); missing: ${dwell_rosbag_missing} "
+                      "${DWELL_ROSBAG_STORAGE_LIB} ${DWELL_CONSOLE_BRIDGE_LIB}")
+endif()
+add_executable(dwell_bag_export src/dwell_bag_export.cpp)
+target_include_directories(dwell_bag_export SYSTEM PRIVATE ${dwell_rosbag_includes})
+target_link_libraries(dwell_bag_export PRIVATE dwell_ros_bridge PkgConfig::DWELL_ROS1 PkgConfig::DWELL_ROS1_BAG
+                      ${DWELL_ROSBAG_STORAGE_LIB} ${DWELL_CONSOLE_BRIDGE_LIB})
+set_target_properties(dwell_bag_export PROPERTIES CXX_STANDARD 17)
+install(TARGETS dwell_bag_export RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# `dwell export --bag` runs it: installed beside dwell, or here in a build tree
+# (export_command.cpp only is told where).
+add_dependencies(dwell dwell_bag_export)
+set_property(SOURCE ${PROJECT_SOURCE_DIR}/apps/dwell/export_command.cpp TARGET_DIRECTORY dwell_cli APPEND PROPERTY
+             COMPILE_DEFINITIONS "DWELL_BAG_EXPORT_BUILD=\"$<TARGET_FILE:dwell_bag_export>\"")
 
 # roslaunch finds the nodes through a package.xml beside them (ROS_PACKAGE_PATH=build/release/ros).
 configure_file(package.xml ${CMAKE_CURRENT_BINARY_DIR}/package.xml COPYONLY)

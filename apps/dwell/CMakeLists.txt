@@ -1,5 +1,6 @@
 # The CLI is a thin layer over dwell_cli's testable Run(); main() only forwards.
-add_library(dwell_cli STATIC cli.cpp budget_command.cpp run_command.cpp sweep_command.cpp report_command.cpp)
+add_library(dwell_cli STATIC cli.cpp budget_command.cpp run_command.cpp sweep_command.cpp report_command.cpp
+            export_command.cpp child_process.cpp)
 target_include_directories(dwell_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dwell_cli PUBLIC dwell::theory dwell::scenario CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json yaml-cpp)
 # The CLI's own code at -O0 under the sanitizers (the asan preset): it parses and

@@ -18,6 +18,7 @@
 #include "budget_command.hpp"
 #include "dwell/scenario/yaml_reader.hpp"
 #include "dwell/theory/budget.hpp"
+#include "export_command.hpp"
 #include "report_command.hpp"
 #include "run_command.hpp"
 #include "sweep_command.hpp"
@@ -107,6 +108,7 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
   const auto run_list = AddListCommand(app, out);
   const auto run_report = AddReportCommand(app, out, err);
   const auto run_sweep = AddSweepCommand(app, out, err);
+  const auto run_export = AddExportCommand(app, out, err);
 
   // A first word that is no option and no command is named as such (CLI11
   // says "A subcommand is required").
@@ -148,6 +150,7 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
     if (app.got_subcommand("list")) return run_list();
     if (app.got_subcommand("report")) return run_report();
     if (app.got_subcommand("sweep")) return run_sweep();
+    if (app.got_subcommand("export")) return run_export();
   } catch (const std::invalid_argument& e) {
     err << "dwell: error: " << e.what() << '\n';
     return kUsage;

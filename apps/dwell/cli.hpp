@@ -18,7 +18,8 @@ enum ExitCode : int {
                  ///< directory another run or sweep is writing (its lock is held), ...
   kUsage = 2,    ///< bad flags, bad values, bad input file, an output directory (-o) that cannot be created
                  ///< or written, a run too large for memory; reported before any simulation
-  // 3: `dwell report` only, the report cannot be made here (report_command.hpp, kReportUnavailable)
+  // 3: `dwell report` and `dwell export` only, the report or export cannot be made here (kReportUnavailable,
+  // kExportUnavailable)
   kDiverged = 4,  ///< a simulation diverged (x, x̂ or v not finite): `run` stopped at that tick and wrote what it
                   ///< had, or a `sweep` finished with diverged samples
   /// `run --check-only` (chapter 2): a predicted loss of the landmark along the nominal path lasts longer than
