@@ -65,6 +65,13 @@ if(BUILD_TESTING)
   # Closed loops over a real ROS master on 127.0.0.1 (tests/closed_loop_test.py
   # starts rosmaster --core on a free port, both nodes, and tears them down).
   find_program(DWELL_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  # dwell export --bag: short runs exported and read back with the rosbag Python API.
+  add_test(NAME ros_bag_export
+           COMMAND ${DWELL_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tests/bag_export_test.py --dwell $<TARGET_FILE:dwell>)
+  set_tests_properties(ros_bag_export PROPERTIES TIMEOUT 120 LABELS ros)
+  if(TARGET export_cli_test)
+    target_compile_definitions(export_cli_test PRIVATE DWELL_TEST_WITH_BAG_EXPORT=1)
+  endif()
   foreach(case ch4-reset ch3-quadcopter pose-loss)
     add_test(NAME ros_closed_loop_${case}
              COMMAND ${DWELL_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tests/closed_loop_test.py ${case}

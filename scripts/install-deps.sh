@@ -13,6 +13,7 @@ packages=(
   python3 python3-numpy python3-matplotlib python3-pytest python3-pytest-xdist
   python3-dev pybind11-dev python3-pandas python3-distributed python3-yaml
   libroscpp-dev libgeometry-msgs-dev libnav-msgs-dev libdiagnostic-msgs-dev libros-rosgraph-msgs-dev
+  librosbag-dev libvisualization-msgs-dev libtf2-msgs-dev python3-rosbag
   python3-rosmaster python3-rospy python3-geometry-msgs python3-diagnostic-msgs python3-rosgraph-msgs
 )
 

@@ -12,6 +12,10 @@ add_dependencies(sweep_cli_test dwell)
 dwell_add_test(visibility_check_cli_test SOURCES visibility_check_cli_test.cpp DEPENDS nlohmann_json::nlohmann_json)
 target_compile_definitions(visibility_check_cli_test PRIVATE DWELL_BINARY="$<TARGET_FILE:dwell>")
 add_dependencies(visibility_check_cli_test dwell)
+# With the ROS component, ros/CMakeLists.txt defines DWELL_TEST_WITH_BAG_EXPORT for it.
+dwell_add_test(export_cli_test SOURCES export_cli_test.cpp)
+target_compile_definitions(export_cli_test PRIVATE DWELL_BINARY="$<TARGET_FILE:dwell>")
+add_dependencies(export_cli_test dwell)
 # The installed package and CLI, with the source tree hidden (needs the Python module).
 if(BUILD_PYTHON)
   add_test(NAME install_without_source_tree
