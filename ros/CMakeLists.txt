@@ -72,7 +72,7 @@ if(BUILD_TESTING)
   if(TARGET export_cli_test)
     target_compile_definitions(export_cli_test PRIVATE DWELL_TEST_WITH_BAG_EXPORT=1)
   endif()
-  foreach(case ch4-reset ch3-quadcopter pose-loss)
+  foreach(case ch4-reset ch3-quadcopter pose-loss odometry)
     add_test(NAME ros_closed_loop_${case}
              COMMAND ${DWELL_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tests/closed_loop_test.py ${case}
                      --node $<TARGET_FILE:dwell_node> --sim $<TARGET_FILE:dwell_sim_node>

@@ -1,5 +1,6 @@
 #include "bridge.hpp"
 
+#include <boost/random/normal_distribution.hpp>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -183,6 +184,14 @@ Vec VelocityOf(const std::array<double, 6>& twist, const std::vector<PoseField>&
   return v;
 }
 
+std::array<double, 6> TwistOfVelocity(const Vec& velocity, const std::vector<PoseField>& fields) {
+  std::array<double, 6> twist{};
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    twist[fields[i] == PoseField::kYaw ? 5 : static_cast<std::size_t>(fields[i])] = velocity[static_cast<Eigen::Index>(i)];
+  }
+  return twist;
+}
+
 std::string ToString(PoseVerdict verdict) {
   switch (verdict) {
     case PoseVerdict::kAccepted: return "accepted";
@@ -317,13 +326,11 @@ SimWorld::SimWorld(const scenario::Scenario& scenario)
       sensor_every_(WholeTicks(scenario.simulation.sensor.period_s, scenario.simulation.control_period_s)),
       period_s_(scenario.simulation.control_period_s),
       ticks_(static_cast<std::int64_t>(std::llround(scenario.simulation.duration_s / period_s_))),
-      x_(scenario.x0) {
+      x_(scenario.x0),
+      odometry_rng_(sim::StreamSeed(scenario.simulation.seed, sim::Stream::kOdometryNoise)),
+      velocity_(Vec::Zero(scenario.dim)),
+      drift_(Vec::Zero(scenario.dim)) {
   if (auto error = scenario.simulation.Validate(); !error.empty()) throw std::invalid_argument("simulation: " + error);
-  if (scenario.simulation.odometry.enabled) {
-    throw std::invalid_argument(fmt::format("{}: odometry.enabled = true; expected false (dwell_sim_node does not "
-                                            "publish odometry yet)",
-                                            scenario.source));
-  }
   if (!scenario.region->Contains(x_)) {
     throw std::invalid_argument("simulation: x0 lies outside the feedback region (Assumption 3.2: start in F)");
   }
@@ -335,12 +342,27 @@ std::optional<estimation::Measurement> SimWorld::Measure(std::int64_t k) {
   return sensor_.Sample(static_cast<double>(k) * period_s_, x_);
 }
 
+const Vec* SimWorld::Odometry() {
+  const sim::OdometryConfig& odometry = scenario_.simulation.odometry;
+  if (!odometry.enabled || !have_velocity_) return nullptr;
+  if (odometry.noise_std > 0.0) {  // as sim::Simulate: the draws of one tick, in component order
+    boost::random::normal_distribution<double> normal(0.0, odometry.noise_std);
+    for (Eigen::Index i = 0; i < velocity_.size(); ++i) velocity_[i] += normal(odometry_rng_);
+  }
+  return &velocity_;
+}
+
 void SimWorld::Advance(std::int64_t k, const Vec& v) {
   const double t = static_cast<double>(k) * period_s_;
   const Vec& d = disturbance_.At(t);
   crossings_.clear();
   plant_.Advance(x_, t, t + period_s_, v, d, crossings_);
   if (crossings_.size > 0) inside_ = crossings_.items[crossings_.size - 1].entering;
+  if (scenario_.simulation.odometry.enabled) {  // the velocity of the period just ended, for the next tick's odometry
+    scenario_.plant->Evaluate(x_, t + period_s_, drift_);
+    velocity_ = drift_ + v + d;
+    have_velocity_ = true;
+  }
 }
 
 }  // namespace dwell::ros_bridge

@@ -35,6 +35,7 @@
 #include "dwell/scenario/scenario.hpp"
 #include "dwell/sim/disturbance.hpp"
 #include "dwell/sim/plant.hpp"
+#include "dwell/sim/random.hpp"
 #include "dwell/sim/sensor.hpp"
 #include "dwell/supervisor/supervisor.hpp"
 
@@ -89,6 +90,9 @@ Vec CommandOf(const std::array<double, 6>& twist, const std::vector<TwistField>&
 /// The velocity (dim fields.size()) an odometry twist gives for the state map:
 /// position.* ← linear.*, yaw ← angular.z.
 Vec VelocityOf(const std::array<double, 6>& twist, const std::vector<PoseField>& fields);
+/// The odometry twist of velocity ẋ (the simulator's): linear.* ← position.*,
+/// angular.z ← yaw; unmapped fields are 0. VelocityOf's inverse.
+std::array<double, 6> TwistOfVelocity(const Vec& velocity, const std::vector<PoseField>& fields);
 
 /// What PoseGate did with a pose.
 enum class PoseVerdict : std::uint8_t { kAccepted, kNotFinite, kOutOfOrder, kStale, kOutsideRegion, kWrongFrame };
@@ -181,18 +185,25 @@ std::vector<std::pair<std::string, std::string>> WaitingValues(double t_s, std::
 
 /// The simulated world of a scenario, one control period at a time, in the
 /// order of sim::Simulate's holonomic loop: at tick k (t = k T) the sensor
-/// samples x (every sensor period, from tick 0), the supervisor steps, then the
-/// plant advances over [t, t + T] with the command and d(t) held. So a loop that
-/// feeds Measure's output to a Supervisor and its command to Advance computes
-/// the bits of `dwell run` (tested in bridge_test.cpp).
+/// samples x (every sensor period, from tick 0), the odometry gives the
+/// velocity of the last period (from tick 1, when `odometry.enabled`), the
+/// supervisor steps, then the plant advances over [t, t + T] with the command
+/// and d(t) held. So a loop that feeds Measure's and Odometry's output to a
+/// Supervisor and its command to Advance computes the bits of `dwell run`
+/// (tested in bridge_test.cpp).
 class SimWorld {
  public:
   /// Throws std::invalid_argument for a scenario the holonomic loop does not
-  /// run (its checks) and for odometry (not simulated by the node yet).
+  /// run (its checks).
   explicit SimWorld(const scenario::Scenario& scenario);
 
   /// The sensor's output at tick k (t = k T), if it measures then. Call once per tick, in order.
   std::optional<estimation::Measurement> Measure(std::int64_t k);
+  /// The odometry at tick k (call once per tick, in order, after Measure): as
+  /// sim::Simulate, the true velocity f(x, t) + v + d over the last period
+  /// (evaluated at its end) plus N(0, noise_std²) per component from the
+  /// odometry's own stream; null at tick 0 and when odometry is not enabled.
+  const Vec* Odometry();
   /// Advances the true state over [k T, (k + 1) T] with command v (dim n) held.
   void Advance(std::int64_t k, const Vec& v);
 
@@ -213,6 +224,9 @@ class SimWorld {
   Vec x_;
   bool inside_ = true;
   sim::CrossingList crossings_;
+  sim::Rng odometry_rng_;
+  Vec velocity_, drift_;
+  bool have_velocity_ = false;
 };
 
 }  // namespace dwell::ros_bridge

@@ -16,9 +16,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "node_api.hpp"
 #include "params.hpp"
@@ -54,7 +57,9 @@ class DwellNode {
     command_frame_ = p.String("command_frame", "base_link");
     status_every_ = p.Int("status_every", 1, 1);
     const auto queue = static_cast<std::uint32_t>(p.Int("queue_size", 100, 1));
+    latency_report_ = p.Bool("latency_report", false);
     p.RejectUnknown();
+    if (latency_report_) latencies_ns_.reserve(kLatencyCapacity);  // no allocation per tick
     c.pose_topic = ros::names::resolve(pose_topic);
     controller_ = std::make_unique<Controller>(c);
 
@@ -86,6 +91,10 @@ class DwellNode {
     pose.orientation = {msg->pose.orientation.x, msg->pose.orientation.y, msg->pose.orientation.z,
                         msg->pose.orientation.w};
     const std::string why = controller_->OfferPose(pose, now_ns_);
+    if (latency_report_ && why.empty()) {
+      pose_received_ = Clock::now();
+      pose_this_tick_ = true;
+    }
     if (!why.empty()) {
       ROS_WARN_THROTTLE(1.0, "dwell_node: pose stamped %.9f s ignored: %s", msg->header.stamp.toSec(), why.c_str());
     }
@@ -134,8 +143,42 @@ class DwellNode {
     cmd.twist.angular.z = out.twist[5];
     if (command_pub_) command_pub_.publish(cmd.twist);
     if (stamped_pub_) stamped_pub_.publish(cmd);
+    if (pose_this_tick_) {
+      pose_this_tick_ = false;
+      if (latencies_ns_.size() < latencies_ns_.capacity()) {
+        latencies_ns_.push_back(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - pose_received_).count());
+      }
+    }
     ++ticks_;
   }
+
+ public:
+  /// ~latency_report: one line with the median, p99 and maximum (wall time)
+  /// from a pose's receipt (its callback, at the tick that takes it) to the
+  /// publish of the command computed from it.
+  void ReportLatency() {
+    if (!latency_report_) return;
+    std::vector<std::int64_t> v = latencies_ns_;
+    if (v.empty()) {
+      std::printf("dwell_node: latency: no tick took a pose\n");
+      return;
+    }
+    std::sort(v.begin(), v.end());
+    const auto at = [&](double q) {
+      return static_cast<double>(v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))]) * 1e-3;
+    };
+    std::printf("dwell_node: latency from pose receipt to command publish over %zu ticks: median %.1f us, p99 %.1f us, "
+                "max %.1f us\n",
+                v.size(), at(0.5), at(0.99), static_cast<double>(v.back()) * 1e-3);
+    std::fflush(stdout);
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  static constexpr std::size_t kLatencyCapacity = std::size_t{1} << 20;
+  bool latency_report_ = false, pose_this_tick_ = false;
+  Clock::time_point pose_received_;
+  std::vector<std::int64_t> latencies_ns_;
 
   std::unique_ptr<Controller> controller_;
   ros::CallbackQueue input_queue_;
@@ -156,6 +199,7 @@ int main(int argc, char** argv) {
     ros::NodeHandle nh, pnh("~");
     dwell::ros_bridge::DwellNode node(nh, pnh);
     ros::spin();
+    node.ReportLatency();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dwell_node: error: %s\n", e.what());
     return 2;

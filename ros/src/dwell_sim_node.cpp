@@ -15,6 +15,7 @@
 
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TwistStamped.h>
+#include <nav_msgs/Odometry.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
@@ -53,6 +54,7 @@ int Run(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
   const std::vector<std::string> overrides = p.StringList("set");
   const std::string pose_topic = p.String("pose_topic", "pose");
   const std::string truth_topic = p.String("truth_topic", "true_pose");
+  const std::string odometry_topic = p.String("odometry_topic", "odom");
   const std::string command_topic = p.String("command_topic", "cmd_vel_stamped");
   const std::string world_frame = p.String("world_frame", "world");
   const std::vector<std::string> state_fields = p.StringList("state_fields");
@@ -89,6 +91,12 @@ int Run(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
       ros::TransportHints().tcpNoDelay());
   ros::Publisher clock_pub = nh.advertise<rosgraph_msgs::Clock>("/clock", static_cast<std::uint32_t>(queue_size));
   ros::Publisher pose_pub = nh.advertise<geometry_msgs::PoseStamped>(pose_topic, static_cast<std::uint32_t>(queue_size));
+  // The odometry (nav_msgs/Odometry, its twist the velocity in the world frame)
+  // when the scenario enables it: §3.7's velocity feed-forward in closed loop.
+  ros::Publisher odometry_pub;
+  if (!odometry_topic.empty() && world.odometry_enabled()) {
+    odometry_pub = nh.advertise<nav_msgs::Odometry>(odometry_topic, static_cast<std::uint32_t>(queue_size));
+  }
   ros::Publisher truth_pub;
   if (!truth_topic.empty()) {
     truth_pub = nh.advertise<geometry_msgs::PoseStamped>(truth_topic, static_cast<std::uint32_t>(queue_size));
@@ -138,12 +146,28 @@ int Run(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
            static_cast<double>(start_ns) * 1e-9, static_cast<long long>(world.ticks()));
 
   TwistArray v{};
-  std::int64_t missed = 0, poses = 0;
+  std::int64_t missed = 0, poses = 0, odometries = 0;
   const ros::WallTime wall_start = ros::WallTime::now();
   for (std::int64_t k = 0; k <= world.ticks() && ros::ok(); ++k) {
     const std::int64_t t_ns = start_ns + k * period_ns;
     const double t = static_cast<double>(k) * T;
     const std::optional<PoseSample> m = world.Measure(k, t_ns, world_frame);
+    const std::optional<TwistArray> odometry = world.Odometry();
+    if (odometry && odometry_pub) {
+      nav_msgs::Odometry msg;
+      msg.header.stamp.fromNSec(static_cast<std::uint64_t>(t_ns));
+      msg.header.frame_id = world_frame;
+      msg.child_frame_id = world_frame;  // the twist is the world-frame velocity; the pose is not estimated (identity)
+      msg.pose.pose.orientation.w = 1.0;
+      msg.twist.twist.linear.x = (*odometry)[0];
+      msg.twist.twist.linear.y = (*odometry)[1];
+      msg.twist.twist.linear.z = (*odometry)[2];
+      msg.twist.twist.angular.x = (*odometry)[3];
+      msg.twist.twist.angular.y = (*odometry)[4];
+      msg.twist.twist.angular.z = (*odometry)[5];
+      odometry_pub.publish(msg);
+      ++odometries;
+    }
     if (m && (pose_off_after_s < 0.0 || t < pose_off_after_s)) {
       pose_pub.publish(ToMsg(*m));
       ++poses;
@@ -154,6 +178,8 @@ int Run(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
       // The first pose starts the controller's supervisor: it leads by at least 0.1 s.
       const double lead_s = k == 0 ? std::max(pose_lead_s, 0.1) : pose_lead_s;
       if (lead_s > 0.0) ros::WallDuration(lead_s).sleep();
+    } else if (odometry && odometry_pub && pose_lead_s > 0.0) {
+      ros::WallDuration(pose_lead_s).sleep();  // the odometry leads its clock as a pose does
     }
     if (truth_pub) truth_pub.publish(ToMsg(world.Truth(t_ns, world_frame)));
     publish_clock(t_ns);
@@ -170,9 +196,10 @@ int Run(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
     }
   }
   const double wall_s = (ros::WallTime::now() - wall_start).toSec();
-  std::printf("dwell_sim_node: %s: %lld ticks (%.3f s simulated) in %.3f s wall, %lld poses, %lld commands missed\n",
+  std::printf("dwell_sim_node: %s: %lld ticks (%.3f s simulated) in %.3f s wall, %lld poses, %lld odometry, %lld commands "
+              "missed\n",
               world.scenario_name().c_str(), static_cast<long long>(world.ticks() + 1), static_cast<double>(world.ticks()) * T,
-              wall_s, static_cast<long long>(poses), static_cast<long long>(missed));
+              wall_s, static_cast<long long>(poses), static_cast<long long>(odometries), static_cast<long long>(missed));
   std::fflush(stdout);
   return 0;
 }

@@ -118,6 +118,12 @@ std::optional<PoseSample> World::Measure(std::int64_t k, std::int64_t stamp_ns, 
   return PoseOf(m->state, impl_->state_fields, stamp_ns, frame_id);
 }
 
+std::optional<TwistArray> World::Odometry() {
+  const Vec* velocity = impl_->world.Odometry();
+  if (velocity == nullptr) return std::nullopt;
+  return TwistOfVelocity(*velocity, impl_->state_fields);
+}
+
 PoseSample World::Truth(std::int64_t stamp_ns, const std::string& frame_id) const {
   return PoseOf(impl_->world.x(), impl_->state_fields, stamp_ns, frame_id);
 }
@@ -128,6 +134,7 @@ void World::Advance(std::int64_t k, const TwistArray& twist) {
 
 double World::period_s() const { return impl_->world.period_s(); }
 std::int64_t World::ticks() const { return impl_->world.ticks(); }
+bool World::odometry_enabled() const { return impl_->scenario.simulation.odometry.enabled; }
 const std::string& World::scenario_name() const { return impl_->scenario.name; }
 
 }  // namespace dwell::ros_bridge

@@ -98,6 +98,11 @@ class World {
 
   /// The sensor's pose at tick k (call once per tick, in order), if it measures.
   std::optional<PoseSample> Measure(std::int64_t k, std::int64_t stamp_ns, const std::string& frame_id);
+  /// The odometry at tick k (call once per tick, after Measure), as the twist
+  /// of a nav_msgs/Odometry (world frame: linear.* the position rates,
+  /// angular.z the yaw rate), when the scenario's odometry is enabled and
+  /// from tick 1 (SimWorld::Odometry).
+  std::optional<TwistArray> Odometry();
   /// The true state at tick k as a pose.
   PoseSample Truth(std::int64_t stamp_ns, const std::string& frame_id) const;
   /// The plant over [k T, (k + 1) T] with the command of `twist` held.
@@ -105,6 +110,7 @@ class World {
 
   double period_s() const;
   std::int64_t ticks() const;  ///< the last tick of duration_s
+  bool odometry_enabled() const;  ///< the scenario's odometry.enabled
   const std::string& scenario_name() const;
 
  private:

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -211,10 +212,19 @@ TEST(Status, ValuesAndHeadlines) {
 // the node's logic (pose fields, ns stamps, PoseGate, SupervisorTime, twist
 // fields) closes the loop around SimWorld THEN every tick's x, x̂ and command
 // equal `dwell run`'s bits (ch3-quadcopter's yaw: within 1e-12).
-class SimWorldLoop : public ::testing::TestWithParam<const char*> {};
+// With odometry (ch3-quadcopter, §3.7's velocity feed-forward, noisy) the
+// odometry travels as the twist of nav_msgs/Odometry, with the same bits.
+struct LoopCase {
+  const char* scenario;
+  std::vector<std::string> overrides;
+};
+class SimWorldLoop : public ::testing::TestWithParam<LoopCase> {};
 
 TEST_P(SimWorldLoop, TheNodesLoopIsTheSimulatorsLoop) {
-  const scenario::Scenario s = scenario::LoadScenario(GetParam(), {"duration_s=40"});
+  std::vector<std::string> overrides = GetParam().overrides;
+  overrides.push_back("duration_s=40");
+  const scenario::Scenario s = scenario::LoadScenario(GetParam().scenario, overrides);
+  const bool odometry = s.simulation.odometry.enabled;
   const int n = s.dim;
   const sim::SimulationResult reference = scenario::RunScenario(s);
   const auto& cols = reference.series.columns;
@@ -242,11 +252,16 @@ TEST_P(SimWorldLoop, TheNodesLoopIsTheSimulatorsLoop) {
     if (const auto m = world.Measure(k)) {
       ASSERT_EQ(gate.Offer(PoseOf(m->state, fields, t_ns, "world"), t_ns), PoseVerdict::kAccepted);
     }
+    const Vec* od = world.Odometry();
+    ASSERT_EQ(od != nullptr, odometry && k > 0) << "tick " << k;
+    std::optional<Vec> velocity;
+    if (od != nullptr) velocity = VelocityOf(TwistOfVelocity(*od, fields), fields);  // as the message carries it
     if (k == 0) sup.Reset(0.0, s.x_hat0);
     const auto m = gate.Take(t_ns, origin_ns, world.period_s());
     Vec command(n);
     const supervisor::Status& st = sup.Step(SupervisorTime(t_ns - origin_ns, world.period_s()), m ? &*m : nullptr,
-                                            nullptr, command);
+                                            velocity ? &*velocity : nullptr, command);
+    ASSERT_EQ(st.rejected_odometry, 0) << "tick " << k;
     v = CommandOf(TwistOf(command, cfields), cfields);
     const double* row = &reference.series.values[static_cast<std::size_t>(k) * cols.size()];
     for (int i = 0; i < n; ++i) {
@@ -261,7 +276,10 @@ TEST_P(SimWorldLoop, TheNodesLoopIsTheSimulatorsLoop) {
   EXPECT_EQ(gate.counts().refused(), 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Builtin, SimWorldLoop, ::testing::Values("ch4-reset", "ch3-quadcopter"));
+INSTANTIATE_TEST_SUITE_P(Builtin, SimWorldLoop,
+                         ::testing::Values(LoopCase{"ch4-reset", {}}, LoopCase{"ch3-quadcopter", {}},
+                                           LoopCase{"ch3-quadcopter", {"odometry.enabled=true", "odometry.noise_std=0.01"}},
+                                           LoopCase{"ch4-reset", {"odometry.enabled=true", "odometry.noise_std=0.02"}}));
 
 // GIVEN dwell_node's controller WHEN ticks run before any pose THEN it
 // commands zero and says why; the first pose starts the supervisor at t = 0;
@@ -305,9 +323,25 @@ TEST(Controller, WaitsForTheFirstPoseThenSteps) {
   }
 }
 
-TEST(SimWorld, RefusesWhatItDoesNotSimulate) {
-  const scenario::Scenario s = scenario::LoadScenario("ch4-reset", {"odometry.enabled=true"});
-  EXPECT_THROW(SimWorld{s}, std::invalid_argument);
+TEST(SimWorld, OdometryIsTheVelocityOfTheLastPeriod) {
+  // Noise-free: at tick k >= 1 the odometry is f(x, t) + v + d of [t - T, t]; ch4-reset's plant has no drift.
+  const scenario::Scenario s = scenario::LoadScenario("ch4-reset", {"odometry.enabled=true", "disturbance.scale=0"});
+  SimWorld world(s);
+  world.Measure(0);
+  EXPECT_EQ(world.Odometry(), nullptr);
+  Vec v(3);
+  v << 0.1, -0.2, 0.05;
+  world.Advance(0, v);
+  world.Measure(1);
+  const Vec* od = world.Odometry();
+  ASSERT_NE(od, nullptr);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ((*od)[i], v[i]) << i;
+  const scenario::Scenario off = scenario::LoadScenario("ch4-reset", {});
+  SimWorld without(off);
+  without.Measure(0);
+  without.Advance(0, v);
+  without.Measure(1);
+  EXPECT_EQ(without.Odometry(), nullptr);
 }
 
 }  // namespace

@@ -3,8 +3,9 @@
 
     closed_loop_test.py CASE --node dwell_node --sim dwell_sim_node --dwell dwell
 
-CASE is ch4-reset or ch3-quadcopter (120 simulated s each), or pose-loss
-(ch4-reset whose pose stream stops at 30 s). The driver starts
+CASE is ch4-reset or ch3-quadcopter (120 simulated s each), pose-loss
+(ch4-reset whose pose stream stops at 30 s), or odometry (ch3-quadcopter for
+30 s with noisy odometry from the world, taken by the node on /odom). The driver starts
 `rosmaster --core -p PORT` on a free port of 127.0.0.1 with its own ROS_HOME,
 sets /use_sim_time, starts dwell_node and dwell_sim_node, records the node's
 status (/dwell/status) and the world's true state (/true_pose) with rospy,
@@ -62,6 +63,11 @@ CASES = {
     "ch4-reset": dict(scenario="ch4-reset", duration=120.0, pose_off_after=-1.0),
     "ch3-quadcopter": dict(scenario="ch3-quadcopter", duration=120.0, pose_off_after=-1.0),
     "pose-loss": dict(scenario="ch4-reset", duration=60.0, pose_off_after=30.0),
+    # §3.7's velocity feed-forward: dwell_sim_node publishes the noisy odometry
+    # (its own stream, as the simulator draws it), dwell_node takes it on /odom.
+    "odometry": dict(scenario="ch3-quadcopter", duration=30.0, pose_off_after=-1.0, min_cycles=1,
+                     overrides=["odometry.enabled=true", "odometry.noise_std=0.01"],
+                     node_params={"odometry_topic": "/odom"}),
 }
 
 
@@ -126,8 +132,9 @@ def read_csv(path):
         return list(csv.DictReader(f))
 
 
-def run_loop(case, args, tmp):
-    """Runs master + both nodes; returns (statuses, truths, sim output)."""
+def run_loop(case, args, tmp, node_params=None):
+    """Runs master + both nodes; returns (statuses, truths, sim output).
+    node_params: further private parameters of dwell_node (name: value)."""
     port = free_port()
     env = dict(os.environ)
     env.update(ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_IP="127.0.0.1", ROS_HOME=tmp,
@@ -153,8 +160,14 @@ def run_loop(case, args, tmp):
         master.setParam("/use_sim_time", True)
         master.setParam("/dwell_node/scenario", c["scenario"])
         master.setParam("/dwell_node/queue_size", 100000)
+        for name, value in (node_params or {}).items():
+            master.setParam(f"/dwell_node/{name}", value)
         master.setParam("/dwell_sim_node/scenario", c["scenario"])
-        master.setParam("/dwell_sim_node/set", [f"duration_s={c['duration']}"])
+        master.setParam("/dwell_sim_node/set", [f"duration_s={c['duration']}", *c.get("overrides", [])])
+        if c.get("overrides"):
+            master.setParam("/dwell_node/set", list(c["overrides"]))
+        for name, value in c.get("node_params", {}).items():
+            master.setParam(f"/dwell_node/{name}", value)
         master.setParam("/dwell_sim_node/pose_off_after_s", c["pose_off_after"])
         master.setParam("/dwell_sim_node/pose_lead_s", 0.002)  # twice the default: ctest runs two loops at once
 
@@ -230,8 +243,9 @@ def analyse(case, statuses, truths, sim_out, args, tmp):
 
     # dwell run of the same scenario and seed.
     run_dir = os.path.join(tmp, "run")
+    sets = [a for o in c.get("overrides", []) for a in ("--set", o)]
     subprocess.run([args.dwell, "run", c["scenario"], "--duration", str(c["duration"]), "-o", run_dir,
-                    "--no-report", "-q"], check=True, stdout=subprocess.DEVNULL)
+                    "--no-report", "-q", *sets], check=True, stdout=subprocess.DEVNULL)
     rows = read_csv(os.path.join(run_dir, "timeseries.csv"))
     check(len(rows) == ticks, f"dwell run wrote {len(rows)} rows; expected {ticks}")
 
@@ -270,7 +284,11 @@ def analyse(case, statuses, truths, sim_out, args, tmp):
                 check(d <= TOLERANCE, f"t = {v['t_s']}: {name}_{i} = {g!r}, dwell run {row[name + '_' + str(i)]}")
     cycles_run = int(float(rows[-1]["cycle"]))
     check(int(last["cycle"]) >= cycles_run, f"{last['cycle']} cycles; expected at least {cycles_run}")
-    check(cycles_run >= 5, f"dwell run completed {cycles_run} cycles in 120 s; expected >= 5")
+    min_cycles = c.get("min_cycles", 5)
+    check(cycles_run >= min_cycles, f"dwell run completed {cycles_run} cycles in {c['duration']} s; expected >= {min_cycles}")
+    if c.get("overrides"):  # the odometry case: every tick from the second had its odometry, none refused
+        check(f" {ticks - 1} odometry," in sim_out, f"expected {ticks - 1} odometry messages: " + sim_out)
+        check(int(last["rejected_odometry"]) == 0, f"{last['rejected_odometry']} odometry refused; expected 0")
     check(bound_violations == 0, f"{bound_violations} ticks outside F above the bound {upper}")
     check(exits == int(last["cycle"]), f"{exits} excursions began; expected {last['cycle']}")
     print(f"closed loop {case}: {ticks} ticks, {last['cycle']} cycles, 0 bound violations, "
