@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -190,6 +191,46 @@ std::array<double, 6> TwistOfVelocity(const Vec& velocity, const std::vector<Pos
     twist[fields[i] == PoseField::kYaw ? 5 : static_cast<std::size_t>(fields[i])] = velocity[static_cast<Eigen::Index>(i)];
   }
   return twist;
+}
+
+bool CommandMapping::Apply(const Vec& v, const std::vector<TwistField>& fields, std::array<double, 6>& twist) const {
+  twist = {};
+  bool clamped = false;
+  for (std::size_t j = 0; j < fields.size(); ++j) {
+    const double scaled = scale[j] * v[static_cast<Eigen::Index>(j)];
+    const double out = std::clamp(scaled, -limit[j], limit[j]);
+    clamped = clamped || out != scaled;
+    twist[static_cast<std::size_t>(fields[j])] = out;
+  }
+  return clamped;
+}
+
+CommandMapping ParseCommandMapping(const std::vector<double>& scale, const std::vector<double>& limit, int dim) {
+  const auto shown = [](const std::vector<double>& values) { return fmt::format("[{}]", fmt::join(values, ", ")); };
+  CommandMapping m;
+  m.scale.assign(static_cast<std::size_t>(dim), 1.0);
+  m.limit.assign(static_cast<std::size_t>(dim), std::numeric_limits<double>::infinity());
+  if (!scale.empty()) {
+    const bool ok = static_cast<int>(scale.size()) == dim &&
+                    std::all_of(scale.begin(), scale.end(), [](double s) { return std::isfinite(s) && s != 0.0; });
+    if (!ok) {
+      throw ParamError(fmt::format("~command_scale = {}; expected {} finite non-zero numbers (one per command "
+                                   "component, in ~command_fields' order)",
+                                   shown(scale), dim));
+    }
+    m.scale = scale;
+  }
+  if (!limit.empty()) {
+    const bool ok = static_cast<int>(limit.size()) == dim &&
+                    std::all_of(limit.begin(), limit.end(), [](double l) { return l > 0.0; });  // NaN fails
+    if (!ok) {
+      throw ParamError(fmt::format("~command_limit = {}; expected {} numbers > 0 (one per command component, in "
+                                   "~command_fields' order)",
+                                   shown(limit), dim));
+    }
+    m.limit = limit;
+  }
+  return m;
 }
 
 std::string ToString(PoseVerdict verdict) {

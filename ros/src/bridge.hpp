@@ -94,6 +94,25 @@ Vec VelocityOf(const std::array<double, 6>& twist, const std::vector<PoseField>&
 /// angular.z ← yaw; unmapped fields are 0. VelocityOf's inverse.
 std::array<double, 6> TwistOfVelocity(const Vec& velocity, const std::vector<PoseField>& fields);
 
+/// dwell_node's command mapping (~command_scale, ~command_limit): what a
+/// driver takes from the supervisor's command v. Component j of the published
+/// twist is scale_j · v_j, clamped to [−limit_j, limit_j]. bebop_autonomy's
+/// cmd_vel, for one, is normalised to [-1, 1] (fractions of the maximum tilt,
+/// climb rate and yaw rate): scale_j = 1 / (the speed at full command) and
+/// limit_j = 1. Default: the identity (scale 1, no limit).
+struct CommandMapping {
+  std::vector<double> scale;  ///< per command component (dim m), finite and non-zero
+  std::vector<double> limit;  ///< per command component, > 0 (+inf: none)
+
+  /// The twist of command `v` (dim m) through the mapping; true when a component was clamped.
+  bool Apply(const Vec& v, const std::vector<TwistField>& fields, std::array<double, 6>& twist) const;
+};
+
+/// Checks `~command_scale` and `~command_limit` (each empty, for the default,
+/// or `dim` numbers in ~command_fields' order); throws ParamError naming the
+/// parameter, the value and what was expected.
+CommandMapping ParseCommandMapping(const std::vector<double>& scale, const std::vector<double>& limit, int dim);
+
 /// What PoseGate did with a pose.
 enum class PoseVerdict : std::uint8_t { kAccepted, kNotFinite, kOutOfOrder, kStale, kOutsideRegion, kWrongFrame };
 std::string ToString(PoseVerdict verdict);

@@ -44,6 +44,8 @@ class DwellNode {
     c.command_fields = p.StringList("command_fields");
     c.deny_outside_region = p.Bool("deny_outside_region", false);
     c.pose_frame = p.String("pose_frame", "");
+    c.command_scale = p.DoubleList("command_scale");
+    c.command_limit = p.DoubleList("command_limit");
     const std::string initial = p.String("initial_estimate", "first_pose");
     if (initial != "first_pose" && initial != "scenario") {
       throw ParamError(fmt::format("~initial_estimate = '{}'; expected first_pose or scenario", initial));

@@ -18,6 +18,8 @@ struct Controller::Impl {
   std::optional<Vec> odometry;
   std::int64_t odometry_stamp_ns = 0;
   Vec command;
+  CommandMapping mapping;
+  std::int64_t commands_limited = 0;
 
   static PoseGateConfig Gate(const scenario::Scenario& s, const supervisor::Supervisor& sup,
                              const ControllerConfig& c) {
@@ -37,7 +39,8 @@ struct Controller::Impl {
         gate(Gate(scenario, supervisor, c)),
         config(c),
         period_s(scenario.simulation.control_period_s),
-        command(Vec::Zero(supervisor.input_dim())) {}
+        command(Vec::Zero(supervisor.input_dim())),
+        mapping(ParseCommandMapping(c.command_scale, c.command_limit, supervisor.input_dim())) {}
 };
 
 Controller::Controller(const ControllerConfig& config) : impl_(std::make_unique<Impl>(config)) {}
@@ -84,7 +87,8 @@ TickOutput Controller::Tick(std::int64_t tick_ns) {
     out.message = h.message;
     out.values = StatusValues(st, t, m.ticks, m.gate.counts());
   }
-  out.twist = TwistOf(m.command, m.command_fields);
+  if (m.mapping.Apply(m.command, m.command_fields, out.twist)) ++m.commands_limited;
+  out.values.emplace_back("commands_limited", std::to_string(m.commands_limited));
   ++m.ticks;
   return out;
 }

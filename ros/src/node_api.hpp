@@ -49,6 +49,8 @@ struct ControllerConfig {
   std::string pose_frame;              ///< expected frame id of the poses; empty: any
   bool initial_estimate_from_scenario = false;  ///< x̂(0) = the scenario's initial.x_hat, else the first pose
   std::string pose_topic = "pose";     ///< named in the status message before the first pose
+  /// ~command_scale, ~command_limit (bridge.hpp's CommandMapping); empty: the identity.
+  std::vector<double> command_scale, command_limit;
 };
 
 /// One tick's output.

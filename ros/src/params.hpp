@@ -79,6 +79,24 @@ class Params {
     return out;
   }
 
+  /// A list of numbers (integers or doubles; the values' rules are the caller's).
+  std::vector<double> DoubleList(const std::string& name) {
+    XmlRpc::XmlRpcValue v;
+    if (!Fetch(name, v)) return {};
+    if (v.getType() != XmlRpc::XmlRpcValue::TypeArray) throw Bad(name, v, "a list of numbers");
+    std::vector<double> out;
+    for (int i = 0; i < v.size(); ++i) {
+      if (v[i].getType() == XmlRpc::XmlRpcValue::TypeDouble) {
+        out.push_back(static_cast<double>(v[i]));
+      } else if (v[i].getType() == XmlRpc::XmlRpcValue::TypeInt) {
+        out.push_back(static_cast<int>(v[i]));
+      } else {
+        throw Bad(name, v, "a list of numbers");
+      }
+    }
+    return out;
+  }
+
   /// Throws for a ~parameter that was set but never read (a misspelt name).
   void RejectUnknown() const {
     std::vector<std::string> names;

@@ -208,6 +208,71 @@ TEST(Status, ValuesAndHeadlines) {
   EXPECT_EQ(RunningHeadline(late).level, 1);
 }
 
+// GIVEN bebop_autonomy's cmd_vel (normalised to [-1, 1]) WHEN the command is
+// scaled and limited per component THEN the twist carries scale_j v_j clamped
+// to ±limit_j in the mapped fields, a clamp is reported, and bad lists are one
+// line naming the parameter.
+TEST(CommandMapping, ScalesAndLimitsEachComponent) {
+  const auto fields = DefaultCommandFields(4);
+  const CommandMapping bebop = ParseCommandMapping({0.5, 0.5, 1.0, 1.0 / 1.745}, {1, 1, 1, 1}, 4);
+  Vec v(4);
+  v << 0.3, -0.4, 0.2, 0.5;
+  std::array<double, 6> twist{};
+  EXPECT_FALSE(bebop.Apply(v, fields, twist));
+  EXPECT_EQ(twist[0], 0.5 * 0.3);
+  EXPECT_EQ(twist[1], 0.5 * -0.4);
+  EXPECT_EQ(twist[2], 0.2);
+  EXPECT_EQ(twist[5], 0.5 / 1.745);
+  EXPECT_EQ(twist[3], 0.0);
+  v << 3.0, -2.5, 0.2, -4.0;
+  EXPECT_TRUE(bebop.Apply(v, fields, twist));
+  EXPECT_EQ(twist[0], 1.0);
+  EXPECT_EQ(twist[1], -1.0);
+  EXPECT_EQ(twist[5], -1.0);
+  // The default is the identity: the supervisor's command as it is.
+  const CommandMapping identity = ParseCommandMapping({}, {}, 4);
+  EXPECT_FALSE(identity.Apply(v, fields, twist));
+  EXPECT_EQ(twist, TwistOf(v, fields));
+  try {
+    ParseCommandMapping({1.0, 0.0}, {}, 2);
+    FAIL();
+  } catch (const ParamError& e) {
+    EXPECT_EQ(std::string(e.what()), "~command_scale = [1, 0]; expected 2 finite non-zero numbers (one per command "
+                                     "component, in ~command_fields' order)");
+  }
+  EXPECT_THROW(ParseCommandMapping({1.0}, {}, 2), ParamError);
+  EXPECT_THROW(ParseCommandMapping({}, {1.0, -1.0}, 2), ParamError);
+  EXPECT_THROW(ParseCommandMapping({}, {1.0, std::numeric_limits<double>::quiet_NaN()}, 2), ParamError);
+  try {
+    ParseCommandMapping({}, {1.0}, 3);
+    FAIL();
+  } catch (const ParamError& e) {
+    EXPECT_EQ(std::string(e.what()), "~command_limit = [1]; expected 3 numbers > 0 (one per command component, in "
+                                     "~command_fields' order)");
+  }
+}
+
+// GIVEN dwell_node's controller with a limit WHEN its command exceeds it THEN
+// the twist is clamped and the status counts the ticks (commands_limited).
+TEST(Controller, ClampsItsCommandAndCountsIt) {
+  ControllerConfig c;
+  c.scenario = "ch4-reset";
+  c.command_scale = {2.0, 2.0, 2.0};
+  c.command_limit = {1e-6, 1e-6, 1e-6};
+  Controller ctl(c);
+  PoseSample pose;
+  pose.stamp_ns = 1'000'000'000;
+  pose.position = {0.5, 0.2, 0.0};
+  ASSERT_EQ(ctl.OfferPose(pose, pose.stamp_ns), "");
+  TickOutput out = ctl.Tick(1'000'000'000);
+  for (int k = 1; k < 50; ++k) out = ctl.Tick(1'000'000'000 + k * 10'000'000LL);
+  EXPECT_LE(std::abs(out.twist[0]), 1e-6);
+  EXPECT_EQ(std::abs(out.twist[0]), 1e-6);  // (4-17) drives x toward the path: far above the limit
+  EXPECT_GT(std::stoll(ValueOf(out.values, "commands_limited")), 0);
+  // The status's command is the supervisor's, unscaled.
+  EXPECT_GT(std::abs(std::stod(ValueOf(out.values, "command").substr(0, ValueOf(out.values, "command").find(' ')))), 1e-6);
+}
+
 // GIVEN ch4-reset and ch3-quadcopter for 40 s (two excursions or more) WHEN
 // the node's logic (pose fields, ns stamps, PoseGate, SupervisorTime, twist
 // fields) closes the loop around SimWorld THEN every tick's x, x̂ and command
