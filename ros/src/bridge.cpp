@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
+#include <initializer_list>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -47,22 +49,52 @@ std::vector<Field> ParseFields(const std::vector<std::string>& names, int dim, c
   return fields;
 }
 
-std::string Number(double value) { return fmt::format("{:.17g}", value); }
+/// Capacity reserved for each status value: a vector of kMaxStateDim doubles
+/// at 17 significant digits (24 characters each) with their separators.
+constexpr std::size_t kValueCapacity = 25 * kMaxStateDim;
+constexpr std::size_t kMessageCapacity = 256;
 
-std::string Components(const Vec& v) {
-  std::string out;
-  for (Eigen::Index i = 0; i < v.size(); ++i) out += fmt::format("{}{:.17g}", i == 0 ? "" : " ", v[i]);
+/// Formats into `out` through a stack buffer: no allocation when the text fits
+/// out's capacity (reserved when the keys were built).
+template <class... Args>
+void Assign(std::string& out, fmt::format_string<Args...> format, Args&&... args) {
+  std::array<char, kMessageCapacity> buffer;
+  const auto r = fmt::format_to_n(buffer.data(), buffer.size(), format, std::forward<Args>(args)...);
+  out.assign(buffer.data(), std::min(r.size, buffer.size()));
+}
+
+void AssignNumber(std::string& out, double value) { Assign(out, "{:.17g}", value); }
+
+void AssignComponents(std::string& out, const Vec& v) {
+  std::array<char, kValueCapacity> buffer;
+  std::size_t used = 0;
+  for (Eigen::Index i = 0; i < v.size() && used < buffer.size(); ++i) {
+    const auto r = fmt::format_to_n(buffer.data() + used, buffer.size() - used, "{}{:.17g}", i == 0 ? "" : " ", v[i]);
+    used += std::min(r.size, buffer.size() - used);
+  }
+  out.assign(buffer.data(), used);
+}
+
+/// The keys of a status, in order, with their values' capacity reserved.
+KeyValues MakeKeys(std::initializer_list<const char*> keys) {
+  KeyValues out;
+  out.reserve(keys.size());
+  for (const char* key : keys) {
+    out.emplace_back(key, std::string());
+    out.back().second.reserve(kValueCapacity);
+  }
   return out;
 }
 
-void AddPoseCounts(const PoseCounts& poses, std::vector<std::pair<std::string, std::string>>& out) {
-  out.emplace_back("poses_accepted", std::to_string(poses.accepted));
-  out.emplace_back("poses_not_finite", std::to_string(poses.not_finite));
-  out.emplace_back("poses_out_of_order", std::to_string(poses.out_of_order));
-  out.emplace_back("poses_stale", std::to_string(poses.stale));
-  out.emplace_back("poses_outside_region", std::to_string(poses.outside_region));
-  out.emplace_back("poses_wrong_frame", std::to_string(poses.wrong_frame));
-  out.emplace_back("poses_late", std::to_string(poses.late));
+constexpr std::size_t kPoseCountKeys = 7;
+
+/// Writes the pose counts from index i on; returns the next index.
+std::size_t SetPoseCounts(const PoseCounts& poses, KeyValues& out, std::size_t i) {
+  for (std::int64_t n : {poses.accepted, poses.not_finite, poses.out_of_order, poses.stale, poses.outside_region,
+                         poses.wrong_frame, poses.late}) {
+    Assign(out[i++].second, "{}", n);
+  }
+  return i;
 }
 
 }  // namespace
@@ -296,60 +328,102 @@ bool ReturnNow(const supervisor::Status& status) {
          status.phase == planning::SwitchingPhase::kAtCushion;
 }
 
+void SetWaitingHeadline(const std::string& pose_topic, int& level, std::string& message) {
+  level = 1;
+  Assign(message, "no pose yet on {}: commanding zero", pose_topic);
+}
+
+void SetRunningHeadline(const supervisor::Status& status, int& level, std::string& message) {
+  if (status.mode == supervisor::Mode::kDenied && status.worst_case_bound > status.upper_bound) {
+    level = 2;
+    Assign(message, "feedback denied: worst-case bound {:.4g} above {:.4g}", status.worst_case_bound, status.upper_bound);
+  } else if (status.late) {
+    level = 2;
+    Assign(message, "late: {:.3f} s past the maximum dwell", -status.budget_left_s);
+  } else if (status.mode == supervisor::Mode::kDenied) {
+    level = 1;
+    Assign(message, "feedback denied: predictor, {:.3f} s of {} ({})", status.budget_left_s,
+           supervisor::ToString(status.budget_kind), planning::ToString(status.phase));
+  } else {
+    level = 0;
+    Assign(message, "feedback: observer, {:.3f} s of {} ({})", status.budget_left_s,
+           supervisor::ToString(status.budget_kind), planning::ToString(status.phase));
+  }
+}
+
 StatusHeadline WaitingHeadline(const std::string& pose_topic) {
-  return {1, fmt::format("no pose yet on {}: commanding zero", pose_topic)};
+  StatusHeadline h;
+  SetWaitingHeadline(pose_topic, h.level, h.message);
+  return h;
 }
 
 StatusHeadline RunningHeadline(const supervisor::Status& status) {
-  if (status.mode == supervisor::Mode::kDenied && status.worst_case_bound > status.upper_bound) {
-    return {2, fmt::format("feedback denied: worst-case bound {:.4g} above {:.4g}", status.worst_case_bound,
-                           status.upper_bound)};
-  }
-  if (status.late) return {2, fmt::format("late: {:.3f} s past the maximum dwell", -status.budget_left_s)};
-  if (status.mode == supervisor::Mode::kDenied) {
-    return {1, fmt::format("feedback denied: predictor, {:.3f} s of {} ({})", status.budget_left_s,
-                           supervisor::ToString(status.budget_kind), planning::ToString(status.phase))};
-  }
-  return {0, fmt::format("feedback: observer, {:.3f} s of {} ({})", status.budget_left_s,
-                         supervisor::ToString(status.budget_kind), planning::ToString(status.phase))};
+  StatusHeadline h;
+  SetRunningHeadline(status, h.level, h.message);
+  return h;
 }
 
-std::vector<std::pair<std::string, std::string>> StatusValues(const supervisor::Status& status, double t_s,
-                                                              std::int64_t tick, const PoseCounts& poses) {
-  std::vector<std::pair<std::string, std::string>> out;
-  out.reserve(32);
-  out.emplace_back("t_s", Number(t_s));
-  out.emplace_back("tick", std::to_string(tick));
-  out.emplace_back("mode", supervisor::ToString(status.mode));
-  out.emplace_back("phase", std::string(planning::ToString(status.phase)));
-  out.emplace_back("cycle", std::to_string(status.cycle));
-  out.emplace_back("budget_kind", std::string(supervisor::ToString(status.budget_kind)));
-  out.emplace_back("budget_left_s", Number(status.budget_left_s));
-  out.emplace_back("min_dwell_s", Number(status.min_dwell_s));
-  out.emplace_back("max_dwell_s", Number(status.max_dwell_s));
-  out.emplace_back("excursion_began", status.excursion_began ? "1" : "0");
-  out.emplace_back("late", status.late ? "1" : "0");
-  out.emplace_back("return_now", ReturnNow(status) ? "1" : "0");
-  out.emplace_back("bounded_value", Number(status.bounded_value));
-  out.emplace_back("worst_case_bound", Number(status.worst_case_bound));
-  out.emplace_back("upper_bound", Number(status.upper_bound));
-  out.emplace_back("threshold", Number(status.threshold));
-  out.emplace_back("x_hat", Components(status.x_hat));
-  out.emplace_back("x_sigma", Components(status.x_sigma));
-  out.emplace_back("command", Components(status.command));
-  AddPoseCounts(poses, out);
-  out.emplace_back("rejected_measurements", std::to_string(status.rejected_measurements));
-  out.emplace_back("rejected_odometry", std::to_string(status.rejected_odometry));
-  out.emplace_back("invalid_ticks", std::to_string(status.invalid_ticks));
+void SetStatusValues(const supervisor::Status& status, double t_s, std::int64_t tick, const PoseCounts& poses,
+                     std::int64_t commands_limited, KeyValues& out) {
+  constexpr std::size_t kKeys = 19 + kPoseCountKeys + 4;
+  if (out.size() != kKeys || out[2].first != "mode" || out[3].first != "phase") {  // built once
+    out = MakeKeys({"t_s", "tick", "mode", "phase", "cycle", "budget_kind", "budget_left_s", "min_dwell_s",
+                    "max_dwell_s", "excursion_began", "late", "return_now", "bounded_value", "worst_case_bound",
+                    "upper_bound", "threshold", "x_hat", "x_sigma", "command", "poses_accepted", "poses_not_finite",
+                    "poses_out_of_order", "poses_stale", "poses_outside_region", "poses_wrong_frame", "poses_late",
+                    "rejected_measurements", "rejected_odometry", "invalid_ticks", "commands_limited"});
+  }
+  std::size_t i = 0;
+  AssignNumber(out[i++].second, t_s);
+  Assign(out[i++].second, "{}", tick);
+  out[i++].second.assign(status.mode == supervisor::Mode::kDenied ? "u" : "a");  // supervisor::ToString(Mode)
+  Assign(out[i++].second, "{}", planning::ToString(status.phase));
+  Assign(out[i++].second, "{}", status.cycle);
+  Assign(out[i++].second, "{}", supervisor::ToString(status.budget_kind));
+  AssignNumber(out[i++].second, status.budget_left_s);
+  AssignNumber(out[i++].second, status.min_dwell_s);
+  AssignNumber(out[i++].second, status.max_dwell_s);
+  out[i++].second.assign(status.excursion_began ? "1" : "0");
+  out[i++].second.assign(status.late ? "1" : "0");
+  out[i++].second.assign(ReturnNow(status) ? "1" : "0");
+  AssignNumber(out[i++].second, status.bounded_value);
+  AssignNumber(out[i++].second, status.worst_case_bound);
+  AssignNumber(out[i++].second, status.upper_bound);
+  AssignNumber(out[i++].second, status.threshold);
+  AssignComponents(out[i++].second, status.x_hat);
+  AssignComponents(out[i++].second, status.x_sigma);
+  AssignComponents(out[i++].second, status.command);
+  i = SetPoseCounts(poses, out, i);
+  Assign(out[i++].second, "{}", status.rejected_measurements);
+  Assign(out[i++].second, "{}", status.rejected_odometry);
+  Assign(out[i++].second, "{}", status.invalid_ticks);
+  Assign(out[i++].second, "{}", commands_limited);
+}
+
+void SetWaitingValues(double t_s, std::int64_t tick, const PoseCounts& poses, std::int64_t commands_limited,
+                      KeyValues& out) {
+  constexpr std::size_t kKeys = 3 + kPoseCountKeys + 1;
+  if (out.size() != kKeys || out[2].first != "mode") {  // built once
+    out = MakeKeys({"t_s", "tick", "mode", "poses_accepted", "poses_not_finite", "poses_out_of_order", "poses_stale",
+                    "poses_outside_region", "poses_wrong_frame", "poses_late", "commands_limited"});
+  }
+  std::size_t i = 0;
+  AssignNumber(out[i++].second, t_s);
+  Assign(out[i++].second, "{}", tick);
+  out[i++].second.assign("none");
+  i = SetPoseCounts(poses, out, i);
+  Assign(out[i++].second, "{}", commands_limited);
+}
+
+KeyValues StatusValues(const supervisor::Status& status, double t_s, std::int64_t tick, const PoseCounts& poses) {
+  KeyValues out;
+  SetStatusValues(status, t_s, tick, poses, 0, out);
   return out;
 }
 
-std::vector<std::pair<std::string, std::string>> WaitingValues(double t_s, std::int64_t tick, const PoseCounts& poses) {
-  std::vector<std::pair<std::string, std::string>> out;
-  out.emplace_back("t_s", Number(t_s));
-  out.emplace_back("tick", std::to_string(tick));
-  out.emplace_back("mode", "none");
-  AddPoseCounts(poses, out);
+KeyValues WaitingValues(double t_s, std::int64_t tick, const PoseCounts& poses) {
+  KeyValues out;
+  SetWaitingValues(t_s, tick, poses, 0, out);
   return out;
 }
 

@@ -18,9 +18,9 @@
 ///   control period at a time in the order sim::Simulate uses, so that a
 ///   closed loop over ROS computes what `dwell run` computes.
 ///
-/// Not for the hot path of the library: the ROS layer builds strings for its
-/// status messages (ROS messages allocate anyway); the supervisor's Step
-/// stays allocation-free.
+/// Per tick, the controller does not allocate: the status's keys are built
+/// once and its values rewritten in place (SetStatusValues); what roscpp does
+/// to send a message (its serialisation buffer) is roscpp's.
 
 #include <array>
 #include <cstdint>
@@ -190,17 +190,30 @@ StatusHeadline WaitingHeadline(const std::string& pose_topic);
 /// A running supervisor: OK in F, WARN outside F (with the budget left),
 /// ERROR when the excursion is late or a bound is exceeded.
 StatusHeadline RunningHeadline(const supervisor::Status& status);
+/// The same two, written into `level` and `message` in place: no allocation
+/// once `message` has the capacity of its longest text (256 characters).
+void SetWaitingHeadline(const std::string& pose_topic, int& level, std::string& message);
+void SetRunningHeadline(const supervisor::Status& status, int& level, std::string& message);
 
 /// The key/value pairs of one status message (doubles with 17 significant
 /// digits, so a recorder can compare them bit for bit): t_s, tick, mode,
-/// phase, cycle, budget_kind, budget_left_s, min_dwell_s, max_dwell_s, late,
-/// return_now, bounded_value, worst_case_bound, upper_bound, threshold,
-/// x_hat, x_sigma, command (space-separated components), the pose counts and
-/// the supervisor's refused inputs.
-std::vector<std::pair<std::string, std::string>> StatusValues(const supervisor::Status& status, double t_s,
-                                                              std::int64_t tick, const PoseCounts& poses);
-/// The pairs said before the first pose: t_s, tick, mode "none", the pose counts.
-std::vector<std::pair<std::string, std::string>> WaitingValues(double t_s, std::int64_t tick, const PoseCounts& poses);
+/// phase, cycle, budget_kind, budget_left_s, min_dwell_s, max_dwell_s,
+/// excursion_began, late, return_now, bounded_value, worst_case_bound,
+/// upper_bound, threshold, x_hat, x_sigma, command (space-separated
+/// components), the pose counts, the supervisor's refused inputs and
+/// commands_limited.
+///
+/// In place, for the per-tick path: the keys are built (and each value's
+/// capacity reserved) the first time `out` does not hold them; after that a
+/// tick rewrites the values only, without allocating.
+void SetStatusValues(const supervisor::Status& status, double t_s, std::int64_t tick, const PoseCounts& poses,
+                     std::int64_t commands_limited, KeyValues& out);
+/// The pairs said before the first pose: t_s, tick, mode "none", the pose counts, commands_limited. In place.
+void SetWaitingValues(double t_s, std::int64_t tick, const PoseCounts& poses, std::int64_t commands_limited,
+                      KeyValues& out);
+/// SetStatusValues and SetWaitingValues into new vectors (commands_limited 0).
+KeyValues StatusValues(const supervisor::Status& status, double t_s, std::int64_t tick, const PoseCounts& poses);
+KeyValues WaitingValues(double t_s, std::int64_t tick, const PoseCounts& poses);
 
 /// The simulated world of a scenario, one control period at a time, in the
 /// order of sim::Simulate's holonomic loop: at tick k (t = k T) the sensor

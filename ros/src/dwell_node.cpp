@@ -76,7 +76,9 @@ class DwellNode {
     if (!command_topic.empty()) command_pub_ = nh.advertise<geometry_msgs::Twist>(command_topic, queue);
     if (!stamped_topic.empty()) stamped_pub_ = nh.advertise<geometry_msgs::TwistStamped>(stamped_topic, queue);
     status_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>(status_topic, queue);
-    status_name_ = "dwell: " + controller_->scenario_name();
+    status_.status.resize(1);
+    status_.status[0].name = "dwell: " + controller_->scenario_name();
+    status_.status[0].hardware_id = ros::this_node::getName();
 
     ros::Time::waitForValid();  // with use_sim_time: the first /clock
     timer_ = nh.createTimer(ros::Duration(controller_->period_s()), &DwellNode::Tick, this);
@@ -110,29 +112,24 @@ class DwellNode {
     const auto tick_ns = static_cast<std::int64_t>(event.current_expected.toNSec());
     now_ns_ = tick_ns;
     input_queue_.callAvailable();  // every pose that has arrived, judged at this tick's time
-    TickOutput out = controller_->Tick(tick_ns);
+    const TickOutput& out = controller_->Tick(tick_ns);
     if (!out.stepped) {
       ROS_WARN_THROTTLE(1.0, "dwell_node: ROS time went back (%.9f s); tick skipped", event.current_expected.toSec());
       return;
     }
     // The status first: a simulator waiting for the command then finds this tick's status already sent.
+    // One message, its strings rewritten in place (the keys change once, at the first pose).
     if (ticks_ % status_every_ == 0) {
-      diagnostic_msgs::DiagnosticArray status;
-      status.header.stamp = event.current_expected;
-      status.status.resize(1);
-      diagnostic_msgs::DiagnosticStatus& s = status.status[0];
-      s.name = status_name_;
-      s.hardware_id = ros::this_node::getName();
+      diagnostic_msgs::DiagnosticStatus& s = status_.status[0];
+      status_.header.stamp = event.current_expected;
       s.level = static_cast<std::uint8_t>(out.level);
-      s.message = std::move(out.message);
-      s.values.reserve(out.values.size());
-      for (auto& kv : out.values) {
-        diagnostic_msgs::KeyValue v;
-        v.key = std::move(kv.first);
-        v.value = std::move(kv.second);
-        s.values.push_back(std::move(v));
+      s.message.assign(out.message);
+      if (s.values.size() != out.values.size()) s.values.resize(out.values.size());
+      for (std::size_t i = 0; i < out.values.size(); ++i) {
+        s.values[i].key.assign(out.values[i].first);
+        s.values[i].value.assign(out.values[i].second);
       }
-      status_pub_.publish(status);
+      status_pub_.publish(status_);
     }
     geometry_msgs::TwistStamped cmd;
     cmd.header.stamp = event.current_expected;
@@ -187,7 +184,8 @@ class DwellNode {
   ros::Subscriber pose_sub_, odometry_sub_;
   ros::Publisher command_pub_, stamped_pub_, status_pub_;
   ros::Timer timer_;
-  std::string command_frame_, status_name_;
+  std::string command_frame_;
+  diagnostic_msgs::DiagnosticArray status_;
   int status_every_ = 1;
   std::int64_t now_ns_ = 0, ticks_ = 0;
 };

@@ -20,6 +20,7 @@ struct Controller::Impl {
   Vec command;
   CommandMapping mapping;
   std::int64_t commands_limited = 0;
+  TickOutput out;  ///< rewritten in place by every tick (no allocation once its keys are built)
 
   static PoseGateConfig Gate(const scenario::Scenario& s, const supervisor::Supervisor& sup,
                              const ControllerConfig& c) {
@@ -40,7 +41,9 @@ struct Controller::Impl {
         config(c),
         period_s(scenario.simulation.control_period_s),
         command(Vec::Zero(supervisor.input_dim())),
-        mapping(ParseCommandMapping(c.command_scale, c.command_limit, supervisor.input_dim())) {}
+        mapping(ParseCommandMapping(c.command_scale, c.command_limit, supervisor.input_dim())) {
+    out.message.reserve(256);
+  }
 };
 
 Controller::Controller(const ControllerConfig& config) : impl_(std::make_unique<Impl>(config)) {}
@@ -56,9 +59,10 @@ void Controller::OfferOdometry(const TwistArray& twist, std::int64_t stamp_ns) {
   impl_->odometry_stamp_ns = stamp_ns;
 }
 
-TickOutput Controller::Tick(std::int64_t tick_ns) {
+const TickOutput& Controller::Tick(std::int64_t tick_ns) {
   Impl& m = *impl_;
-  TickOutput out;
+  TickOutput& out = m.out;
+  out.stepped = false;
   if (m.last_tick_ns && tick_ns <= *m.last_tick_ns) return out;  // ROS time went back or repeated
   m.last_tick_ns = tick_ns;
   out.stepped = true;
@@ -70,10 +74,8 @@ TickOutput Controller::Tick(std::int64_t tick_ns) {
   if (!m.origin_ns) {
     m.gate.Take(tick_ns, tick_ns, m.period_s);  // nothing pending; remembers the tick (late poses)
     m.command.setZero();
-    const StatusHeadline h = WaitingHeadline(m.config.pose_topic);
-    out.level = h.level;
-    out.message = h.message;
-    out.values = WaitingValues(static_cast<double>(tick_ns) * 1e-9, m.ticks, m.gate.counts());
+    SetWaitingHeadline(m.config.pose_topic, out.level, out.message);
+    SetWaitingValues(static_cast<double>(tick_ns) * 1e-9, m.ticks, m.gate.counts(), m.commands_limited, out.values);
   } else {
     const double t = SupervisorTime(tick_ns - *m.origin_ns, m.period_s);
     const std::optional<estimation::Measurement> meas = m.gate.Take(tick_ns, *m.origin_ns, m.period_s);
@@ -82,13 +84,13 @@ TickOutput Controller::Tick(std::int64_t tick_ns) {
                                     m.scenario.supervisor.feedback_timeout_s;
     const supervisor::Status& st =
         m.supervisor.Step(t, meas ? &*meas : nullptr, odometry_fresh ? &*m.odometry : nullptr, m.command);
-    const StatusHeadline h = RunningHeadline(st);
-    out.level = h.level;
-    out.message = h.message;
-    out.values = StatusValues(st, t, m.ticks, m.gate.counts());
+    if (m.mapping.Apply(m.command, m.command_fields, out.twist)) ++m.commands_limited;
+    SetRunningHeadline(st, out.level, out.message);
+    SetStatusValues(st, t, m.ticks, m.gate.counts(), m.commands_limited, out.values);
+    ++m.ticks;
+    return out;
   }
-  if (m.mapping.Apply(m.command, m.command_fields, out.twist)) ++m.commands_limited;
-  out.values.emplace_back("commands_limited", std::to_string(m.commands_limited));
+  m.mapping.Apply(m.command, m.command_fields, out.twist);  // zero
   ++m.ticks;
   return out;
 }

@@ -76,8 +76,10 @@ class Controller {
   std::string OfferPose(const PoseSample& pose, std::int64_t now_ns);
   /// Odometry: the twist of a nav_msgs/Odometry, stamped.
   void OfferOdometry(const TwistArray& twist, std::int64_t stamp_ns);
-  /// The control tick at ROS time `tick_ns` (the timer's expected time).
-  TickOutput Tick(std::int64_t tick_ns);
+  /// The control tick at ROS time `tick_ns` (the timer's expected time). The
+  /// output is the controller's, rewritten in place by the next tick: after
+  /// the first ticks (which build the status's keys) a tick allocates nothing.
+  const TickOutput& Tick(std::int64_t tick_ns);
 
   double period_s() const;            ///< the scenario's control period
   double feedback_timeout_s() const;  ///< the supervisor's

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "../../tests/support/allocation_counter.hpp"
 #include "dwell/scenario/scenario.hpp"
 #include "dwell/sim/simulation.hpp"
 
@@ -271,6 +272,40 @@ TEST(Controller, ClampsItsCommandAndCountsIt) {
   EXPECT_GT(std::stoll(ValueOf(out.values, "commands_limited")), 0);
   // The status's command is the supervisor's, unscaled.
   EXPECT_GT(std::abs(std::stod(ValueOf(out.values, "command").substr(0, ValueOf(out.values, "command").find(' ')))), 1e-6);
+}
+
+// GIVEN dwell_node's controller closing ch4-reset's loop around World (poses
+// in F, then an excursion outside, the return) WHEN its keys are built (the
+// waiting ticks, then the first running tick) THEN no later tick allocates:
+// judging a pose, the step, the headline and every status value rewritten in place.
+TEST(Controller, ATickDoesNotAllocate) {
+  if (!kAllocationCountingAvailable) GTEST_SKIP() << "allocations are not counted under AddressSanitizer";
+  ControllerConfig c;
+  c.scenario = "ch4-reset";
+  Controller ctl(c);
+  World world("ch4-reset", {"duration_s=60"}, {}, {});
+  const std::int64_t origin_ns = 1'000'000'000, period_ns = 10'000'000;
+  ctl.Tick(origin_ns - period_ns);  // waiting: builds the waiting keys
+  long allocations = 0, ticks = 0;
+  bool denied = false, returned = false;
+  for (std::int64_t k = 0; k <= world.ticks(); ++k) {
+    const std::int64_t t_ns = origin_ns + k * period_ns;
+    std::optional<PoseSample> pose = world.Measure(k, t_ns, "world");
+    const bool counted = k >= 1;  // tick 0 builds the running keys
+    if (counted) dwell::testing::StartCounting();
+    if (pose) ctl.OfferPose(*pose, t_ns);
+    const TickOutput& out = ctl.Tick(t_ns);
+    if (counted) {
+      allocations += dwell::testing::StopCounting();
+      ++ticks;
+    }
+    const std::string& mode = ValueOf(out.values, "mode");
+    denied = denied || mode == "u";
+    returned = returned || (denied && mode == "a");
+    world.Advance(k, out.twist);
+  }
+  EXPECT_TRUE(denied && returned) << "the run should leave F and come back";
+  EXPECT_EQ(allocations, 0) << "over " << ticks << " ticks";
 }
 
 // GIVEN ch4-reset and ch3-quadcopter for 40 s (two excursions or more) WHEN
