@@ -158,6 +158,8 @@ class PoseGate {
   const Vec* pending_state() const { return pending_ ? &pending_->state : nullptr; }
   /// An accepted pose has been seen (the node started its supervisor).
   bool seen_any() const { return newest_stamp_ns_.has_value(); }
+  /// The stamp of the newest accepted pose, if any.
+  const std::optional<std::int64_t>& newest_stamp_ns() const { return newest_stamp_ns_; }
   const PoseCounts& counts() const { return counts_; }
 
  private:

@@ -60,6 +60,8 @@ class DwellNode {
     status_every_ = p.Int("status_every", 1, 1);
     const auto queue = static_cast<std::uint32_t>(p.Int("queue_size", 100, 1));
     latency_report_ = p.Bool("latency_report", false);
+    lockstep_pose_wait_s_ = p.Double("lockstep_pose_wait_s", 0.0, [](double v) { return v >= 0.0; },
+                                     ">= 0 (wall seconds; 0: off)");
     p.RejectUnknown();
     if (latency_report_) latencies_ns_.reserve(kLatencyCapacity);  // no allocation per tick
     c.pose_topic = ros::names::resolve(pose_topic);
@@ -112,6 +114,16 @@ class DwellNode {
     const auto tick_ns = static_cast<std::int64_t>(event.current_expected.toNSec());
     now_ns_ = tick_ns;
     input_queue_.callAvailable();  // every pose that has arrived, judged at this tick's time
+    if (lockstep_pose_wait_s_ > 0.0 && controller_->PoseDue(tick_ns)) {
+      // A simulated world in lockstep sent this tick's pose before its clock, on another
+      // connection: it may still be on its way. Outside F none comes, and the wait ends.
+      const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(lockstep_pose_wait_s_);
+      while (controller_->PoseDue(tick_ns) && ros::WallTime::now() < until) {
+        input_queue_.callAvailable(ros::WallDuration(0.0005));
+      }
+      ++pose_waits_;
+      if (!controller_->PoseDue(tick_ns)) ++poses_waited_for_;
+    }
     const TickOutput& out = controller_->Tick(tick_ns);
     if (!out.stepped) {
       ROS_WARN_THROTTLE(1.0, "dwell_node: ROS time went back (%.9f s); tick skipped", event.current_expected.toSec());
@@ -156,6 +168,11 @@ class DwellNode {
   /// from a pose's receipt (its callback, at the tick that takes it) to the
   /// publish of the command computed from it.
   void ReportLatency() {
+    if (lockstep_pose_wait_s_ > 0.0) {
+      std::printf("dwell_node: lockstep: %lld waits for a due pose, %lld of them answered\n",
+                  static_cast<long long>(pose_waits_), static_cast<long long>(poses_waited_for_));
+      std::fflush(stdout);
+    }
     if (!latency_report_) return;
     std::vector<std::int64_t> v = latencies_ns_;
     if (v.empty()) {
@@ -176,6 +193,8 @@ class DwellNode {
   using Clock = std::chrono::steady_clock;
   static constexpr std::size_t kLatencyCapacity = std::size_t{1} << 20;
   bool latency_report_ = false, pose_this_tick_ = false;
+  double lockstep_pose_wait_s_ = 0.0;
+  std::int64_t pose_waits_ = 0, poses_waited_for_ = 0;
   Clock::time_point pose_received_;
   std::vector<std::int64_t> latencies_ns_;
 

@@ -70,6 +70,7 @@ int Run(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
                                            "(the scenario time after which no pose is published; < 0: never)");
   const double pose_lead_s = p.Double("pose_lead_s", 0.001, non_negative, ">= 0");
   const int queue_size = p.Int("queue_size", 1000, 1);
+  const int truth_subscribers = p.Int("truth_subscribers", 0, 0);
   p.RejectUnknown();
 
   World world(scenario_name, overrides, state_fields, command_fields);
@@ -121,10 +122,16 @@ int Run(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
   // Wait for the controller: someone takes the poses and gives commands.
   const ros::WallTime connect_until = ros::WallTime::now() + ros::WallDuration(connect_timeout_s);
   auto clock_ns = static_cast<std::int64_t>(std::llround(clock_start_s * 1e9));
-  while (ros::ok() && (pose_pub.getNumSubscribers() == 0 || command_sub.getNumPublishers() == 0)) {
+  // And for ~truth_subscribers recorders of the true state (a test's), so that none misses tick 0.
+  const auto truth_listened = [&] {
+    return truth_subscribers == 0 || (truth_pub && static_cast<int>(truth_pub.getNumSubscribers()) >= truth_subscribers);
+  };
+  while (ros::ok() && (pose_pub.getNumSubscribers() == 0 || command_sub.getNumPublishers() == 0 || !truth_listened())) {
     if (ros::WallTime::now() > connect_until) {
-      std::fprintf(stderr, "dwell_sim_node: error: no controller on %s and %s after %g s (~connect_timeout_s)\n",
-                   pose_pub.getTopic().c_str(), command_sub.getTopic().c_str(), connect_timeout_s);
+      std::fprintf(stderr, "dwell_sim_node: error: no controller on %s and %s, or fewer than %d subscribers of %s, "
+                   "after %g s (~connect_timeout_s)\n",
+                   pose_pub.getTopic().c_str(), command_sub.getTopic().c_str(), truth_subscribers,
+                   truth_pub ? truth_pub.getTopic().c_str() : "(no truth topic)", connect_timeout_s);
       return 1;
     }
     publish_clock(clock_ns);

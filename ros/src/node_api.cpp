@@ -1,5 +1,7 @@
 #include "node_api.hpp"
 
+#include <cmath>
+
 #include "bridge.hpp"
 #include "dwell/scenario/scenario.hpp"
 
@@ -57,6 +59,14 @@ std::string Controller::OfferPose(const PoseSample& pose, std::int64_t now_ns) {
 void Controller::OfferOdometry(const TwistArray& twist, std::int64_t stamp_ns) {
   impl_->odometry = VelocityOf(twist, impl_->state_fields);
   impl_->odometry_stamp_ns = stamp_ns;
+}
+
+bool Controller::PoseDue(std::int64_t tick_ns) const {
+  const Impl& m = *impl_;
+  const auto& newest = m.gate.newest_stamp_ns();
+  if (!newest) return false;
+  const auto sensor_ns = static_cast<std::int64_t>(std::llround(m.scenario.simulation.sensor.period_s * 1e9));
+  return *newest + sensor_ns == tick_ns;  // the newest is the last one: a newer one would be the newest
 }
 
 const TickOutput& Controller::Tick(std::int64_t tick_ns) {

@@ -76,6 +76,12 @@ class Controller {
   std::string OfferPose(const PoseSample& pose, std::int64_t now_ns);
   /// Odometry: the twist of a nav_msgs/Odometry, stamped.
   void OfferOdometry(const TwistArray& twist, std::int64_t stamp_ns);
+  /// A pose is due at this tick and has not come: the newest pose was taken
+  /// one sensor period (the scenario's) before `tick_ns` and none newer is
+  /// pending. In a lockstep simulation the world publishes that pose before
+  /// the tick's clock, on another connection: dwell_node's ~lockstep_pose_wait_s
+  /// waits for it (a real sensor that stops, or an exit from F, costs one wait).
+  bool PoseDue(std::int64_t tick_ns) const;
   /// The control tick at ROS time `tick_ns` (the timer's expected time). The
   /// output is the controller's, rewritten in place by the next tick: after
   /// the first ticks (which build the status's keys) a tick allocates nothing.

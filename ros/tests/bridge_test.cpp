@@ -209,6 +209,29 @@ TEST(Status, ValuesAndHeadlines) {
   EXPECT_EQ(RunningHeadline(late).level, 1);
 }
 
+// GIVEN ch4-reset's sensor (every 10 ms) WHEN a pose was taken one sensor
+// period before a tick THEN that tick's pose is due until it comes; before
+// the first pose, and a period later than one missed, nothing is due.
+TEST(Controller, APoseIsDueOneSensorPeriodAfterTheLast) {
+  ControllerConfig c;
+  c.scenario = "ch4-reset";
+  Controller ctl(c);
+  const std::int64_t t0 = 1'000'000'000, T = 10'000'000;
+  EXPECT_FALSE(ctl.PoseDue(t0));
+  PoseSample pose;
+  pose.stamp_ns = t0;
+  ASSERT_EQ(ctl.OfferPose(pose, t0), "");
+  ctl.Tick(t0);
+  EXPECT_TRUE(ctl.PoseDue(t0 + T));
+  pose.stamp_ns = t0 + T;
+  ASSERT_EQ(ctl.OfferPose(pose, t0 + T), "");
+  EXPECT_FALSE(ctl.PoseDue(t0 + T));  // it came
+  ctl.Tick(t0 + T);
+  EXPECT_TRUE(ctl.PoseDue(t0 + 2 * T));
+  ctl.Tick(t0 + 2 * T);                     // it did not come (the agent left F)
+  EXPECT_FALSE(ctl.PoseDue(t0 + 3 * T));  // not due again until one comes
+}
+
 // GIVEN bebop_autonomy's cmd_vel (normalised to [-1, 1]) WHEN the command is
 // scaled and limited per component THEN the twist carries scale_j v_j clamped
 // to ±limit_j in the mapped fields, a clamp is reported, and bad lists are one

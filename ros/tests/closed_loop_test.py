@@ -135,31 +135,39 @@ def read_csv(path):
 def run_loop(case, args, tmp, node_params=None):
     """Runs master + both nodes; returns (statuses, truths, sim output).
     node_params: further private parameters of dwell_node (name: value)."""
-    port = free_port()
-    env = dict(os.environ)
-    env.update(ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_IP="127.0.0.1", ROS_HOME=tmp,
-               ROS_LOG_DIR=os.path.join(tmp, "log"))
-    env.pop("ROS_HOSTNAME", None)
-    os.environ.update({k: env[k] for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME", "ROS_LOG_DIR")})
-    os.environ.pop("ROS_HOSTNAME", None)
     procs = {}
     try:
-        procs["master"] = start(["rosmaster", "--core", "-p", str(port)], env, os.path.join(tmp, "master.log"))
-        import rosgraph
-        master = rosgraph.Master("/closed_loop_test")
-        deadline = time.monotonic() + 30
-        while True:
-            try:
-                master.getPid()
+        # A free port can be taken by another process between our probe and rosmaster's bind
+        # (ctest runs two loops at once): a master that exits at once is retried on another port.
+        for attempt in range(3):
+            port = free_port()
+            env = dict(os.environ)
+            env.update(ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_IP="127.0.0.1", ROS_HOME=tmp,
+                       ROS_LOG_DIR=os.path.join(tmp, "log"))
+            env.pop("ROS_HOSTNAME", None)
+            os.environ.update({k: env[k] for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME", "ROS_LOG_DIR")})
+            os.environ.pop("ROS_HOSTNAME", None)
+            procs["master"] = start(["rosmaster", "--core", "-p", str(port)], env, os.path.join(tmp, "master.log"))
+            import rosgraph
+            master = rosgraph.Master("/closed_loop_test")
+            deadline = time.monotonic() + 30
+            while procs["master"].poll() is None:
+                try:
+                    master.getPid()
+                    break
+                except Exception:
+                    check(time.monotonic() < deadline, "rosmaster did not come up in 30 s")
+                    time.sleep(0.1)
+            if procs["master"].poll() is None:
                 break
-            except Exception:
-                check(time.monotonic() < deadline, "rosmaster did not come up in 30 s")
-                check(procs["master"].poll() is None, "rosmaster exited: " + open(os.path.join(tmp, "master.log")).read())
-                time.sleep(0.1)
+            check(attempt < 2, "rosmaster exited three times: " + open(os.path.join(tmp, "master.log")).read())
         c = CASES[case]
         master.setParam("/use_sim_time", True)
         master.setParam("/dwell_node/scenario", c["scenario"])
         master.setParam("/dwell_node/queue_size", 100000)
+        # A pose due at a tick (the sensor measured one period ago) is waited for, up to 0.2 s
+        # wall: in lockstep it was sent before the tick's clock but on another connection.
+        master.setParam("/dwell_node/lockstep_pose_wait_s", 0.2)
         for name, value in (node_params or {}).items():
             master.setParam(f"/dwell_node/{name}", value)
         master.setParam("/dwell_sim_node/scenario", c["scenario"])
@@ -176,8 +184,10 @@ def run_loop(case, args, tmp, node_params=None):
         from geometry_msgs.msg import PoseStamped
         rospy.init_node("closed_loop_test", anonymous=False, disable_signals=True)
         statuses, truths = [], []
-        rospy.Subscriber("/dwell/status", DiagnosticArray, statuses.append, queue_size=None, tcp_nodelay=True)
-        rospy.Subscriber("/true_pose", PoseStamped, truths.append, queue_size=None, tcp_nodelay=True)
+        status_sub = rospy.Subscriber("/dwell/status", DiagnosticArray, statuses.append, queue_size=None,
+                                      tcp_nodelay=True)
+        truth_sub = rospy.Subscriber("/true_pose", PoseStamped, truths.append, queue_size=None, tcp_nodelay=True)
+        master.setParam("/dwell_sim_node/truth_subscribers", 1)  # the world waits for this recorder
 
         procs["node"] = start([args.node], env, os.path.join(tmp, "node.log"))
         # The recorder must be connected before the world starts the clock.
@@ -187,7 +197,13 @@ def run_loop(case, args, tmp, node_params=None):
                   open(os.path.join(tmp, "node.log")).read())
             check(procs["node"].poll() is None, "dwell_node exited: " + open(os.path.join(tmp, "node.log")).read())
             time.sleep(0.1)
-        time.sleep(1.0)  # rospy connects to the new publisher
+        # The recorder must be connected to the node's status before the world starts the clock
+        # (a fixed sleep lost the first statuses on a loaded machine); the world itself waits for
+        # the recorder of /true_pose (~truth_subscribers).
+        deadline = time.monotonic() + 60
+        while status_sub.get_num_connections() == 0:
+            check(time.monotonic() < deadline, "the recorder did not connect to /dwell/status in 60 s")
+            time.sleep(0.05)
         procs["sim"] = start([args.sim], env, os.path.join(tmp, "sim.log"))
         started = time.monotonic()
         try:
