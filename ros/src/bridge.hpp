@@ -18,9 +18,9 @@
 ///   control period at a time in the order sim::Simulate uses, so that a
 ///   closed loop over ROS computes what `dwell run` computes.
 ///
-/// Not for the hot path of the library: the ROS layer builds strings for its
-/// status messages (ROS messages allocate anyway); the supervisor's Step
-/// stays allocation-free.
+/// Per tick, the controller does not allocate: the status's keys are built
+/// once and its values rewritten in place (SetStatusValues); what roscpp does
+/// to send a message (its serialisation buffer) is roscpp's.
 
 #include <array>
 #include <cstdint>
@@ -35,6 +35,7 @@
 #include "dwell/scenario/scenario.hpp"
 #include "dwell/sim/disturbance.hpp"
 #include "dwell/sim/plant.hpp"
+#include "dwell/sim/random.hpp"
 #include "dwell/sim/sensor.hpp"
 #include "dwell/supervisor/supervisor.hpp"
 
@@ -89,6 +90,28 @@ Vec CommandOf(const std::array<double, 6>& twist, const std::vector<TwistField>&
 /// The velocity (dim fields.size()) an odometry twist gives for the state map:
 /// position.* ← linear.*, yaw ← angular.z.
 Vec VelocityOf(const std::array<double, 6>& twist, const std::vector<PoseField>& fields);
+/// The odometry twist of velocity ẋ (the simulator's): linear.* ← position.*,
+/// angular.z ← yaw; unmapped fields are 0. VelocityOf's inverse.
+std::array<double, 6> TwistOfVelocity(const Vec& velocity, const std::vector<PoseField>& fields);
+
+/// dwell_node's command mapping (~command_scale, ~command_limit): what a
+/// driver takes from the supervisor's command v. Component j of the published
+/// twist is scale_j · v_j, clamped to [−limit_j, limit_j]. bebop_autonomy's
+/// cmd_vel, for one, is normalised to [-1, 1] (fractions of the maximum tilt,
+/// climb rate and yaw rate): scale_j = 1 / (the speed at full command) and
+/// limit_j = 1. Default: the identity (scale 1, no limit).
+struct CommandMapping {
+  std::vector<double> scale;  ///< per command component (dim m), finite and non-zero
+  std::vector<double> limit;  ///< per command component, > 0 (+inf: none)
+
+  /// The twist of command `v` (dim m) through the mapping; true when a component was clamped.
+  bool Apply(const Vec& v, const std::vector<TwistField>& fields, std::array<double, 6>& twist) const;
+};
+
+/// Checks `~command_scale` and `~command_limit` (each empty, for the default,
+/// or `dim` numbers in ~command_fields' order); throws ParamError naming the
+/// parameter, the value and what was expected.
+CommandMapping ParseCommandMapping(const std::vector<double>& scale, const std::vector<double>& limit, int dim);
 
 /// What PoseGate did with a pose.
 enum class PoseVerdict : std::uint8_t { kAccepted, kNotFinite, kOutOfOrder, kStale, kOutsideRegion, kWrongFrame };
@@ -135,6 +158,8 @@ class PoseGate {
   const Vec* pending_state() const { return pending_ ? &pending_->state : nullptr; }
   /// An accepted pose has been seen (the node started its supervisor).
   bool seen_any() const { return newest_stamp_ns_.has_value(); }
+  /// The stamp of the newest accepted pose, if any.
+  const std::optional<std::int64_t>& newest_stamp_ns() const { return newest_stamp_ns_; }
   const PoseCounts& counts() const { return counts_; }
 
  private:
@@ -167,32 +192,52 @@ StatusHeadline WaitingHeadline(const std::string& pose_topic);
 /// A running supervisor: OK in F, WARN outside F (with the budget left),
 /// ERROR when the excursion is late or a bound is exceeded.
 StatusHeadline RunningHeadline(const supervisor::Status& status);
+/// The same two, written into `level` and `message` in place: no allocation
+/// once `message` has the capacity of its longest text (256 characters).
+void SetWaitingHeadline(const std::string& pose_topic, int& level, std::string& message);
+void SetRunningHeadline(const supervisor::Status& status, int& level, std::string& message);
 
 /// The key/value pairs of one status message (doubles with 17 significant
 /// digits, so a recorder can compare them bit for bit): t_s, tick, mode,
-/// phase, cycle, budget_kind, budget_left_s, min_dwell_s, max_dwell_s, late,
-/// return_now, bounded_value, worst_case_bound, upper_bound, threshold,
-/// x_hat, x_sigma, command (space-separated components), the pose counts and
-/// the supervisor's refused inputs.
-std::vector<std::pair<std::string, std::string>> StatusValues(const supervisor::Status& status, double t_s,
-                                                              std::int64_t tick, const PoseCounts& poses);
-/// The pairs said before the first pose: t_s, tick, mode "none", the pose counts.
-std::vector<std::pair<std::string, std::string>> WaitingValues(double t_s, std::int64_t tick, const PoseCounts& poses);
+/// phase, cycle, budget_kind, budget_left_s, min_dwell_s, max_dwell_s,
+/// excursion_began, late, return_now, bounded_value, worst_case_bound,
+/// upper_bound, threshold, x_hat, x_sigma, command (space-separated
+/// components), the pose counts, the supervisor's refused inputs and
+/// commands_limited.
+///
+/// In place, for the per-tick path: the keys are built (and each value's
+/// capacity reserved) the first time `out` does not hold them; after that a
+/// tick rewrites the values only, without allocating.
+void SetStatusValues(const supervisor::Status& status, double t_s, std::int64_t tick, const PoseCounts& poses,
+                     std::int64_t commands_limited, KeyValues& out);
+/// The pairs said before the first pose: t_s, tick, mode "none", the pose counts, commands_limited. In place.
+void SetWaitingValues(double t_s, std::int64_t tick, const PoseCounts& poses, std::int64_t commands_limited,
+                      KeyValues& out);
+/// SetStatusValues and SetWaitingValues into new vectors (commands_limited 0).
+KeyValues StatusValues(const supervisor::Status& status, double t_s, std::int64_t tick, const PoseCounts& poses);
+KeyValues WaitingValues(double t_s, std::int64_t tick, const PoseCounts& poses);
 
 /// The simulated world of a scenario, one control period at a time, in the
 /// order of sim::Simulate's holonomic loop: at tick k (t = k T) the sensor
-/// samples x (every sensor period, from tick 0), the supervisor steps, then the
-/// plant advances over [t, t + T] with the command and d(t) held. So a loop that
-/// feeds Measure's output to a Supervisor and its command to Advance computes
-/// the bits of `dwell run` (tested in bridge_test.cpp).
+/// samples x (every sensor period, from tick 0), the odometry gives the
+/// velocity of the last period (from tick 1, when `odometry.enabled`), the
+/// supervisor steps, then the plant advances over [t, t + T] with the command
+/// and d(t) held. So a loop that feeds Measure's and Odometry's output to a
+/// Supervisor and its command to Advance computes the bits of `dwell run`
+/// (tested in bridge_test.cpp).
 class SimWorld {
  public:
   /// Throws std::invalid_argument for a scenario the holonomic loop does not
-  /// run (its checks) and for odometry (not simulated by the node yet).
+  /// run (its checks).
   explicit SimWorld(const scenario::Scenario& scenario);
 
   /// The sensor's output at tick k (t = k T), if it measures then. Call once per tick, in order.
   std::optional<estimation::Measurement> Measure(std::int64_t k);
+  /// The odometry at tick k (call once per tick, in order, after Measure): as
+  /// sim::Simulate, the true velocity f(x, t) + v + d over the last period
+  /// (evaluated at its end) plus N(0, noise_std²) per component from the
+  /// odometry's own stream; null at tick 0 and when odometry is not enabled.
+  const Vec* Odometry();
   /// Advances the true state over [k T, (k + 1) T] with command v (dim n) held.
   void Advance(std::int64_t k, const Vec& v);
 
@@ -213,6 +258,9 @@ class SimWorld {
   Vec x_;
   bool inside_ = true;
   sim::CrossingList crossings_;
+  sim::Rng odometry_rng_;
+  Vec velocity_, drift_;
+  bool have_velocity_ = false;
 };
 
 }  // namespace dwell::ros_bridge

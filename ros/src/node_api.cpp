@@ -1,5 +1,7 @@
 #include "node_api.hpp"
 
+#include <cmath>
+
 #include "bridge.hpp"
 #include "dwell/scenario/scenario.hpp"
 
@@ -18,6 +20,9 @@ struct Controller::Impl {
   std::optional<Vec> odometry;
   std::int64_t odometry_stamp_ns = 0;
   Vec command;
+  CommandMapping mapping;
+  std::int64_t commands_limited = 0;
+  TickOutput out;  ///< rewritten in place by every tick (no allocation once its keys are built)
 
   static PoseGateConfig Gate(const scenario::Scenario& s, const supervisor::Supervisor& sup,
                              const ControllerConfig& c) {
@@ -37,7 +42,10 @@ struct Controller::Impl {
         gate(Gate(scenario, supervisor, c)),
         config(c),
         period_s(scenario.simulation.control_period_s),
-        command(Vec::Zero(supervisor.input_dim())) {}
+        command(Vec::Zero(supervisor.input_dim())),
+        mapping(ParseCommandMapping(c.command_scale, c.command_limit, supervisor.input_dim())) {
+    out.message.reserve(256);
+  }
 };
 
 Controller::Controller(const ControllerConfig& config) : impl_(std::make_unique<Impl>(config)) {}
@@ -53,9 +61,18 @@ void Controller::OfferOdometry(const TwistArray& twist, std::int64_t stamp_ns) {
   impl_->odometry_stamp_ns = stamp_ns;
 }
 
-TickOutput Controller::Tick(std::int64_t tick_ns) {
+bool Controller::PoseDue(std::int64_t tick_ns) const {
+  const Impl& m = *impl_;
+  const auto& newest = m.gate.newest_stamp_ns();
+  if (!newest) return false;
+  const auto sensor_ns = static_cast<std::int64_t>(std::llround(m.scenario.simulation.sensor.period_s * 1e9));
+  return *newest + sensor_ns == tick_ns;  // the newest is the last one: a newer one would be the newest
+}
+
+const TickOutput& Controller::Tick(std::int64_t tick_ns) {
   Impl& m = *impl_;
-  TickOutput out;
+  TickOutput& out = m.out;
+  out.stepped = false;
   if (m.last_tick_ns && tick_ns <= *m.last_tick_ns) return out;  // ROS time went back or repeated
   m.last_tick_ns = tick_ns;
   out.stepped = true;
@@ -67,10 +84,8 @@ TickOutput Controller::Tick(std::int64_t tick_ns) {
   if (!m.origin_ns) {
     m.gate.Take(tick_ns, tick_ns, m.period_s);  // nothing pending; remembers the tick (late poses)
     m.command.setZero();
-    const StatusHeadline h = WaitingHeadline(m.config.pose_topic);
-    out.level = h.level;
-    out.message = h.message;
-    out.values = WaitingValues(static_cast<double>(tick_ns) * 1e-9, m.ticks, m.gate.counts());
+    SetWaitingHeadline(m.config.pose_topic, out.level, out.message);
+    SetWaitingValues(static_cast<double>(tick_ns) * 1e-9, m.ticks, m.gate.counts(), m.commands_limited, out.values);
   } else {
     const double t = SupervisorTime(tick_ns - *m.origin_ns, m.period_s);
     const std::optional<estimation::Measurement> meas = m.gate.Take(tick_ns, *m.origin_ns, m.period_s);
@@ -79,12 +94,13 @@ TickOutput Controller::Tick(std::int64_t tick_ns) {
                                     m.scenario.supervisor.feedback_timeout_s;
     const supervisor::Status& st =
         m.supervisor.Step(t, meas ? &*meas : nullptr, odometry_fresh ? &*m.odometry : nullptr, m.command);
-    const StatusHeadline h = RunningHeadline(st);
-    out.level = h.level;
-    out.message = h.message;
-    out.values = StatusValues(st, t, m.ticks, m.gate.counts());
+    if (m.mapping.Apply(m.command, m.command_fields, out.twist)) ++m.commands_limited;
+    SetRunningHeadline(st, out.level, out.message);
+    SetStatusValues(st, t, m.ticks, m.gate.counts(), m.commands_limited, out.values);
+    ++m.ticks;
+    return out;
   }
-  out.twist = TwistOf(m.command, m.command_fields);
+  m.mapping.Apply(m.command, m.command_fields, out.twist);  // zero
   ++m.ticks;
   return out;
 }
@@ -118,6 +134,12 @@ std::optional<PoseSample> World::Measure(std::int64_t k, std::int64_t stamp_ns, 
   return PoseOf(m->state, impl_->state_fields, stamp_ns, frame_id);
 }
 
+std::optional<TwistArray> World::Odometry() {
+  const Vec* velocity = impl_->world.Odometry();
+  if (velocity == nullptr) return std::nullopt;
+  return TwistOfVelocity(*velocity, impl_->state_fields);
+}
+
 PoseSample World::Truth(std::int64_t stamp_ns, const std::string& frame_id) const {
   return PoseOf(impl_->world.x(), impl_->state_fields, stamp_ns, frame_id);
 }
@@ -128,6 +150,7 @@ void World::Advance(std::int64_t k, const TwistArray& twist) {
 
 double World::period_s() const { return impl_->world.period_s(); }
 std::int64_t World::ticks() const { return impl_->world.ticks(); }
+bool World::odometry_enabled() const { return impl_->scenario.simulation.odometry.enabled; }
 const std::string& World::scenario_name() const { return impl_->scenario.name; }
 
 }  // namespace dwell::ros_bridge

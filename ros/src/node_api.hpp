@@ -49,6 +49,8 @@ struct ControllerConfig {
   std::string pose_frame;              ///< expected frame id of the poses; empty: any
   bool initial_estimate_from_scenario = false;  ///< x̂(0) = the scenario's initial.x_hat, else the first pose
   std::string pose_topic = "pose";     ///< named in the status message before the first pose
+  /// ~command_scale, ~command_limit (bridge.hpp's CommandMapping); empty: the identity.
+  std::vector<double> command_scale, command_limit;
 };
 
 /// One tick's output.
@@ -74,8 +76,16 @@ class Controller {
   std::string OfferPose(const PoseSample& pose, std::int64_t now_ns);
   /// Odometry: the twist of a nav_msgs/Odometry, stamped.
   void OfferOdometry(const TwistArray& twist, std::int64_t stamp_ns);
-  /// The control tick at ROS time `tick_ns` (the timer's expected time).
-  TickOutput Tick(std::int64_t tick_ns);
+  /// A pose is due at this tick and has not come: the newest pose was taken
+  /// one sensor period (the scenario's) before `tick_ns` and none newer is
+  /// pending. In a lockstep simulation the world publishes that pose before
+  /// the tick's clock, on another connection: dwell_node's ~lockstep_pose_wait_s
+  /// waits for it (a real sensor that stops, or an exit from F, costs one wait).
+  bool PoseDue(std::int64_t tick_ns) const;
+  /// The control tick at ROS time `tick_ns` (the timer's expected time). The
+  /// output is the controller's, rewritten in place by the next tick: after
+  /// the first ticks (which build the status's keys) a tick allocates nothing.
+  const TickOutput& Tick(std::int64_t tick_ns);
 
   double period_s() const;            ///< the scenario's control period
   double feedback_timeout_s() const;  ///< the supervisor's
@@ -98,6 +108,11 @@ class World {
 
   /// The sensor's pose at tick k (call once per tick, in order), if it measures.
   std::optional<PoseSample> Measure(std::int64_t k, std::int64_t stamp_ns, const std::string& frame_id);
+  /// The odometry at tick k (call once per tick, after Measure), as the twist
+  /// of a nav_msgs/Odometry (world frame: linear.* the position rates,
+  /// angular.z the yaw rate), when the scenario's odometry is enabled and
+  /// from tick 1 (SimWorld::Odometry).
+  std::optional<TwistArray> Odometry();
   /// The true state at tick k as a pose.
   PoseSample Truth(std::int64_t stamp_ns, const std::string& frame_id) const;
   /// The plant over [k T, (k + 1) T] with the command of `twist` held.
@@ -105,6 +120,7 @@ class World {
 
   double period_s() const;
   std::int64_t ticks() const;  ///< the last tick of duration_s
+  bool odometry_enabled() const;  ///< the scenario's odometry.enabled
   const std::string& scenario_name() const;
 
  private:

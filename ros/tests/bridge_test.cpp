@@ -18,9 +18,11 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "../../tests/support/allocation_counter.hpp"
 #include "dwell/scenario/scenario.hpp"
 #include "dwell/sim/simulation.hpp"
 
@@ -207,14 +209,145 @@ TEST(Status, ValuesAndHeadlines) {
   EXPECT_EQ(RunningHeadline(late).level, 1);
 }
 
+// GIVEN ch4-reset's sensor (every 10 ms) WHEN a pose was taken one sensor
+// period before a tick THEN that tick's pose is due until it comes; before
+// the first pose, and a period later than one missed, nothing is due.
+TEST(Controller, APoseIsDueOneSensorPeriodAfterTheLast) {
+  ControllerConfig c;
+  c.scenario = "ch4-reset";
+  Controller ctl(c);
+  const std::int64_t t0 = 1'000'000'000, T = 10'000'000;
+  EXPECT_FALSE(ctl.PoseDue(t0));
+  PoseSample pose;
+  pose.stamp_ns = t0;
+  ASSERT_EQ(ctl.OfferPose(pose, t0), "");
+  ctl.Tick(t0);
+  EXPECT_TRUE(ctl.PoseDue(t0 + T));
+  pose.stamp_ns = t0 + T;
+  ASSERT_EQ(ctl.OfferPose(pose, t0 + T), "");
+  EXPECT_FALSE(ctl.PoseDue(t0 + T));  // it came
+  ctl.Tick(t0 + T);
+  EXPECT_TRUE(ctl.PoseDue(t0 + 2 * T));
+  ctl.Tick(t0 + 2 * T);                     // it did not come (the agent left F)
+  EXPECT_FALSE(ctl.PoseDue(t0 + 3 * T));  // not due again until one comes
+}
+
+// GIVEN bebop_autonomy's cmd_vel (normalised to [-1, 1]) WHEN the command is
+// scaled and limited per component THEN the twist carries scale_j v_j clamped
+// to ±limit_j in the mapped fields, a clamp is reported, and bad lists are one
+// line naming the parameter.
+TEST(CommandMapping, ScalesAndLimitsEachComponent) {
+  const auto fields = DefaultCommandFields(4);
+  const CommandMapping bebop = ParseCommandMapping({0.5, 0.5, 1.0, 1.0 / 1.745}, {1, 1, 1, 1}, 4);
+  Vec v(4);
+  v << 0.3, -0.4, 0.2, 0.5;
+  std::array<double, 6> twist{};
+  EXPECT_FALSE(bebop.Apply(v, fields, twist));
+  EXPECT_EQ(twist[0], 0.5 * 0.3);
+  EXPECT_EQ(twist[1], 0.5 * -0.4);
+  EXPECT_EQ(twist[2], 0.2);
+  EXPECT_EQ(twist[5], 0.5 / 1.745);
+  EXPECT_EQ(twist[3], 0.0);
+  v << 3.0, -2.5, 0.2, -4.0;
+  EXPECT_TRUE(bebop.Apply(v, fields, twist));
+  EXPECT_EQ(twist[0], 1.0);
+  EXPECT_EQ(twist[1], -1.0);
+  EXPECT_EQ(twist[5], -1.0);
+  // The default is the identity: the supervisor's command as it is.
+  const CommandMapping identity = ParseCommandMapping({}, {}, 4);
+  EXPECT_FALSE(identity.Apply(v, fields, twist));
+  EXPECT_EQ(twist, TwistOf(v, fields));
+  try {
+    ParseCommandMapping({1.0, 0.0}, {}, 2);
+    FAIL();
+  } catch (const ParamError& e) {
+    EXPECT_EQ(std::string(e.what()), "~command_scale = [1, 0]; expected 2 finite non-zero numbers (one per command "
+                                     "component, in ~command_fields' order)");
+  }
+  EXPECT_THROW(ParseCommandMapping({1.0}, {}, 2), ParamError);
+  EXPECT_THROW(ParseCommandMapping({}, {1.0, -1.0}, 2), ParamError);
+  EXPECT_THROW(ParseCommandMapping({}, {1.0, std::numeric_limits<double>::quiet_NaN()}, 2), ParamError);
+  try {
+    ParseCommandMapping({}, {1.0}, 3);
+    FAIL();
+  } catch (const ParamError& e) {
+    EXPECT_EQ(std::string(e.what()), "~command_limit = [1]; expected 3 numbers > 0 (one per command component, in "
+                                     "~command_fields' order)");
+  }
+}
+
+// GIVEN dwell_node's controller with a limit WHEN its command exceeds it THEN
+// the twist is clamped and the status counts the ticks (commands_limited).
+TEST(Controller, ClampsItsCommandAndCountsIt) {
+  ControllerConfig c;
+  c.scenario = "ch4-reset";
+  c.command_scale = {2.0, 2.0, 2.0};
+  c.command_limit = {1e-6, 1e-6, 1e-6};
+  Controller ctl(c);
+  PoseSample pose;
+  pose.stamp_ns = 1'000'000'000;
+  pose.position = {0.5, 0.2, 0.0};
+  ASSERT_EQ(ctl.OfferPose(pose, pose.stamp_ns), "");
+  TickOutput out = ctl.Tick(1'000'000'000);
+  for (int k = 1; k < 50; ++k) out = ctl.Tick(1'000'000'000 + k * 10'000'000LL);
+  EXPECT_LE(std::abs(out.twist[0]), 1e-6);
+  EXPECT_EQ(std::abs(out.twist[0]), 1e-6);  // (4-17) drives x toward the path: far above the limit
+  EXPECT_GT(std::stoll(ValueOf(out.values, "commands_limited")), 0);
+  // The status's command is the supervisor's, unscaled.
+  EXPECT_GT(std::abs(std::stod(ValueOf(out.values, "command").substr(0, ValueOf(out.values, "command").find(' ')))), 1e-6);
+}
+
+// GIVEN dwell_node's controller closing ch4-reset's loop around World (poses
+// in F, then an excursion outside, the return) WHEN its keys are built (the
+// waiting ticks, then the first running tick) THEN no later tick allocates:
+// judging a pose, the step, the headline and every status value rewritten in place.
+TEST(Controller, ATickDoesNotAllocate) {
+  if (!kAllocationCountingAvailable) GTEST_SKIP() << "allocations are not counted under AddressSanitizer";
+  ControllerConfig c;
+  c.scenario = "ch4-reset";
+  Controller ctl(c);
+  World world("ch4-reset", {"duration_s=60"}, {}, {});
+  const std::int64_t origin_ns = 1'000'000'000, period_ns = 10'000'000;
+  ctl.Tick(origin_ns - period_ns);  // waiting: builds the waiting keys
+  long allocations = 0, ticks = 0;
+  bool denied = false, returned = false;
+  for (std::int64_t k = 0; k <= world.ticks(); ++k) {
+    const std::int64_t t_ns = origin_ns + k * period_ns;
+    std::optional<PoseSample> pose = world.Measure(k, t_ns, "world");
+    const bool counted = k >= 1;  // tick 0 builds the running keys
+    if (counted) dwell::testing::StartCounting();
+    if (pose) ctl.OfferPose(*pose, t_ns);
+    const TickOutput& out = ctl.Tick(t_ns);
+    if (counted) {
+      allocations += dwell::testing::StopCounting();
+      ++ticks;
+    }
+    const std::string& mode = ValueOf(out.values, "mode");
+    denied = denied || mode == "u";
+    returned = returned || (denied && mode == "a");
+    world.Advance(k, out.twist);
+  }
+  EXPECT_TRUE(denied && returned) << "the run should leave F and come back";
+  EXPECT_EQ(allocations, 0) << "over " << ticks << " ticks";
+}
+
 // GIVEN ch4-reset and ch3-quadcopter for 40 s (two excursions or more) WHEN
 // the node's logic (pose fields, ns stamps, PoseGate, SupervisorTime, twist
 // fields) closes the loop around SimWorld THEN every tick's x, x̂ and command
 // equal `dwell run`'s bits (ch3-quadcopter's yaw: within 1e-12).
-class SimWorldLoop : public ::testing::TestWithParam<const char*> {};
+// With odometry (ch3-quadcopter, §3.7's velocity feed-forward, noisy) the
+// odometry travels as the twist of nav_msgs/Odometry, with the same bits.
+struct LoopCase {
+  const char* scenario;
+  std::vector<std::string> overrides;
+};
+class SimWorldLoop : public ::testing::TestWithParam<LoopCase> {};
 
 TEST_P(SimWorldLoop, TheNodesLoopIsTheSimulatorsLoop) {
-  const scenario::Scenario s = scenario::LoadScenario(GetParam(), {"duration_s=40"});
+  std::vector<std::string> overrides = GetParam().overrides;
+  overrides.push_back("duration_s=40");
+  const scenario::Scenario s = scenario::LoadScenario(GetParam().scenario, overrides);
+  const bool odometry = s.simulation.odometry.enabled;
   const int n = s.dim;
   const sim::SimulationResult reference = scenario::RunScenario(s);
   const auto& cols = reference.series.columns;
@@ -242,11 +375,16 @@ TEST_P(SimWorldLoop, TheNodesLoopIsTheSimulatorsLoop) {
     if (const auto m = world.Measure(k)) {
       ASSERT_EQ(gate.Offer(PoseOf(m->state, fields, t_ns, "world"), t_ns), PoseVerdict::kAccepted);
     }
+    const Vec* od = world.Odometry();
+    ASSERT_EQ(od != nullptr, odometry && k > 0) << "tick " << k;
+    std::optional<Vec> velocity;
+    if (od != nullptr) velocity = VelocityOf(TwistOfVelocity(*od, fields), fields);  // as the message carries it
     if (k == 0) sup.Reset(0.0, s.x_hat0);
     const auto m = gate.Take(t_ns, origin_ns, world.period_s());
     Vec command(n);
     const supervisor::Status& st = sup.Step(SupervisorTime(t_ns - origin_ns, world.period_s()), m ? &*m : nullptr,
-                                            nullptr, command);
+                                            velocity ? &*velocity : nullptr, command);
+    ASSERT_EQ(st.rejected_odometry, 0) << "tick " << k;
     v = CommandOf(TwistOf(command, cfields), cfields);
     const double* row = &reference.series.values[static_cast<std::size_t>(k) * cols.size()];
     for (int i = 0; i < n; ++i) {
@@ -261,7 +399,10 @@ TEST_P(SimWorldLoop, TheNodesLoopIsTheSimulatorsLoop) {
   EXPECT_EQ(gate.counts().refused(), 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Builtin, SimWorldLoop, ::testing::Values("ch4-reset", "ch3-quadcopter"));
+INSTANTIATE_TEST_SUITE_P(Builtin, SimWorldLoop,
+                         ::testing::Values(LoopCase{"ch4-reset", {}}, LoopCase{"ch3-quadcopter", {}},
+                                           LoopCase{"ch3-quadcopter", {"odometry.enabled=true", "odometry.noise_std=0.01"}},
+                                           LoopCase{"ch4-reset", {"odometry.enabled=true", "odometry.noise_std=0.02"}}));
 
 // GIVEN dwell_node's controller WHEN ticks run before any pose THEN it
 // commands zero and says why; the first pose starts the supervisor at t = 0;
@@ -305,9 +446,25 @@ TEST(Controller, WaitsForTheFirstPoseThenSteps) {
   }
 }
 
-TEST(SimWorld, RefusesWhatItDoesNotSimulate) {
-  const scenario::Scenario s = scenario::LoadScenario("ch4-reset", {"odometry.enabled=true"});
-  EXPECT_THROW(SimWorld{s}, std::invalid_argument);
+TEST(SimWorld, OdometryIsTheVelocityOfTheLastPeriod) {
+  // Noise-free: at tick k >= 1 the odometry is f(x, t) + v + d of [t - T, t]; ch4-reset's plant has no drift.
+  const scenario::Scenario s = scenario::LoadScenario("ch4-reset", {"odometry.enabled=true", "disturbance.scale=0"});
+  SimWorld world(s);
+  world.Measure(0);
+  EXPECT_EQ(world.Odometry(), nullptr);
+  Vec v(3);
+  v << 0.1, -0.2, 0.05;
+  world.Advance(0, v);
+  world.Measure(1);
+  const Vec* od = world.Odometry();
+  ASSERT_NE(od, nullptr);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ((*od)[i], v[i]) << i;
+  const scenario::Scenario off = scenario::LoadScenario("ch4-reset", {});
+  SimWorld without(off);
+  without.Measure(0);
+  without.Advance(0, v);
+  without.Measure(1);
+  EXPECT_EQ(without.Odometry(), nullptr);
 }
 
 }  // namespace

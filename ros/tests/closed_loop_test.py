@@ -3,8 +3,9 @@
 
     closed_loop_test.py CASE --node dwell_node --sim dwell_sim_node --dwell dwell
 
-CASE is ch4-reset or ch3-quadcopter (120 simulated s each), or pose-loss
-(ch4-reset whose pose stream stops at 30 s). The driver starts
+CASE is ch4-reset or ch3-quadcopter (120 simulated s each), pose-loss
+(ch4-reset whose pose stream stops at 30 s), or odometry (ch3-quadcopter for
+30 s with noisy odometry from the world, taken by the node on /odom). The driver starts
 `rosmaster --core -p PORT` on a free port of 127.0.0.1 with its own ROS_HOME,
 sets /use_sim_time, starts dwell_node and dwell_sim_node, records the node's
 status (/dwell/status) and the world's true state (/true_pose) with rospy,
@@ -62,6 +63,11 @@ CASES = {
     "ch4-reset": dict(scenario="ch4-reset", duration=120.0, pose_off_after=-1.0),
     "ch3-quadcopter": dict(scenario="ch3-quadcopter", duration=120.0, pose_off_after=-1.0),
     "pose-loss": dict(scenario="ch4-reset", duration=60.0, pose_off_after=30.0),
+    # §3.7's velocity feed-forward: dwell_sim_node publishes the noisy odometry
+    # (its own stream, as the simulator draws it), dwell_node takes it on /odom.
+    "odometry": dict(scenario="ch3-quadcopter", duration=30.0, pose_off_after=-1.0, min_cycles=1,
+                     overrides=["odometry.enabled=true", "odometry.noise_std=0.01"],
+                     node_params={"odometry_topic": "/odom"}),
 }
 
 
@@ -126,35 +132,50 @@ def read_csv(path):
         return list(csv.DictReader(f))
 
 
-def run_loop(case, args, tmp):
-    """Runs master + both nodes; returns (statuses, truths, sim output)."""
-    port = free_port()
-    env = dict(os.environ)
-    env.update(ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_IP="127.0.0.1", ROS_HOME=tmp,
-               ROS_LOG_DIR=os.path.join(tmp, "log"))
-    env.pop("ROS_HOSTNAME", None)
-    os.environ.update({k: env[k] for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME", "ROS_LOG_DIR")})
-    os.environ.pop("ROS_HOSTNAME", None)
+def run_loop(case, args, tmp, node_params=None):
+    """Runs master + both nodes; returns (statuses, truths, sim output).
+    node_params: further private parameters of dwell_node (name: value)."""
     procs = {}
     try:
-        procs["master"] = start(["rosmaster", "--core", "-p", str(port)], env, os.path.join(tmp, "master.log"))
-        import rosgraph
-        master = rosgraph.Master("/closed_loop_test")
-        deadline = time.monotonic() + 30
-        while True:
-            try:
-                master.getPid()
+        # A free port can be taken by another process between our probe and rosmaster's bind
+        # (ctest runs two loops at once): a master that exits at once is retried on another port.
+        for attempt in range(3):
+            port = free_port()
+            env = dict(os.environ)
+            env.update(ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_IP="127.0.0.1", ROS_HOME=tmp,
+                       ROS_LOG_DIR=os.path.join(tmp, "log"))
+            env.pop("ROS_HOSTNAME", None)
+            os.environ.update({k: env[k] for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME", "ROS_LOG_DIR")})
+            os.environ.pop("ROS_HOSTNAME", None)
+            procs["master"] = start(["rosmaster", "--core", "-p", str(port)], env, os.path.join(tmp, "master.log"))
+            import rosgraph
+            master = rosgraph.Master("/closed_loop_test")
+            deadline = time.monotonic() + 30
+            while procs["master"].poll() is None:
+                try:
+                    master.getPid()
+                    break
+                except Exception:
+                    check(time.monotonic() < deadline, "rosmaster did not come up in 30 s")
+                    time.sleep(0.1)
+            if procs["master"].poll() is None:
                 break
-            except Exception:
-                check(time.monotonic() < deadline, "rosmaster did not come up in 30 s")
-                check(procs["master"].poll() is None, "rosmaster exited: " + open(os.path.join(tmp, "master.log")).read())
-                time.sleep(0.1)
+            check(attempt < 2, "rosmaster exited three times: " + open(os.path.join(tmp, "master.log")).read())
         c = CASES[case]
         master.setParam("/use_sim_time", True)
         master.setParam("/dwell_node/scenario", c["scenario"])
         master.setParam("/dwell_node/queue_size", 100000)
+        # A pose due at a tick (the sensor measured one period ago) is waited for, up to 0.2 s
+        # wall: in lockstep it was sent before the tick's clock but on another connection.
+        master.setParam("/dwell_node/lockstep_pose_wait_s", 0.2)
+        for name, value in (node_params or {}).items():
+            master.setParam(f"/dwell_node/{name}", value)
         master.setParam("/dwell_sim_node/scenario", c["scenario"])
-        master.setParam("/dwell_sim_node/set", [f"duration_s={c['duration']}"])
+        master.setParam("/dwell_sim_node/set", [f"duration_s={c['duration']}", *c.get("overrides", [])])
+        if c.get("overrides"):
+            master.setParam("/dwell_node/set", list(c["overrides"]))
+        for name, value in c.get("node_params", {}).items():
+            master.setParam(f"/dwell_node/{name}", value)
         master.setParam("/dwell_sim_node/pose_off_after_s", c["pose_off_after"])
         master.setParam("/dwell_sim_node/pose_lead_s", 0.002)  # twice the default: ctest runs two loops at once
 
@@ -163,8 +184,10 @@ def run_loop(case, args, tmp):
         from geometry_msgs.msg import PoseStamped
         rospy.init_node("closed_loop_test", anonymous=False, disable_signals=True)
         statuses, truths = [], []
-        rospy.Subscriber("/dwell/status", DiagnosticArray, statuses.append, queue_size=None, tcp_nodelay=True)
-        rospy.Subscriber("/true_pose", PoseStamped, truths.append, queue_size=None, tcp_nodelay=True)
+        status_sub = rospy.Subscriber("/dwell/status", DiagnosticArray, statuses.append, queue_size=None,
+                                      tcp_nodelay=True)
+        truth_sub = rospy.Subscriber("/true_pose", PoseStamped, truths.append, queue_size=None, tcp_nodelay=True)
+        master.setParam("/dwell_sim_node/truth_subscribers", 1)  # the world waits for this recorder
 
         procs["node"] = start([args.node], env, os.path.join(tmp, "node.log"))
         # The recorder must be connected before the world starts the clock.
@@ -174,7 +197,13 @@ def run_loop(case, args, tmp):
                   open(os.path.join(tmp, "node.log")).read())
             check(procs["node"].poll() is None, "dwell_node exited: " + open(os.path.join(tmp, "node.log")).read())
             time.sleep(0.1)
-        time.sleep(1.0)  # rospy connects to the new publisher
+        # The recorder must be connected to the node's status before the world starts the clock
+        # (a fixed sleep lost the first statuses on a loaded machine); the world itself waits for
+        # the recorder of /true_pose (~truth_subscribers).
+        deadline = time.monotonic() + 60
+        while status_sub.get_num_connections() == 0:
+            check(time.monotonic() < deadline, "the recorder did not connect to /dwell/status in 60 s")
+            time.sleep(0.05)
         procs["sim"] = start([args.sim], env, os.path.join(tmp, "sim.log"))
         started = time.monotonic()
         try:
@@ -230,8 +259,9 @@ def analyse(case, statuses, truths, sim_out, args, tmp):
 
     # dwell run of the same scenario and seed.
     run_dir = os.path.join(tmp, "run")
+    sets = [a for o in c.get("overrides", []) for a in ("--set", o)]
     subprocess.run([args.dwell, "run", c["scenario"], "--duration", str(c["duration"]), "-o", run_dir,
-                    "--no-report", "-q"], check=True, stdout=subprocess.DEVNULL)
+                    "--no-report", "-q", *sets], check=True, stdout=subprocess.DEVNULL)
     rows = read_csv(os.path.join(run_dir, "timeseries.csv"))
     check(len(rows) == ticks, f"dwell run wrote {len(rows)} rows; expected {ticks}")
 
@@ -270,7 +300,11 @@ def analyse(case, statuses, truths, sim_out, args, tmp):
                 check(d <= TOLERANCE, f"t = {v['t_s']}: {name}_{i} = {g!r}, dwell run {row[name + '_' + str(i)]}")
     cycles_run = int(float(rows[-1]["cycle"]))
     check(int(last["cycle"]) >= cycles_run, f"{last['cycle']} cycles; expected at least {cycles_run}")
-    check(cycles_run >= 5, f"dwell run completed {cycles_run} cycles in 120 s; expected >= 5")
+    min_cycles = c.get("min_cycles", 5)
+    check(cycles_run >= min_cycles, f"dwell run completed {cycles_run} cycles in {c['duration']} s; expected >= {min_cycles}")
+    if c.get("overrides"):  # the odometry case: every tick from the second had its odometry, none refused
+        check(f" {ticks - 1} odometry," in sim_out, f"expected {ticks - 1} odometry messages: " + sim_out)
+        check(int(last["rejected_odometry"]) == 0, f"{last['rejected_odometry']} odometry refused; expected 0")
     check(bound_violations == 0, f"{bound_violations} ticks outside F above the bound {upper}")
     check(exits == int(last["cycle"]), f"{exits} excursions began; expected {last['cycle']}")
     print(f"closed loop {case}: {ticks} ticks, {last['cycle']} cycles, 0 bound violations, "
