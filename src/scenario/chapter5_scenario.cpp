@@ -199,7 +199,7 @@ std::shared_ptr<const models::Drift> MakeTrueDrift(const learning::TanhBasisConf
 
 /// Γ: diagonal and positive definite ((5-29)), given as a number, a diagonal or rows.
 Eigen::MatrixXd ReadGamma(YamlReader& learning, int basis_size) {
-  const Mat gamma = learning.Matrix("gamma", basis_size);
+  const Eigen::MatrixXd gamma = learning.Matrix("gamma", basis_size);  // L + 1 can exceed a state's size
   const auto text = [&] {
     std::string out;
     for (int i = 0; i < basis_size; ++i) out += (i ? ", " : "") + fmt::format("{}", gamma(i, i));

@@ -269,12 +269,12 @@ Vec YamlReader::Vector(const std::string& key, int size, std::optional<Vec> fall
   return v;
 }
 
-Mat YamlReader::Matrix(const std::string& key, int n) {
+Eigen::MatrixXd YamlReader::Matrix(const std::string& key, int n) {
   read_.insert(key);
   const YAML::Node value = Get(key);
   const std::string expected = fmt::format("a number (times I), a list of {} numbers (diagonal) or {} rows of {} numbers", n, n, n);
   if (!value.IsDefined() || value.IsNull()) Fail(key, fmt::format("missing key {} ({})", Dotted(key), expected));
-  Mat A = Mat::Zero(n, n);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
   double v = 0.0;
   if (ParseDouble(value, v)) {
     A.diagonal().setConstant(v);

@@ -115,6 +115,24 @@ TEST(Chapter5Scenario, TheBuiltinsReadSection55AndTheTestSetup) {
   }
 }
 
+// GIVEN networks larger than a state (L + 1 > 6 rows of Γ, up to kMaxNeurons),
+// with Γ as a number and as a diagonal THEN they load with Γ of L + 1 rows
+// (Γ was read into a matrix of at most 6 × 6: found by fuzz/scenario_fuzz).
+TEST(Chapter5Scenario, ANetworkLargerThanAStateReadsItsWholeLearningRate) {
+  for (const int neurons : {5, 6, 8, learning::kMaxNeurons}) {
+    SCOPED_TRACE(neurons);
+    const std::string L = "learning.neurons=" + std::to_string(neurons);
+    const Scenario s = LoadScenario(kInSpan, {L, "learning.stack_size=40"});
+    const Eigen::MatrixXd& gamma = s.relay->design.gains.learning_rate;
+    ASSERT_EQ(gamma.rows(), neurons + 1);
+    EXPECT_EQ(gamma, 0.05 * Eigen::MatrixXd::Identity(neurons + 1, neurons + 1));
+    std::string diagonal = "learning.gamma=[";
+    for (int i = 0; i <= neurons; ++i) diagonal += (i ? ", " : "") + std::to_string(i + 1);
+    const Scenario d = LoadScenario(kInSpan, {L, "learning.stack_size=40", diagonal + "]"});
+    EXPECT_EQ(d.relay->design.gains.learning_rate(neurons, neurons), neurons + 1.0);
+  }
+}
+
 TEST(Chapter5Scenario, TheDesignFollowsTheConditionAndRefusesAMismatch) {
   // Without `design:` the condition thm5.1 infers it.
   std::string text = Builtin(kInSpan);

@@ -67,7 +67,8 @@ class YamlReader {
                               std::optional<std::vector<double>> fallback = std::nullopt);
   Vec Vector(const std::string& key, int size, std::optional<Vec> fallback = std::nullopt);
   /// An n×n matrix: a number a (a I), a list of n numbers (diagonal), or n rows of n numbers.
-  Mat Matrix(const std::string& key, int n);
+  /// Any n (a network's Γ has L + 1 rows): assign it to a `Mat` only for n <= kMaxStateDim.
+  Eigen::MatrixXd Matrix(const std::string& key, int n);
   /// A list of planar points [[x, y], ...] with at least `min_points`.
   std::vector<std::array<double, 2>> Points2(const std::string& key, int min_points);
   /// A nested mapping (required unless `optional`; an absent optional child reads as empty).
