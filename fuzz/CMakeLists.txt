@@ -33,7 +33,9 @@ function(dwell_add_fuzz_target name)
              COMMAND ${name}_fuzz -max_total_time=${DWELL_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
                      -print_final_stats=1 -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/artifacts/${name}-
                      ${scratch} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
-    set_tests_properties(fuzz_${name} PROPERTIES LABELS fuzz TIMEOUT 300)
+    # Started first (a high COST), so that its fixed seconds overlap the many short tests instead of
+    # ending the run with two of them side by side.
+    set_tests_properties(fuzz_${name} PROPERTIES LABELS fuzz TIMEOUT 300 COST 10000)
   endif()
 endfunction()
 

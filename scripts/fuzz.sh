@@ -1,41 +1,48 @@
 #!/usr/bin/env bash
 # Fuzzes what reads a user's text (fuzz/README.md): each libFuzzer target of
 # fuzz/ runs RUNS executions from its committed corpus (fuzz/corpus/NAME),
-# keeping what it finds new in build/asan/fuzz/corpus/NAME, and prints
-# libFuzzer's final statistics. A finding (crash, sanitizer report, an
-# exception other than a one-line std::invalid_argument, a hang over 10 s,
-# memory over 2 GB) stops that target, is saved as
-# build/asan/fuzz/artifacts/NAME-*, and makes this script exit 1.
+# keeping what it finds new in BUILD/fuzz/corpus/NAME, and prints libFuzzer's
+# final statistics. A finding (crash, sanitizer report, an exception other
+# than a one-line std::invalid_argument, a hang over 10 s, memory over 2 GB)
+# stops that target, is saved as BUILD/fuzz/artifacts/NAME-*, and makes this
+# script exit 1. BUILD: the fuzz preset's tree (build/fuzz, -O2: several times
+# the executions per second) when it has been built, else the asan preset's.
 #
 #   bash scripts/fuzz.sh                      # scenario, overrides, budget: 10^6 runs each
 #   bash scripts/fuzz.sh --runs 100000 budget
 #   bash scripts/fuzz.sh --merge              # then fold the new inputs into fuzz/corpus (minimised)
+#   bash scripts/fuzz.sh --build build/asan   # the test command's binaries
 #
-# Needs the asan preset's build (clang, DWELL_FUZZ=ON): cmake --preset asan &&
-# cmake --build --preset asan --target scenario_fuzz overrides_fuzz budget_fuzz
+# Build first: cmake --preset fuzz && cmake --build --preset fuzz
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 runs=1000000
 merge=0
+tree=
 targets=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --runs) runs="${2:?--runs needs a number}"; shift 2 ;;
     --merge) merge=1; shift ;;
+    --build) tree="${2:?--build needs a build directory}"; shift 2 ;;
     scenario|overrides|budget) targets+=("$1"); shift ;;
-    *) echo "fuzz.sh: unknown argument '$1'; expected --runs N, --merge or a target (scenario, overrides, budget)" >&2; exit 2 ;;
+    *) echo "fuzz.sh: unknown argument '$1'; expected --runs N, --merge, --build DIR or a target (scenario, overrides, budget)" >&2; exit 2 ;;
   esac
 done
 [ ${#targets[@]} -gt 0 ] || targets=(scenario overrides budget)
 case "$runs" in ''|*[!0-9]*) echo "fuzz.sh: --runs $runs: expected a whole number of executions" >&2; exit 2 ;; esac
 
-build=build/asan/fuzz
+if [ -z "$tree" ]; then
+  tree=build/asan
+  [ -x build/fuzz/fuzz/scenario_fuzz ] && tree=build/fuzz
+fi
+build="$tree/fuzz"
 status=0
 for t in "${targets[@]}"; do
   binary="$build/${t}_fuzz"
   if [ ! -x "$binary" ]; then
-    echo "fuzz.sh: no $binary (build it: cmake --preset asan && cmake --build --preset asan --target ${t}_fuzz)" >&2
+    echo "fuzz.sh: no $binary (build it: cmake --preset fuzz && cmake --build --preset fuzz)" >&2
     exit 2
   fi
   mkdir -p "$build/corpus/$t" "$build/artifacts"
