@@ -435,7 +435,6 @@ long WholeTicks(double period_s, double control_period_s) {  // as sim::Simulate
 
 SimWorld::SimWorld(const scenario::Scenario& scenario)
     : scenario_(scenario),
-      plant_(*scenario.plant, *scenario.region, scenario.simulation.plant),
       disturbance_(scenario.simulation.disturbance, scenario.dim, scenario.simulation.seed),
       sensor_(scenario.simulation.sensor, *scenario.region, scenario.simulation.seed),
       sensor_every_(WholeTicks(scenario.simulation.sensor.period_s, scenario.simulation.control_period_s)),
@@ -446,6 +445,21 @@ SimWorld::SimWorld(const scenario::Scenario& scenario)
       velocity_(Vec::Zero(scenario.dim)),
       drift_(Vec::Zero(scenario.dim)) {
   if (auto error = scenario.simulation.Validate(); !error.empty()) throw std::invalid_argument("simulation: " + error);
+  if (scenario.unicycle) {  // as scenario::RunScenario: the base draws its slip from the run's seed
+    if (scenario.simulation.odometry.enabled) {
+      throw std::invalid_argument("simulation: odometry.enabled = true; expected false for design chapter2 in the "
+                                  "ROS world (its encoders' velocity is mapped by the supervisor's estimate)");
+    }
+    unicycle_ = sim::MakeUnicyclePlant(scenario.unicycle->base, scenario.region, scenario.simulation.plant,
+                                       scenario.simulation.seed);
+    state_ = unicycle_->InitialState(x_);
+    input_dim_ = 2;
+  } else if (scenario.plant) {
+    plant_.emplace(*scenario.plant, *scenario.region, scenario.simulation.plant);
+    input_dim_ = scenario.dim;
+  } else {
+    throw std::invalid_argument("simulation: scenario '" + scenario.name + "' has no plant the world can integrate");
+  }
   if (!scenario.region->Contains(x_)) {
     throw std::invalid_argument("simulation: x0 lies outside the feedback region (Assumption 3.2: start in F)");
   }
@@ -471,7 +485,12 @@ void SimWorld::Advance(std::int64_t k, const Vec& v) {
   const double t = static_cast<double>(k) * period_s_;
   const Vec& d = disturbance_.At(t);
   crossings_.clear();
-  plant_.Advance(x_, t, t + period_s_, v, d, crossings_);
+  if (unicycle_) {  // sim::Simulate's unicycle loop: the base's state, then the pose the sensor sees
+    unicycle_->Advance(state_, t, t + period_s_, v, d, crossings_);
+    sim::UnicyclePlant::Pose(state_, x_);
+  } else {
+    plant_->Advance(x_, t, t + period_s_, v, d, crossings_);
+  }
   if (crossings_.size > 0) inside_ = crossings_.items[crossings_.size - 1].entering;
   if (scenario_.simulation.odometry.enabled) {  // the velocity of the period just ended, for the next tick's odometry
     scenario_.plant->Evaluate(x_, t + period_s_, drift_);

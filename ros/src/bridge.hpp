@@ -24,6 +24,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -37,6 +38,7 @@
 #include "dwell/sim/plant.hpp"
 #include "dwell/sim/random.hpp"
 #include "dwell/sim/sensor.hpp"
+#include "dwell/sim/unicycle_plant.hpp"
 #include "dwell/supervisor/supervisor.hpp"
 
 namespace dwell::ros_bridge {
@@ -218,7 +220,9 @@ KeyValues StatusValues(const supervisor::Status& status, double t_s, std::int64_
 KeyValues WaitingValues(double t_s, std::int64_t tick, const PoseCounts& poses);
 
 /// The simulated world of a scenario, one control period at a time, in the
-/// order of sim::Simulate's holonomic loop: at tick k (t = k T) the sensor
+/// order of sim::Simulate's loops (the holonomic one, or chapter 2's unicycle
+/// loop for `design: chapter2`, whose plant is sim::UnicyclePlant and whose
+/// sensor sees the pose (x, y, θ)): at tick k (t = k T) the sensor
 /// samples x (every sensor period, from tick 0), the odometry gives the
 /// velocity of the last period (from tick 1, when `odometry.enabled`), the
 /// supervisor steps, then the plant advances over [t, t + T] with the command
@@ -227,8 +231,10 @@ KeyValues WaitingValues(double t_s, std::int64_t tick, const PoseCounts& poses);
 /// (tested in bridge_test.cpp).
 class SimWorld {
  public:
-  /// Throws std::invalid_argument for a scenario the holonomic loop does not
-  /// run (its checks).
+  /// Throws std::invalid_argument for a scenario the simulator's loop does not
+  /// run (its checks), and for chapter 2 with odometry enabled (its encoders'
+  /// velocity is mapped by the supervisor's estimate S(θ̂) in sim::Simulate,
+  /// which the world does not have).
   explicit SimWorld(const scenario::Scenario& scenario);
 
   /// The sensor's output at tick k (t = k T), if it measures then. Call once per tick, in order.
@@ -238,17 +244,23 @@ class SimWorld {
   /// (evaluated at its end) plus N(0, noise_std²) per component from the
   /// odometry's own stream; null at tick 0 and when odometry is not enabled.
   const Vec* Odometry();
-  /// Advances the true state over [k T, (k + 1) T] with command v (dim n) held.
+  /// Advances the true state over [k T, (k + 1) T] with command v (dim input_dim()) held.
   void Advance(std::int64_t k, const Vec& v);
 
+  /// The true state the sensor sees (dim n; chapter 2: the pose (x, y, θ), θ unwrapped as integrated).
   const Vec& x() const { return x_; }
+  /// The command's dimension: n for the holonomic designs, 2 (v1, v2) for the unicycle.
+  int input_dim() const { return input_dim_; }
   bool inside() const { return inside_; }
   double period_s() const { return period_s_; }
   std::int64_t ticks() const { return ticks_; }  ///< the last tick of duration_s
 
  private:
   const scenario::Scenario& scenario_;
-  sim::Plant plant_;
+  std::optional<sim::Plant> plant_;               ///< the holonomic designs' plant
+  std::unique_ptr<sim::UnicyclePlant> unicycle_;  ///< chapter 2's base (its state: the pose, and wheel rates with a lag)
+  Vec state_;                                     ///< the unicycle's plant state
+  int input_dim_ = 0;
   sim::Disturbance disturbance_;
   sim::Sensor sensor_;
   long sensor_every_ = 1;

@@ -28,7 +28,7 @@ struct Controller::Impl {
                              const ControllerConfig& c) {
     PoseGateConfig g;
     g.fields = ParseStateFields(c.state_fields, sup.dim(), "~state_fields");
-    g.stale_after_s = s.supervisor.feedback_timeout_s;
+    g.stale_after_s = sup.monitor().timeout_s();  // the design's (chapter 2: planner.feedback_timeout_s)
     g.deny_outside = c.deny_outside_region ? s.region.get() : nullptr;
     g.frame_id = c.pose_frame;
     return g;
@@ -36,7 +36,7 @@ struct Controller::Impl {
 
   explicit Impl(const ControllerConfig& c)
       : scenario(scenario::LoadScenario(c.scenario, c.overrides)),
-        supervisor(scenario.supervisor),
+        supervisor(scenario::MakeSupervisor(scenario)),  // the scenario's design, as `dwell run`
         state_fields(ParseStateFields(c.state_fields, supervisor.dim(), "~state_fields")),
         command_fields(ParseCommandFields(c.command_fields, supervisor.input_dim(), "~command_fields")),
         gate(Gate(scenario, supervisor, c)),
@@ -91,7 +91,7 @@ const TickOutput& Controller::Tick(std::int64_t tick_ns) {
     const std::optional<estimation::Measurement> meas = m.gate.Take(tick_ns, *m.origin_ns, m.period_s);
     const bool odometry_fresh = m.odometry && m.odometry_stamp_ns <= tick_ns &&
                                 static_cast<double>(tick_ns - m.odometry_stamp_ns) * 1e-9 <=
-                                    m.scenario.supervisor.feedback_timeout_s;
+                                    m.supervisor.monitor().timeout_s();
     const supervisor::Status& st =
         m.supervisor.Step(t, meas ? &*meas : nullptr, odometry_fresh ? &*m.odometry : nullptr, m.command);
     if (m.mapping.Apply(m.command, m.command_fields, out.twist)) ++m.commands_limited;
@@ -106,7 +106,7 @@ const TickOutput& Controller::Tick(std::int64_t tick_ns) {
 }
 
 double Controller::period_s() const { return impl_->period_s; }
-double Controller::feedback_timeout_s() const { return impl_->scenario.supervisor.feedback_timeout_s; }
+double Controller::feedback_timeout_s() const { return impl_->supervisor.monitor().timeout_s(); }
 const std::string& Controller::scenario_name() const { return impl_->scenario.name; }
 const std::string& Controller::scenario_source() const { return impl_->scenario.source; }
 
@@ -120,7 +120,7 @@ struct World::Impl {
       : scenario(scenario::LoadScenario(name, overrides)),
         world(scenario),
         state_fields(ParseStateFields(sf, scenario.dim, "~state_fields")),
-        command_fields(ParseCommandFields(cf, scenario.dim, "~command_fields")) {}
+        command_fields(ParseCommandFields(cf, world.input_dim(), "~command_fields")) {}
 };
 
 World::World(const std::string& scenario, const std::vector<std::string>& overrides,

@@ -12,13 +12,16 @@
 
 #include "bridge.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -331,22 +334,41 @@ TEST(Controller, ATickDoesNotAllocate) {
   EXPECT_EQ(allocations, 0) << "over " << ticks << " ticks";
 }
 
-// GIVEN ch4-reset and ch3-quadcopter for 40 s (two excursions or more) WHEN
-// the node's logic (pose fields, ns stamps, PoseGate, SupervisorTime, twist
-// fields) closes the loop around SimWorld THEN every tick's x, x̂ and command
-// equal `dwell run`'s bits (ch3-quadcopter's yaw: within 1e-12).
+// GIVEN ch4-reset and ch3-quadcopter for 40 s (two excursions or more), and
+// chapter 2's unicycle (ch2-sim, 12 s at 10 kHz; ch2-certified, 40 s at 1 kHz,
+// four losses of the landmark) with README's maps (state_fields [position.x,
+// position.y, yaw], command_fields [linear.x, angular.z]) WHEN the node's logic
+// (pose fields, ns stamps, PoseGate, SupervisorTime, twist fields) closes the
+// loop around SimWorld THEN every tick's x, x̂, command and mode equal
+// `dwell run`'s bits, or lie within a tolerance where a yaw travels as a
+// quaternion (below), and each pose's yaw comes back to the sensor's
+// continuous θ to a few ulp, also where it crosses ±π (ch2-sim turns to 3.9 rad).
+// ch2-sim is compared up to 8.9 s only: near its goal (9.0-9.1 s) the printed
+// loop (d_bar = 0, docs/FIDELITY.md) amplifies a perturbation by ~1e9 in 0.1 s,
+// so the yaw's last bit decides the rest of the run; `dwell run ch2-sim` itself,
+// with x̂(0)'s θ moved by 1e-15, departs from its own run there by 1e-9 at
+// 8.96 s and by O(1) at 9.08 s. Past 8.9 s the loop is checked to stay finite
+// and the round trip of every pose (the unwrap past π) to hold.
 // With odometry (ch3-quadcopter, §3.7's velocity feed-forward, noisy) the
 // odometry travels as the twist of nav_msgs/Odometry, with the same bits.
 struct LoopCase {
   const char* scenario;
   std::vector<std::string> overrides;
+  std::vector<std::string> state_fields = {}, command_fields = {};  // empty: the defaults
+  double duration_s = 40.0;
+  int min_cycles = 2;
+  double yaw_tolerance = 1e-12;
+  /// Agreement with `dwell run` is checked up to here (default: the whole run).
+  double agree_until_s = 1e300;
 };
 class SimWorldLoop : public ::testing::TestWithParam<LoopCase> {};
 
 TEST_P(SimWorldLoop, TheNodesLoopIsTheSimulatorsLoop) {
-  std::vector<std::string> overrides = GetParam().overrides;
-  overrides.push_back("duration_s=40");
-  const scenario::Scenario s = scenario::LoadScenario(GetParam().scenario, overrides);
+  const LoopCase& c = GetParam();
+  std::vector<std::string> overrides = c.overrides;
+  overrides.push_back(fmt::format("duration_s={}", c.duration_s));
+  overrides.push_back("output.record_every=1");  // every tick in the reference
+  const scenario::Scenario s = scenario::LoadScenario(c.scenario, overrides);
   const bool odometry = s.simulation.odometry.enabled;
   const int n = s.dim;
   const sim::SimulationResult reference = scenario::RunScenario(s);
@@ -354,26 +376,44 @@ TEST_P(SimWorldLoop, TheNodesLoopIsTheSimulatorsLoop) {
   const auto col = [&](const std::string& name) {
     return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin());
   };
-  ASSERT_LT(col("v_" + std::to_string(n - 1)), cols.size());
 
   SimWorld world(s);
-  supervisor::Supervisor sup(s.supervisor);
-  const auto fields = DefaultStateFields(n);
-  const auto cfields = DefaultCommandFields(n);
+  supervisor::Supervisor sup = scenario::MakeSupervisor(s);  // as dwell_node: the scenario's design
+  const int m_dim = sup.input_dim();
+  ASSERT_EQ(world.input_dim(), m_dim);
+  ASSERT_LT(col("v_" + std::to_string(m_dim - 1)), cols.size());
+  const auto fields = ParseStateFields(c.state_fields, n, "~state_fields");
+  const auto cfields = ParseCommandFields(c.command_fields, m_dim, "~command_fields");
   PoseGateConfig gc;
   gc.fields = fields;
-  gc.stale_after_s = s.supervisor.feedback_timeout_s;
+  gc.stale_after_s = sup.monitor().timeout_s();
   PoseGate gate(gc);
-  const std::int64_t origin_ns = 1'000'000'000, period_ns = 10'000'000;
-  Vec v = Vec::Zero(n);
-  // Positions and commands travel as float64: the same bits. A yaw travels as a
-  // quaternion, exact to a few ulp, and the stable loop keeps that small.
-  const double tolerance = n == 4 ? 1e-12 : 0.0;
+  const std::int64_t origin_ns = 1'000'000'000;
+  const auto period_ns = static_cast<std::int64_t>(std::llround(world.period_s() * 1e9));
+  ASSERT_EQ(SupervisorTime(period_ns, world.period_s()), world.period_s()) << "the tick grid in ns";
+  Vec v = Vec::Zero(m_dim);
+  // Positions and commands travel as float64: the same bits. A yaw travels as
+  // a quaternion (sin θ/2, cos θ/2) and comes back through atan2 (plus 2π k
+  // when unwrapped): a few ulp of π, ~1e-15. The closed loop is stable, so
+  // that perturbation stays of its order; 1e-12 leaves three decades for the
+  // observer's and the controller's gains (seen: 3e-13 on ch2-certified's
+  // command). ch2-sim, whose gains amplify it more before 8.9 s (1.4e-11
+  // seen), takes 1e-9, the closed loop's tolerance over ROS (closed_loop_test.py).
+  const bool has_yaw = std::find(fields.begin(), fields.end(), PoseField::kYaw) != fields.end();
+  const double tolerance = has_yaw ? c.yaw_tolerance : 0.0;
+  const std::size_t yaw = static_cast<std::size_t>(std::find(fields.begin(), fields.end(), PoseField::kYaw) - fields.begin());
+  std::int64_t agreed_until = 0;
+  double max_abs_yaw = 0.0, worst_round_trip = 0.0, worst_x = 0.0, worst_x_hat = 0.0, worst_v = 0.0;
   ASSERT_EQ(reference.series.rows(), static_cast<std::size_t>(world.ticks() + 1));
   for (std::int64_t k = 0; k <= world.ticks(); ++k) {
     const std::int64_t t_ns = origin_ns + k * period_ns;
     if (const auto m = world.Measure(k)) {
       ASSERT_EQ(gate.Offer(PoseOf(m->state, fields, t_ns, "world"), t_ns), PoseVerdict::kAccepted);
+      // The pose message's round trip: positions exact; the yaw from its
+      // quaternion, in (−π, π], unwrapped near the previous one back to the
+      // sensor's continuous θ, to a few ulp (past ±π too: ch2-sim turns to 3.9 rad).
+      for (int i = 0; i < n; ++i) worst_round_trip = std::max(worst_round_trip, std::abs((*gate.pending_state())[i] - m->state[i]));
+      ASSERT_LE(worst_round_trip, has_yaw ? 1e-14 : 0.0) << "tick " << k;
     }
     const Vec* od = world.Odometry();
     ASSERT_EQ(od != nullptr, odometry && k > 0) << "tick " << k;
@@ -381,28 +421,59 @@ TEST_P(SimWorldLoop, TheNodesLoopIsTheSimulatorsLoop) {
     if (od != nullptr) velocity = VelocityOf(TwistOfVelocity(*od, fields), fields);  // as the message carries it
     if (k == 0) sup.Reset(0.0, s.x_hat0);
     const auto m = gate.Take(t_ns, origin_ns, world.period_s());
-    Vec command(n);
+    Vec command(m_dim);
     const supervisor::Status& st = sup.Step(SupervisorTime(t_ns - origin_ns, world.period_s()), m ? &*m : nullptr,
                                             velocity ? &*velocity : nullptr, command);
     ASSERT_EQ(st.rejected_odometry, 0) << "tick " << k;
+    ASSERT_EQ(st.rejected_measurements, 0) << "tick " << k;
     v = CommandOf(TwistOf(command, cfields), cfields);
     const double* row = &reference.series.values[static_cast<std::size_t>(k) * cols.size()];
-    for (int i = 0; i < n; ++i) {
-      ASSERT_NEAR(world.x()[i], row[col("x_" + std::to_string(i))], tolerance) << "tick " << k;
-      ASSERT_NEAR(st.x_hat[i], row[col("x_hat_" + std::to_string(i))], tolerance) << "tick " << k;
-      ASSERT_NEAR(v[i], row[col("v_" + std::to_string(i))], tolerance) << "tick " << k;
+    for (int i = 0; i < n && k * world.period_s() <= c.agree_until_s; ++i) {
+      worst_x = std::max(worst_x, std::abs(world.x()[i] - row[col("x_" + std::to_string(i))]));
+      worst_x_hat = std::max(worst_x_hat, std::abs(st.x_hat[i] - row[col("x_hat_" + std::to_string(i))]));
+    }
+    for (int j = 0; j < m_dim && k * world.period_s() <= c.agree_until_s; ++j) worst_v = std::max(worst_v, std::abs(v[j] - row[col("v_" + std::to_string(j))]));
+    if (k * world.period_s() <= c.agree_until_s) {
+      ASSERT_EQ(st.mode == supervisor::Mode::kDenied ? 1.0 : 0.0, row[col("mode")]) << "tick " << k;
+      agreed_until = k;
+    }
+    ASSERT_TRUE(std::isfinite(v[0]) && std::isfinite(st.x_hat[0])) << "tick " << k;
+    if (k * world.period_s() <= c.agree_until_s && std::max({worst_x, worst_x_hat, worst_v}) > tolerance) {
+      FAIL() << "tick " << k << ": |x - x_run| " << worst_x << ", |x_hat - x_hat_run| " << worst_x_hat
+             << ", |v - v_run| " << worst_v << " (tolerance " << tolerance << ")";
+    }
+    if (has_yaw) {
+      max_abs_yaw = std::max(max_abs_yaw, std::abs(world.x()[static_cast<Eigen::Index>(yaw)]));
     }
     if (k == world.ticks()) break;
     world.Advance(k, v);
   }
-  EXPECT_GE(sup.status().cycle, 2);
+  EXPECT_GE(sup.status().cycle, c.min_cycles);
+  const std::size_t last_agreed = static_cast<std::size_t>(agreed_until) * cols.size();
+  if (agreed_until == world.ticks()) {
+    EXPECT_EQ(sup.status().cycle, reference.series.values[last_agreed + col("cycle")]);
+  }
   EXPECT_EQ(gate.counts().refused(), 0);
+  std::printf("%s: to t = %.4f s |x - x_run| <= %.3g, |x_hat - x_hat_run| <= %.3g, |v - v_run| <= %.3g; "
+              "yaw round trip <= %.3g, max |yaw| %.3f\n",
+              c.scenario, static_cast<double>(agreed_until) * world.period_s(), worst_x, worst_x_hat, worst_v,
+              worst_round_trip, max_abs_yaw);
+  if (std::string(c.scenario) == "ch2-sim") {
+    // ch2-sim's goal heading is π: the base turns past it, so the quaternion's
+    // yaw wraps to −π and back while the simulator's θ is continuous.
+    EXPECT_GT(max_abs_yaw, std::numbers::pi) << "the run should cross ±π";
+  }
 }
+
+const std::vector<std::string> kUnicycleState{"position.x", "position.y", "yaw"};
+const std::vector<std::string> kUnicycleCommand{"linear.x", "angular.z"};
 
 INSTANTIATE_TEST_SUITE_P(Builtin, SimWorldLoop,
                          ::testing::Values(LoopCase{"ch4-reset", {}}, LoopCase{"ch3-quadcopter", {}},
                                            LoopCase{"ch3-quadcopter", {"odometry.enabled=true", "odometry.noise_std=0.01"}},
-                                           LoopCase{"ch4-reset", {"odometry.enabled=true", "odometry.noise_std=0.02"}}));
+                                           LoopCase{"ch4-reset", {"odometry.enabled=true", "odometry.noise_std=0.02"}},
+                                           LoopCase{"ch2-sim", {}, kUnicycleState, kUnicycleCommand, 12.0, 150, 1e-9, 8.9},
+                                           LoopCase{"ch2-certified", {}, kUnicycleState, kUnicycleCommand, 40.0, 4}));
 
 // GIVEN dwell_node's controller WHEN ticks run before any pose THEN it
 // commands zero and says why; the first pose starts the supervisor at t = 0;
@@ -465,6 +536,89 @@ TEST(SimWorld, OdometryIsTheVelocityOfTheLastPeriod) {
   without.Advance(0, v);
   without.Measure(1);
   EXPECT_EQ(without.Odometry(), nullptr);
+}
+
+// GIVEN dwell_node's Controller and dwell_sim_node's World (node_api.hpp, what
+// the two nodes run) on ch2-certified, configured with the unicycle's maps
+// only WHEN the world's poses go to the controller and its twist back to the
+// world, tick by tick THEN the status's x̂ and command (17 digits: the bits)
+// agree with `dwell run` within the yaw's tolerance above, the twist carries
+// the command in linear.x and angular.z and nothing else, and the run loses
+// the landmark four times, as `dwell run` does.
+TEST(Controller, ServesTheUnicycleWithItsFieldMapsOnly) {
+  const std::vector<std::string> overrides{"output.record_every=1"};
+  const scenario::Scenario s = scenario::LoadScenario("ch2-certified", overrides);
+  const sim::SimulationResult reference = scenario::RunScenario(s);
+  const auto& cols = reference.series.columns;
+  const auto col = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin());
+  };
+  ControllerConfig c;
+  c.scenario = "ch2-certified";
+  c.overrides = overrides;
+  c.state_fields = {"position.x", "position.y", "yaw"};
+  c.command_fields = {"linear.x", "angular.z"};
+  c.initial_estimate_from_scenario = true;  // x̂(0) as `dwell run`
+  Controller ctl(c);
+  World world("ch2-certified", overrides, c.state_fields, c.command_fields);
+  ASSERT_EQ(world.ticks() + 1, static_cast<std::int64_t>(reference.series.rows()));
+  const std::int64_t origin_ns = 1'000'000'000;
+  const auto period_ns = static_cast<std::int64_t>(std::llround(world.period_s() * 1e9));
+  double worst = 0.0;
+  for (std::int64_t k = 0; k <= world.ticks(); ++k) {
+    const std::int64_t t_ns = origin_ns + k * period_ns;
+    if (auto pose = world.Measure(k, t_ns, "world")) ASSERT_EQ(ctl.OfferPose(*pose, t_ns), "") << "tick " << k;
+    const TickOutput& out = ctl.Tick(t_ns);
+    ASSERT_TRUE(out.stepped);
+    const double* row = &reference.series.values[static_cast<std::size_t>(k) * cols.size()];
+    std::istringstream x_hat(ValueOf(out.values, "x_hat")), command(ValueOf(out.values, "command"));
+    for (int i = 0; i < 3; ++i) {
+      double value = 0.0;
+      x_hat >> value;
+      worst = std::max(worst, std::abs(value - row[col("x_hat_" + std::to_string(i))]));
+    }
+    for (int j = 0; j < 2; ++j) {
+      double value = 0.0;
+      command >> value;
+      worst = std::max(worst, std::abs(value - row[col("v_" + std::to_string(j))]));
+      ASSERT_EQ(out.twist[j == 0 ? 0 : 5], value) << "tick " << k;  // identity mapping: the command's bits
+    }
+    ASSERT_EQ(out.twist[1], 0.0);
+    ASSERT_EQ(out.twist[2], 0.0);
+    ASSERT_EQ(out.twist[3], 0.0);
+    ASSERT_EQ(out.twist[4], 0.0);
+    ASSERT_EQ(ValueOf(out.values, "mode"), row[col("mode")] == 1.0 ? "u" : "a") << "tick " << k;
+    ASSERT_LE(worst, 1e-12) << "tick " << k;
+    if (k == world.ticks()) {
+      EXPECT_EQ(ValueOf(out.values, "cycle"), "4");
+      EXPECT_EQ(row[col("cycle")], 4.0);
+      EXPECT_EQ(ValueOf(out.values, "late"), "0");
+    }
+    world.Advance(k, out.twist);
+  }
+}
+
+// GIVEN poses whose heading turns through ±π several times, both ways WHEN
+// they pass the PoseGate THEN the state's θ is continuous (the quaternion's
+// yaw in (−π, π] unwrapped near the previous pose's) to a few ulp.
+TEST(PoseGate, AHeadingTurningThroughPiStaysContinuous) {
+  PoseGateConfig gc;
+  gc.fields = ParseStateFields({"position.x", "position.y", "yaw"}, 3, "~state_fields");
+  gc.stale_after_s = 1.0;
+  PoseGate gate(gc);
+  Vec x(3);
+  x << 0.0, 0.0, 0.0;
+  std::int64_t t_ns = 0;
+  const auto feed = [&](double theta) {
+    x[2] = theta;
+    t_ns += 10'000'000;
+    ASSERT_EQ(gate.Offer(PoseOf(x, gc.fields, t_ns, ""), t_ns), PoseVerdict::kAccepted);
+    const auto m = gate.Take(t_ns, 0, 0.01);
+    ASSERT_TRUE(m);
+    EXPECT_NEAR(m->state[2], theta, 1e-14) << theta;
+  };
+  for (int i = 0; i <= 200; ++i) feed(0.1 * i);   // up to 20 rad: three turns through +π
+  for (int i = 200; i >= -300; --i) feed(0.1 * i);  // back down to −30 rad
 }
 
 }  // namespace
