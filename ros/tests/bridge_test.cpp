@@ -8,7 +8,9 @@
 //  - SimWorld, fed through the node's own conversions (pose message fields,
 //    nanosecond stamps, twist fields), reproduces `dwell run` bit for bit on
 //    ch4-reset: the closed loop over ROS differs from the simulator only by
-//    message timing.
+//    message timing; on chapter 2's unicycle (ch2-sim, ch2-certified) with
+//    its field maps only, within the yaw's quaternion round trip, its heading
+//    unwrapped past ±π.
 
 #include "bridge.hpp"
 
