@@ -430,17 +430,18 @@ TEST_P(SimWorldLoop, TheNodesLoopIsTheSimulatorsLoop) {
     ASSERT_EQ(st.rejected_measurements, 0) << "tick " << k;
     v = CommandOf(TwistOf(command, cfields), cfields);
     const double* row = &reference.series.values[static_cast<std::size_t>(k) * cols.size()];
-    for (int i = 0; i < n && k * world.period_s() <= c.agree_until_s; ++i) {
+    const bool compared = static_cast<double>(k) * world.period_s() <= c.agree_until_s;
+    for (int i = 0; i < n && compared; ++i) {
       worst_x = std::max(worst_x, std::abs(world.x()[i] - row[col("x_" + std::to_string(i))]));
       worst_x_hat = std::max(worst_x_hat, std::abs(st.x_hat[i] - row[col("x_hat_" + std::to_string(i))]));
     }
-    for (int j = 0; j < m_dim && k * world.period_s() <= c.agree_until_s; ++j) worst_v = std::max(worst_v, std::abs(v[j] - row[col("v_" + std::to_string(j))]));
-    if (k * world.period_s() <= c.agree_until_s) {
+    for (int j = 0; j < m_dim && compared; ++j) worst_v = std::max(worst_v, std::abs(v[j] - row[col("v_" + std::to_string(j))]));
+    if (compared) {
       ASSERT_EQ(st.mode == supervisor::Mode::kDenied ? 1.0 : 0.0, row[col("mode")]) << "tick " << k;
       agreed_until = k;
     }
     ASSERT_TRUE(std::isfinite(v[0]) && std::isfinite(st.x_hat[0])) << "tick " << k;
-    if (k * world.period_s() <= c.agree_until_s && std::max({worst_x, worst_x_hat, worst_v}) > tolerance) {
+    if (compared && std::max({worst_x, worst_x_hat, worst_v}) > tolerance) {
       FAIL() << "tick " << k << ": |x - x_run| " << worst_x << ", |x_hat - x_hat_run| " << worst_x_hat
              << ", |v - v_run| " << worst_v << " (tolerance " << tolerance << ")";
     }
@@ -569,7 +570,9 @@ TEST(Controller, ServesTheUnicycleWithItsFieldMapsOnly) {
   double worst = 0.0;
   for (std::int64_t k = 0; k <= world.ticks(); ++k) {
     const std::int64_t t_ns = origin_ns + k * period_ns;
-    if (auto pose = world.Measure(k, t_ns, "world")) ASSERT_EQ(ctl.OfferPose(*pose, t_ns), "") << "tick " << k;
+    if (auto pose = world.Measure(k, t_ns, "world")) {
+      ASSERT_EQ(ctl.OfferPose(*pose, t_ns), "") << "tick " << k;
+    }
     const TickOutput& out = ctl.Tick(t_ns);
     ASSERT_TRUE(out.stepped);
     const double* row = &reference.series.values[static_cast<std::size_t>(k) * cols.size()];
