@@ -382,22 +382,19 @@ RunReader::RunReader(const BagExportOptions& options) : impl_(std::make_unique<I
       }
     }
   }
-  const bool unicycle = m.design == "chapter2";
   if (m.dim >= 1 && m.dim <= 4) {
-    std::vector<std::string> sf = options.state_fields;
-    if (sf.empty() && unicycle && m.dim == 3) sf = {"position.x", "position.y", "yaw"};
-    m.state_fields = ParseStateFields(sf, m.dim, "--state-fields");
+    m.state_fields = ParseStateFields(StateFieldsOr(options.state_fields, m.design), m.dim, "--state-fields");
   }
   m.ReadSummary(dir);
   m.ReadHeader();
-  std::vector<std::string> cf = options.command_fields;
-  if (cf.empty() && unicycle && m.input_dim == 2) cf = {"linear.x", "angular.z"};
-  m.command_fields = ParseCommandFields(cf, m.input_dim, "--command-fields");
+  m.command_fields =
+      ParseCommandFields(CommandFieldsOr(options.command_fields, m.design), m.input_dim, "--command-fields");
   for (PoseField f : m.state_fields) m.state_field_names.push_back(ToString(f));
   for (TwistField f : m.command_fields) m.command_field_names.push_back(ToString(f));
   m.ReadCycles(dir);
   m.status_name = "dwell: " + m.scenario;
-  m.command_frame = unicycle ? options.body_frame : options.world_frame;
+  // The unicycle's (v, ω) is a body-frame twist (2-3); the holonomic designs' v a world-frame velocity.
+  m.command_frame = m.design == "chapter2" ? options.body_frame : options.world_frame;
 }
 
 RunReader::~RunReader() = default;

@@ -135,6 +135,16 @@ std::vector<TwistField> DefaultCommandFields(int dim) {
   return {kDefault.begin(), kDefault.begin() + dim};
 }
 
+std::vector<std::string> StateFieldsOr(const std::vector<std::string>& given, const std::string& design) {
+  if (!given.empty() || design != "chapter2") return given;
+  return {"position.x", "position.y", "yaw"};  // q = (x, y, θ) of (2-3)
+}
+
+std::vector<std::string> CommandFieldsOr(const std::vector<std::string>& given, const std::string& design) {
+  if (!given.empty() || design != "chapter2") return given;
+  return {"linear.x", "angular.z"};  // v = (v1, v2): speed and turn rate, (2-3)
+}
+
 std::vector<PoseField> ParseStateFields(const std::vector<std::string>& names, int dim, const std::string& param) {
   if (names.empty()) return DefaultStateFields(dim);
   return ParseFields(names, dim, param, kPoseNames);

@@ -64,6 +64,12 @@ std::vector<TwistField> DefaultCommandFields(int dim);
 /// gives the default. Throws ParamError for an unknown name, a repeated one
 /// or a length other than `dim`.
 std::vector<PoseField> ParseStateFields(const std::vector<std::string>& names, int dim, const std::string& param);
+/// `given`, or when it is empty the field maps of the scenario's `design`:
+/// chapter 2's unicycle is a planar pose (position.x, position.y, yaw) driven by
+/// (linear.x, angular.z); every other design maps by dimension (empty: the
+/// Default*Fields of ParseStateFields / ParseCommandFields).
+std::vector<std::string> StateFieldsOr(const std::vector<std::string>& given, const std::string& design);
+std::vector<std::string> CommandFieldsOr(const std::vector<std::string>& given, const std::string& design);
 /// As ParseStateFields, for `~command_fields`.
 std::vector<TwistField> ParseCommandFields(const std::vector<std::string>& names, int dim, const std::string& param);
 

@@ -27,7 +27,7 @@ struct Controller::Impl {
   static PoseGateConfig Gate(const scenario::Scenario& s, const supervisor::Supervisor& sup,
                              const ControllerConfig& c) {
     PoseGateConfig g;
-    g.fields = ParseStateFields(c.state_fields, sup.dim(), "~state_fields");
+    g.fields = ParseStateFields(StateFieldsOr(c.state_fields, s.design), sup.dim(), "~state_fields");
     g.stale_after_s = sup.monitor().timeout_s();  // the design's (chapter 2: planner.feedback_timeout_s)
     g.deny_outside = c.deny_outside_region ? s.region.get() : nullptr;
     g.frame_id = c.pose_frame;
@@ -37,8 +37,10 @@ struct Controller::Impl {
   explicit Impl(const ControllerConfig& c)
       : scenario(scenario::LoadScenario(c.scenario, c.overrides)),
         supervisor(scenario::MakeSupervisor(scenario)),  // the scenario's design, as `dwell run`
-        state_fields(ParseStateFields(c.state_fields, supervisor.dim(), "~state_fields")),
-        command_fields(ParseCommandFields(c.command_fields, supervisor.input_dim(), "~command_fields")),
+        state_fields(ParseStateFields(StateFieldsOr(c.state_fields, scenario.design), supervisor.dim(),
+                                      "~state_fields")),
+        command_fields(ParseCommandFields(CommandFieldsOr(c.command_fields, scenario.design),
+                                          supervisor.input_dim(), "~command_fields")),
         gate(Gate(scenario, supervisor, c)),
         config(c),
         period_s(scenario.simulation.control_period_s),
@@ -119,8 +121,8 @@ struct World::Impl {
        const std::vector<std::string>& cf)
       : scenario(scenario::LoadScenario(name, overrides)),
         world(scenario),
-        state_fields(ParseStateFields(sf, scenario.dim, "~state_fields")),
-        command_fields(ParseCommandFields(cf, world.input_dim(), "~command_fields")) {}
+        state_fields(ParseStateFields(StateFieldsOr(sf, scenario.design), scenario.dim, "~state_fields")),
+        command_fields(ParseCommandFields(CommandFieldsOr(cf, scenario.design), world.input_dim(), "~command_fields")) {}
 };
 
 World::World(const std::string& scenario, const std::vector<std::string>& overrides,

@@ -548,7 +548,20 @@ TEST(SimWorld, OdometryIsTheVelocityOfTheLastPeriod) {
 // agree with `dwell run` within the yaw's tolerance above, the twist carries
 // the command in linear.x and angular.z and nothing else, and the run loses
 // the landmark four times, as `dwell run` does.
-TEST(Controller, ServesTheUnicycleWithItsFieldMapsOnly) {
+// GIVEN ch2-certified, with the unicycle's field maps given and not given (the
+// design's, StateFieldsOr / CommandFieldsOr) THEN the node's loop is dwell run's.
+class ControllerUnicycle : public ::testing::TestWithParam<bool> {};
+INSTANTIATE_TEST_SUITE_P(FieldMaps, ControllerUnicycle, ::testing::Values(true, false),
+                         [](const auto& p) { return p.param ? "Given" : "TheDesigns"; });
+
+TEST(FieldMaps, ChapterTwosUnicycleIsAPlanarPoseByDefault) {
+  EXPECT_EQ(StateFieldsOr({}, "chapter2"), (std::vector<std::string>{"position.x", "position.y", "yaw"}));
+  EXPECT_EQ(CommandFieldsOr({}, "chapter2"), (std::vector<std::string>{"linear.x", "angular.z"}));
+  EXPECT_TRUE(StateFieldsOr({}, "chapter4-reset").empty());  // by dimension
+  EXPECT_EQ(StateFieldsOr({"yaw"}, "chapter2"), std::vector<std::string>{"yaw"});
+}
+
+TEST_P(ControllerUnicycle, ServesTheUnicycleWithItsFieldMapsOnly) {
   const std::vector<std::string> overrides{"output.record_every=1"};
   const scenario::Scenario s = scenario::LoadScenario("ch2-certified", overrides);
   const sim::SimulationResult reference = scenario::RunScenario(s);
@@ -559,8 +572,10 @@ TEST(Controller, ServesTheUnicycleWithItsFieldMapsOnly) {
   ControllerConfig c;
   c.scenario = "ch2-certified";
   c.overrides = overrides;
-  c.state_fields = {"position.x", "position.y", "yaw"};
-  c.command_fields = {"linear.x", "angular.z"};
+  if (GetParam()) {
+    c.state_fields = {"position.x", "position.y", "yaw"};
+    c.command_fields = {"linear.x", "angular.z"};
+  }
   c.initial_estimate_from_scenario = true;  // x̂(0) as `dwell run`
   Controller ctl(c);
   World world("ch2-certified", overrides, c.state_fields, c.command_fields);
