@@ -27,17 +27,27 @@ Sensor::Sensor(const SensorConfig& config, const regions::Region& region, std::u
 }
 
 std::optional<Measurement> Sensor::Sample(double t, const Vec& x_true) {
-  if (!region_.Contains(x_true)) return std::nullopt;  // feedback exists iff x ∈ F (§3.2)
+  Measurement m;
+  if (!Sample(t, x_true, m)) return std::nullopt;
+  return m;
+}
+
+bool Sensor::Sample(double t, const Vec& x_true, Measurement& out) {
+  if (!region_.Contains(x_true)) return false;  // feedback exists iff x ∈ F (§3.2)
   if (config_.dropout_probability > 0.0 &&
       boost::random::uniform_real_distribution<double>(0.0, 1.0)(dropout_rng_) < config_.dropout_probability) {
-    return std::nullopt;
+    return false;
   }
-  Measurement m{t, x_true};
+  // The whole state, measured now (no mask, no sender's bound).
+  out.time_s = t;
+  CopyVec(x_true, out.state);
+  out.measured = estimation::ComponentMask::All();
+  out.error_bound.reset();
   if (config_.noise_std > 0.0) {
     boost::random::normal_distribution<double> normal(0.0, config_.noise_std);
-    for (int i = 0; i < m.state.size(); ++i) m.state[i] += normal(noise_rng_);
+    for (int i = 0; i < out.state.size(); ++i) out.state[i] += normal(noise_rng_);
   }
-  return m;
+  return true;
 }
 
 }  // namespace dwell::sim

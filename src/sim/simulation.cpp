@@ -170,6 +170,7 @@ SimulationResult Simulate(const SimulationConfig& config, const models::Drift& p
   Vec x = x0, v = Vec::Zero(n), velocity = Vec::Zero(n), f(n);
   supervisor.Reset(0.0, x_hat0);
   CrossingList crossings;
+  Measurement measurement;  // the sensor's sample of a tick, written in place
   bool inside = true;
   bool have_velocity = false;
 
@@ -182,11 +183,11 @@ SimulationResult Simulate(const SimulationConfig& config, const models::Drift& p
       cancel_countdown = kCancelPollTicks;
       if (config.cancel != nullptr && config.cancel->load(std::memory_order_relaxed)) throw Cancelled(t);
     }
-    std::optional<Measurement> measurement;
+    const Measurement* measured = nullptr;
     // Countdowns instead of k % period: an integer division per tick costs more than the rest of this loop's bookkeeping.
     if (--sensor_countdown == 0) {
       sensor_countdown = sensor_every;
-      measurement = sensor.Sample(t, x);
+      if (sensor.Sample(t, x, measurement)) measured = &measurement;
     }
     const Vec* odometry = nullptr;
     if (config.odometry.enabled && have_velocity) {
@@ -196,7 +197,7 @@ SimulationResult Simulate(const SimulationConfig& config, const models::Drift& p
       }
       odometry = &velocity;
     }
-    const supervisor::Status& s = supervisor.Step(t, measurement ? &*measurement : nullptr, odometry, v);
+    const supervisor::Status& s = supervisor.Step(t, measured, odometry, v);
 
     if (const auto plan = ExcursionBegun(s)) analysis.AddPlan(*plan);
     if (const auto t_u = FeedbackLost(s)) analysis.AddFeedbackLoss(*t_u);
@@ -278,6 +279,7 @@ SimulationResult Simulate(const SimulationConfig& config, UnicyclePlant& plant, 
   bool inside = true;
   bool have_velocity = false;
   Divergence divergence;
+  Measurement measurement;  // the sensor's sample of a tick, written in place
 
   long sensor_countdown = 1;  // tick 0 is sampled
   long cancel_countdown = 1;  // tick 0 is polled
@@ -288,14 +290,14 @@ SimulationResult Simulate(const SimulationConfig& config, UnicyclePlant& plant, 
       cancel_countdown = kCancelPollTicks;
       if (config.cancel != nullptr && config.cancel->load(std::memory_order_relaxed)) throw Cancelled(t);
     }
-    std::optional<Measurement> measurement;
+    const Measurement* measured = nullptr;
     if (--sensor_countdown == 0) {
       sensor_countdown = sensor_every;
-      measurement = sensor.Sample(t, pose);
+      if (sensor.Sample(t, pose, measurement)) measured = &measurement;
     }
     const Vec* odometry = nullptr;
     if (config.odometry.enabled && have_velocity) odometry = &velocity;
-    const supervisor::Status& s = supervisor.Step(t, measurement ? &*measurement : nullptr, odometry, v);
+    const supervisor::Status& s = supervisor.Step(t, measured, odometry, v);
 
     if (const auto plan = ExcursionBegun(s)) analysis.AddPlan(*plan);
     if (const auto t_u = FeedbackLost(s)) analysis.AddFeedbackLoss(*t_u);

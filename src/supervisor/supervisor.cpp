@@ -93,12 +93,12 @@ const Status& Supervisor::Step(double t, const Measurement* measurement, const V
   FeedbackMonitorState& monitor = status;  // the parts' states are Status's bases: written in place
   BudgetClockState& clock = status;
   DesignReport& report = status;
+  DesignFaults& faults = status;  // counted since Reset
   clock_.BeginTick(clock);
 
   // 1-5. x̂ over the last period with the command held, then this tick's
   // measurement; the mode; planner, controller and the design's report.
   const bool fresh = monitor_.Accept(measurement, monitor);
-  DesignFaults faults;
   const bool feedback = design_->Tick({t, status.command, s.odometry_prev ? &*s.odometry_prev : nullptr,
                                        fresh ? measurement : nullptr, monitor_, monitor, clock_, clock, *s.design,
                                        command, report, faults});
@@ -113,8 +113,6 @@ const Status& Supervisor::Step(double t, const Measurement* measurement, const V
   // 6. Budget and status.
   status.bounded_value = clock_.policy().BoundedValue(report.errors);
   clock_.Update(t, feedback, report.excursion_under_way, status.bounded_value, monitor.last_entry_s, clock);
-  status.rejected_odometry += faults.rejected_odometry;
-  status.invalid_ticks += faults.invalid_ticks;
   CopyVec(*report.x_hat_source, status.x_hat);
   CopyVec(*report.x_sigma_source, status.x_sigma);
   CopyVec(*report.x_sigma_dot_source, status.x_sigma_dot);

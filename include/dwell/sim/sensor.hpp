@@ -44,6 +44,9 @@ class Sensor {
   /// A measurement of `x_true` at time t, or nothing when x_true ∉ F or the
   /// sample dropped out. No allocation.
   std::optional<Measurement> Sample(double t, const Vec& x_true);
+  /// The same sample (the same draws) written into `out`, which a per-tick
+  /// loop keeps: returns false, leaving `out` unspecified, when there is none.
+  bool Sample(double t, const Vec& x_true, Measurement& out);
 
  private:
   SensorConfig config_;

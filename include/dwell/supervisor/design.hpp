@@ -24,6 +24,7 @@
 /// Clone, so a supervisor can be checkpointed and restored.
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -83,10 +84,11 @@ struct TickEvents {
   const FeedbackMonitorState* monitor = nullptr;  ///< entered, fresh, newest, last_entry_s, ...
 };
 
-/// Counters of inputs a design refused (the supervisor adds them up in Status).
+/// Counters of inputs refused since Reset, never silent (the run summary
+/// counts them too). A base of Status: a design adds to them in place.
 struct DesignFaults {
-  int rejected_odometry = 0;  ///< odometry given but unusable: the model was used instead
-  int invalid_ticks = 0;      ///< the estimator refused a tick's inputs (a non-finite command or time)
+  std::int64_t rejected_odometry = 0;  ///< odometry given but unusable: the model was used instead
+  std::int64_t invalid_ticks = 0;      ///< the estimator refused a tick's inputs (a non-finite command or time)
 };
 
 /// The design's part of the Status, written by Act (a base of Status, so Act

@@ -75,17 +75,14 @@ struct SupervisorConfig : HolonomicDesignConfig {
 /// It is the monitor's state (mode, entered, exited, last_entry_s,
 /// last_exit_s, rejected_measurements, ...), the clock's (cycle,
 /// excursion_began, excursion_start_s, min_dwell_s, max_dwell_s, budget_kind,
-/// budget_left_s, late, worst_case_bound) and the design's report (phase,
-/// errors, design_values) as its bases, so the parts write their values in
-/// place, plus what the supervisor adds.
-struct Status : FeedbackMonitorState, BudgetClockState, DesignReport {
+/// budget_left_s, late, worst_case_bound), the design's report (phase,
+/// errors, design_values) and the refused inputs (rejected_odometry,
+/// invalid_ticks; rejected_measurements is the monitor's) as its bases, so
+/// the parts write their values in place, plus what the supervisor adds.
+struct Status : FeedbackMonitorState, BudgetClockState, DesignReport, DesignFaults {
   double bounded_value = 0.0;     ///< V_σ or ‖e‖ as estimated (in F, from the measurement)
   double upper_bound = 0.0;       ///< V_M or e_M
   double threshold = 0.0;         ///< V_T or ê_T
-  // Inputs refused since Reset, never silent (the summary counts them too;
-  // rejected_measurements is the monitor's).
-  std::int64_t rejected_odometry = 0;  ///< present but unusable: the model was used instead
-  std::int64_t invalid_ticks = 0;      ///< ticks whose inputs the estimator refused (non-finite command or time)
   Vec x_hat, x_sigma, x_sigma_dot, command;
 
   const FeedbackMonitorState& monitor() const { return *this; }
