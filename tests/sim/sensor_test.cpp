@@ -172,6 +172,33 @@ TEST(SensorSeeds, SameSeedSameMeasurementsDifferentSeedDiffers) {
   EXPECT_GT(differing, 500);
 }
 
+TEST(SensorInPlace, WritesTheSameSamplesAsTheOptionalForm) {
+  // The per-tick form (Sample(t, x, out), what the simulator calls) draws the
+  // same numbers in the same order: the same sequence bit for bit, and every
+  // field of `out` rewritten (a stale mask or sender's bound never survives).
+  const SensorConfig config = Config(0.02, 0.25);
+  const auto expected = Record(config, 77);
+  const auto disc = Disc();
+  Sensor sensor(config, disc, 77);
+  Measurement out;
+  int delivered = 0;
+  for (int k = 0; k < static_cast<int>(expected.size()); ++k) {
+    out.time_s = -1.0;
+    out.measured = estimation::ComponentMask::Of({0});
+    out.error_bound = 0.5;
+    const Vec x = MakeVec({1.5 * std::sin(0.01 * k), 0.1, 0.0});
+    const bool sampled = sensor.Sample(0.01 * k, x, out);
+    ASSERT_EQ(sampled, expected[k].has_value()) << "sample " << k;
+    if (!sampled) continue;
+    ++delivered;
+    EXPECT_EQ(out.state, expected[k]->state) << "sample " << k;
+    EXPECT_EQ(out.time_s, 0.01 * k);
+    EXPECT_EQ(out.measured, estimation::ComponentMask::All());
+    EXPECT_FALSE(out.error_bound.has_value());
+  }
+  EXPECT_GT(delivered, 500);
+}
+
 TEST(SensorSeeds, NoiseAndDropoutAreSeparateStreams) {
   // Same seed: which samples drop does not depend on the noise level, and the
   // noise of the k-th delivered sample does not depend on the dropout rate.
