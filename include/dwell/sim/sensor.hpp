@@ -45,7 +45,7 @@ class Sensor {
   /// sample dropped out. No allocation.
   std::optional<Measurement> Sample(double t, const Vec& x_true);
   /// The same sample (the same draws) written into `out`, which a per-tick
-  /// loop keeps: returns false, leaving `out` unspecified, when there is none.
+  /// loop keeps: returns false, leaving `out` as it was, when there is none.
   bool Sample(double t, const Vec& x_true, Measurement& out);
 
  private:
