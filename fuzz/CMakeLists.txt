@@ -1,8 +1,7 @@
 # libFuzzer targets for what reads a user's text (fuzz/README.md): the scenario
 # loader, `--set` overrides and the budget file. Built with DWELL_FUZZ=ON, which
-# needs clang (the asan preset); with BUILD_TESTING each target also runs for
-# DWELL_FUZZ_SECONDS from its committed corpus as a test (label fuzz), so every
-# run of the test command fuzzes a little.
+# needs clang (the fuzz preset); with BUILD_TESTING each target also runs for
+# DWELL_FUZZ_SECONDS from its committed corpus as a test (label fuzz).
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "DWELL_FUZZ = ON needs clang for libFuzzer (Debian's clang-14 and libclang-rt-14-dev, "
                       "scripts/install-deps.sh); the C++ compiler is ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER}")
@@ -10,10 +9,10 @@ endif()
 set(DWELL_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz target runs as a test")
 
 # Coverage feedback for the libraries that take the input apart: the loaders
-# (dwell_scenario) and the CLI's budget file (dwell_cli), neither of which uses
-# a precompiled header under Debug. The layers below them share one (dwell_pch),
-# which the flag would have to change for every layer; they stay uninstrumented
-# (the sanitizers still check them), as does all that loading does not reach.
+# (dwell_scenario) and the CLI's budget file (dwell_cli). The layers below them
+# share one precompiled header (dwell_pch), which the flag would have to change
+# for every layer; they stay uninstrumented (the sanitizers still check them).
+# (dwell_scenario's own precompiled header is compiled with its flags.)
 foreach(target dwell_scenario dwell_cli)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
 endforeach()

@@ -5,13 +5,12 @@
 # final statistics. A finding (crash, sanitizer report, an exception other
 # than a one-line std::invalid_argument, a hang over 10 s, memory over 2 GB)
 # stops that target, is saved as BUILD/fuzz/artifacts/NAME-*, and makes this
-# script exit 1. BUILD: the fuzz preset's tree (build/fuzz, -O2: several times
-# the executions per second) when it has been built, else the asan preset's.
+# script exit 1. BUILD: the fuzz preset's tree (build/fuzz), or --build DIR
+# (a tree configured with DWELL_FUZZ=ON).
 #
 #   bash scripts/fuzz.sh                      # scenario, overrides, budget: 10^6 runs each
 #   bash scripts/fuzz.sh --runs 100000 budget
 #   bash scripts/fuzz.sh --merge              # then fold the new inputs into fuzz/corpus (minimised)
-#   bash scripts/fuzz.sh --build build/asan   # the test command's binaries
 #
 # Build first: cmake --preset fuzz && cmake --build --preset fuzz
 set -euo pipefail
@@ -33,10 +32,7 @@ done
 [ ${#targets[@]} -gt 0 ] || targets=(scenario overrides budget)
 case "$runs" in ''|*[!0-9]*) echo "fuzz.sh: --runs $runs: expected a whole number of executions" >&2; exit 2 ;; esac
 
-if [ -z "$tree" ]; then
-  tree=build/asan
-  [ -x build/fuzz/fuzz/scenario_fuzz ] && tree=build/fuzz
-fi
+[ -n "$tree" ] || tree=build/fuzz
 build="$tree/fuzz"
 status=0
 for t in "${targets[@]}"; do
