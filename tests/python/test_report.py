@@ -7,7 +7,6 @@ import json
 import os
 import subprocess
 import sys
-import time
 import xml.etree.ElementTree as ET
 from html.parser import HTMLParser
 from pathlib import Path
@@ -429,19 +428,7 @@ def test_dwell_run_makes_the_report_by_default(dwell_binary: Path, tmp_path: Pat
     assert sum("python" in line.lower() for line in done.stderr.splitlines()) == 1, done.stderr
 
 
-# --- speed and decimation ----------------------------------------------------------------
-
-
-def test_thirty_seconds_at_one_kilohertz_render_in_a_few_seconds(copy_run: Callable[..., Path]) -> None:
-    directory = copy_run("ch3-sim")
-    run = load_run(directory)
-    assert len(run.series) >= 30000 and run.summary["control_period_s"] <= 0.001  # 30 s at 1 kHz
-    limit = float(os.environ.get("DWELL_REPORT_SECONDS", "8"))
-    start = time.perf_counter()
-    cpu = time.process_time()
-    make_report(directory, jobs=1)
-    wall, cpu = time.perf_counter() - start, time.process_time() - cpu
-    assert cpu < limit and wall < 2 * limit, f"report took {wall:.1f} s ({cpu:.1f} s CPU)"
+# --- rendering and decimation (the report's speed: bench/report_bench.py) ----------------
 
 
 def test_parallel_rendering_writes_the_same_files(copy_run: Callable[..., Path], tmp_path: Path) -> None:

@@ -23,6 +23,7 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 from matplotlib.axes import Axes
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection, PolyCollection
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
@@ -114,8 +115,19 @@ def stacked_axes(fig: Figure, n: int, legend_height: float = 0.0, height_ratios:
 
 
 def legend_below(legend_ax: Optional[Axes], handles: List[Any], ncols: int) -> None:
-    if legend_ax is not None and handles:
-        legend_ax.legend(handles=handles, loc="center", ncols=max(1, min(ncols, len(handles))), frameon=False)
+    """The legend in its row below the axes, in at most `ncols` columns and in
+    as few as it takes to fit the figure's width (long labels, such as chapter
+    2's crossings, would otherwise be cut off at both edges)."""
+    if legend_ax is None or not handles:
+        return
+    fig = legend_ax.figure
+    renderer = FigureCanvasAgg(fig).get_renderer()  # text metrics at the figure's dpi
+    width = fig.get_figwidth() * fig.dpi
+    for columns in range(max(1, min(ncols, len(handles))), 0, -1):
+        legend = legend_ax.legend(handles=handles, loc="center", ncols=columns, frameon=False)
+        if columns == 1 or legend.get_window_extent(renderer).width <= 0.98 * width:
+            break
+        legend.remove()
 
 
 def time_axis(run: Run) -> np.ndarray:
