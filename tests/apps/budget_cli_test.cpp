@@ -29,6 +29,8 @@
 #include "dwell/scenario/scenario.hpp"
 #include "dwell/theory/budget.hpp"
 
+#include "../support/run_binary.hpp"
+
 namespace dwell::cli {
 namespace {
 
@@ -38,11 +40,7 @@ constexpr double kMaxOutside = 2.6575872418072298;  // see the header comment
 const std::vector<std::string> kThm31Args = {"budget", "thm3.1", "--k1",  "3",      "--k2",  "3",   "--c", "0.5",
                                              "--d_bar", "0.06",  "--V_M", "0.2025", "--V_T", "1e-4"};
 
-struct Result {
-  int code;
-  std::string out;
-  std::string err;
-};
+using Result = dwell::testing::BinaryResult;
 
 Result RunCli(const std::vector<std::string>& args) {
   std::ostringstream out, err;
@@ -67,7 +65,7 @@ void ExpectUsageError(const Result& r) {
 class TempFile {
  public:
   TempFile(const std::string& stem, const std::string& text) {
-    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     path_ = std::filesystem::temp_directory_path() /
             ("dwell_budget_cli_test_" + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" + info->name() +
              "_" + stem + ".yaml");
@@ -476,42 +474,9 @@ TEST(BudgetCli, UnknownExample) {
 // End to end: the real binary
 // ---------------------------------------------------------------------------
 
-/// Single-quotes `s` for /bin/sh.
-std::string ShellQuote(const std::string& s) {
-  std::string quoted = "'";
-  for (const char ch : s) quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return quoted + "'";
-}
+using dwell::testing::ShellQuote;
 
-/// Runs the dwell binary with `args` through popen; stdout is read from the pipe,
-/// stderr goes to a temp file read afterwards.
-Result RunBinary(const std::vector<std::string>& args) {
-  const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path err_path = std::filesystem::temp_directory_path() /
-                                         ("dwell_budget_cli_test_" + std::to_string(::getpid()) + "_" + info->name() +
-                                          ".stderr");
-  std::string command = ShellQuote(DWELL_BINARY);
-  for (const auto& a : args) command += " " + ShellQuote(a);
-  command += " 2>" + ShellQuote(err_path.string());
-  Result r{-1, "", ""};
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) {
-    ADD_FAILURE() << "popen failed: " << command;
-    return r;
-  }
-  std::array<char, 4096> buffer{};
-  std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream err_file(err_path);
-  std::stringstream err;
-  err << err_file.rdbuf();
-  r.err = err.str();
-  std::error_code ignored;
-  std::filesystem::remove(err_path, ignored);
-  return r;
-}
+Result RunBinary(const std::vector<std::string>& args) { return dwell::testing::RunBinary(DWELL_BINARY, args); }
 
 TEST(DwellBinary, AWriteErrorOnStdoutFailsEveryCommand) {
   // As coreutils: output lost to a full disk is not a success.

@@ -15,32 +15,17 @@
 #include <string>
 #include <vector>
 
+#include "../support/run_binary.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string out, err;
-};
+using Result = dwell::testing::BinaryResult;
 
-/// Runs the binary with `args`; `env` ("NAME=value ...") is prefixed to the shell command.
+/// Runs the binary with `args`; `env` ("NAME=value ...") is set for it.
 Result RunBinary(const std::vector<std::string>& args, const std::string& env = "") {
-  const fs::path err_file = fs::temp_directory_path() / ("dwell-export-cli-" + std::to_string(::getpid()) + ".err");
-  std::string command = env.empty() ? std::string() : env + " ";
-  command += DWELL_BINARY;
-  for (const auto& a : args) command += " '" + a + "'";
-  command += " 2>" + err_file.string();
-  FILE* pipe = ::popen(command.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buffer{};
-  while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  std::ifstream in(err_file);
-  std::stringstream err;
-  err << in.rdbuf();
-  fs::remove(err_file);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err.str()};
+  return dwell::testing::RunBinary(DWELL_BINARY, args, {.env = env, .cwd = {}});
 }
 
 std::size_t Lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }

@@ -20,15 +20,13 @@
 #include <thread>
 #include <vector>
 
+#include "../support/run_binary.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string out;
-  std::string err;
-};
+using Result = dwell::testing::BinaryResult;
 
 fs::path ScratchRoot() { return fs::temp_directory_path() / ("dwell-sweep-cli-" + std::to_string(::getpid())); }
 
@@ -53,20 +51,10 @@ std::string Slurp(const fs::path& path) {
   return s.str();
 }
 
-/// Runs the binary with `args` (each single-quoted for the shell), in `cwd` when given.
-Result RunBinary(const std::vector<std::string>& args, const fs::path& cwd = {}) {
-  const fs::path err_file = ScratchRoot() / "stderr.txt";
-  std::string command = cwd.empty() ? std::string() : "cd '" + cwd.string() + "' && ";
-  command += DWELL_BINARY;
-  command += " sweep";
-  for (const auto& a : args) command += " '" + a + "'";
-  command += " 2>" + err_file.string();
-  FILE* pipe = ::popen(command.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buffer{};
-  while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, Slurp(err_file)};
+/// Runs the binary's `sweep` with `args`, in `cwd` when given.
+Result RunBinary(std::vector<std::string> args, const fs::path& cwd = {}) {
+  args.insert(args.begin(), "sweep");
+  return dwell::testing::RunBinary(DWELL_BINARY, args, {.env = {}, .cwd = cwd});
 }
 
 /// Starts the binary's `sweep` with `args`, stdout to /dev/null and stderr to `stderr_file`; the child's pid.

@@ -17,15 +17,13 @@
 #include <utility>
 #include <vector>
 
+#include "../support/run_binary.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string out;
-  std::string err;
-};
+using Result = dwell::testing::BinaryResult;
 
 fs::path ScratchRoot() { return fs::temp_directory_path() / ("dwell-check-cli-" + std::to_string(::getpid())); }
 
@@ -50,19 +48,7 @@ std::string Slurp(const fs::path& path) {
   return s.str();
 }
 
-/// Runs the binary with `args` in the current directory.
-Result RunBinary(const std::vector<std::string>& args) {
-  const fs::path err_file = ScratchDir("stderr.txt");
-  std::string command = DWELL_BINARY;
-  for (const auto& a : args) command += " '" + a + "'";
-  command += " 2>" + err_file.string();
-  FILE* pipe = ::popen(command.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buffer{};
-  while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, Slurp(err_file)};
-}
+Result RunBinary(const std::vector<std::string>& args) { return dwell::testing::RunBinary(DWELL_BINARY, args); }
 
 std::size_t Count(const std::string& s, const std::string& what) {
   std::size_t n = 0;
