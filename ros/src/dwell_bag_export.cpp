@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "bag_export.hpp"
+#include "pose_message.hpp"
 
 namespace dwell::ros_bridge {
 namespace {
@@ -165,18 +166,6 @@ ros::Time Stamp(std::int64_t ns) {
   return t;
 }
 
-void Fill(geometry_msgs::PoseStamped& msg, const PoseSample& p) {
-  msg.header.stamp = Stamp(p.stamp_ns);
-  msg.header.frame_id = p.frame_id;
-  msg.pose.position.x = p.position[0];
-  msg.pose.position.y = p.position[1];
-  msg.pose.position.z = p.position[2];
-  msg.pose.orientation.x = p.orientation[0];
-  msg.pose.orientation.y = p.orientation[1];
-  msg.pose.orientation.z = p.orientation[2];
-  msg.pose.orientation.w = p.orientation[3];
-}
-
 void Fill(diagnostic_msgs::DiagnosticArray& msg, std::int64_t stamp_ns, const std::string& name, int level,
           const std::string& message, const KeyValues& values) {
   msg.header.stamp = Stamp(stamp_ns);
@@ -298,7 +287,7 @@ int Export(const Args& a) {
       return 128 + g_signal;
     }
     const ros::Time t = Stamp(tick.stamp_ns);
-    Fill(pose, tick.truth);
+    FillPoseMessage(tick.truth, pose);
     bag.write(ns + "/true_pose", t, pose);
     geometry_msgs::TransformStamped& tr = tf.transforms[0];
     tr.header = pose.header;
@@ -308,9 +297,9 @@ int Export(const Args& a) {
     tr.transform.translation.z = pose.pose.position.z;
     tr.transform.rotation = pose.pose.orientation;
     bag.write("/tf", t, tf);
-    Fill(pose, tick.estimate);
+    FillPoseMessage(tick.estimate, pose);
     bag.write(ns + "/estimate", t, pose);
-    Fill(pose, tick.x_sigma);
+    FillPoseMessage(tick.x_sigma, pose);
     bag.write(ns + "/x_sigma", t, pose);
     command.header.stamp = t;
     command.twist.linear.x = tick.command[0];

@@ -25,6 +25,7 @@
 
 #include "node_api.hpp"
 #include "params.hpp"
+#include "pose_message.hpp"
 
 namespace dwell::ros_bridge {
 namespace {
@@ -90,13 +91,7 @@ class DwellNode {
 
  private:
   void OnPose(const geometry_msgs::PoseStamped::ConstPtr& msg) {
-    PoseSample pose;
-    pose.stamp_ns = static_cast<std::int64_t>(msg->header.stamp.toNSec());
-    pose.frame_id = msg->header.frame_id;
-    pose.position = {msg->pose.position.x, msg->pose.position.y, msg->pose.position.z};
-    pose.orientation = {msg->pose.orientation.x, msg->pose.orientation.y, msg->pose.orientation.z,
-                        msg->pose.orientation.w};
-    const std::string why = controller_->OfferPose(pose, now_ns_);
+    const std::string why = controller_->OfferPose(PoseOfMessage(*msg), now_ns_);
     if (latency_report_ && why.empty()) {
       pose_received_ = Clock::now();
       pose_this_tick_ = true;

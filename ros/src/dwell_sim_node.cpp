@@ -30,23 +30,10 @@
 
 #include "node_api.hpp"
 #include "params.hpp"
+#include "pose_message.hpp"
 
 namespace dwell::ros_bridge {
 namespace {
-
-geometry_msgs::PoseStamped ToMsg(const PoseSample& p) {
-  geometry_msgs::PoseStamped msg;
-  msg.header.stamp.fromNSec(static_cast<std::uint64_t>(p.stamp_ns));
-  msg.header.frame_id = p.frame_id;
-  msg.pose.position.x = p.position[0];
-  msg.pose.position.y = p.position[1];
-  msg.pose.position.z = p.position[2];
-  msg.pose.orientation.x = p.orientation[0];
-  msg.pose.orientation.y = p.orientation[1];
-  msg.pose.orientation.z = p.orientation[2];
-  msg.pose.orientation.w = p.orientation[3];
-  return msg;
-}
 
 int Run(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
   Params p(pnh);
@@ -176,7 +163,7 @@ int Run(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
       ++odometries;
     }
     if (m && (pose_off_after_s < 0.0 || t < pose_off_after_s)) {
-      pose_pub.publish(ToMsg(*m));
+      pose_pub.publish(PoseMessage(*m));
       ++poses;
       // roscpp writes both messages from its poll thread, on two connections: the
       // pose goes first by this much wall time, so it is in the controller's queue
@@ -188,7 +175,7 @@ int Run(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
     } else if (odometry && odometry_pub && pose_lead_s > 0.0) {
       ros::WallDuration(pose_lead_s).sleep();  // the odometry leads its clock as a pose does
     }
-    if (truth_pub) truth_pub.publish(ToMsg(world.Truth(t_ns, world_frame)));
+    if (truth_pub) truth_pub.publish(PoseMessage(world.Truth(t_ns, world_frame)));
     publish_clock(t_ns);
     if (await_command(t_ns, lockstep_timeout_s)) {
       v = command_twist;
