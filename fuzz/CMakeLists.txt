@@ -9,13 +9,42 @@ endif()
 set(DWELL_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz target runs as a test")
 
 # Coverage feedback for the libraries that take the input apart: the loaders
-# (dwell_scenario) and the CLI's budget file (dwell_cli). The layers below them
-# share one precompiled header (dwell_pch), which the flag would have to change
-# for every layer; they stay uninstrumented (the sanitizers still check them).
-# (dwell_scenario's own precompiled header is compiled with its flags.)
-foreach(target dwell_scenario dwell_cli)
-  target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
-endforeach()
+# (dwell_scenario) and the CLI's budget file (dwell_cli), compiled a second time
+# for the fuzz targets only, with libFuzzer's instrumentation
+# (-fsanitize=fuzzer-no-link). The tests keep the uninstrumented libraries:
+# linked into them, the instrumented copies' inline 8-bit counters (one byte per
+# edge, also in every Eigen accessor they instantiate) are shared by a sweep's
+# threads, and the cache line each sits in goes back and forth between the cores
+# (SweepHypothesis, two threads, 17 times slower; the comparison hooks of
+# -fsanitize=fuzzer-no-link made the rest about twice as slow). The layers below
+# them stay uninstrumented (the sanitizers still check them).
+function(dwell_fuzz_instrumented_copy lib)
+  cmake_parse_arguments(ARG "" "" "REPLACE" ${ARGN})  # REPLACE dependency by-dependency
+  get_target_property(sources ${lib} SOURCES)
+  get_target_property(dir ${lib} SOURCE_DIR)
+  list(TRANSFORM sources PREPEND "${dir}/" REGEX "^[^/]")
+  add_library(${lib}_fuzz STATIC ${sources})
+  # What the library's own files are compiled with, and what it hands on.
+  foreach(property COMPILE_DEFINITIONS COMPILE_OPTIONS INCLUDE_DIRECTORIES LINK_LIBRARIES
+                   INTERFACE_INCLUDE_DIRECTORIES INTERFACE_LINK_LIBRARIES)
+    get_target_property(value ${lib} ${property})
+    if(value)
+      if(ARG_REPLACE)
+        list(GET ARG_REPLACE 0 from)
+        list(GET ARG_REPLACE 1 to)
+        list(TRANSFORM value REPLACE "^${from}$" "${to}")
+      endif()
+      set_property(TARGET ${lib}_fuzz PROPERTY ${property} "${value}")
+    endif()
+  endforeach()
+  # Under the asan preset (Debug) -O0, a third less compile time: only the fuzz targets link these
+  # copies, and they parse (the fuzz preset's campaigns build them at its -O2).
+  target_compile_options(${lib}_fuzz PRIVATE -fsanitize=fuzzer-no-link $<$<CONFIG:Debug>:-O0>)
+  # Generated sources (the embedded scenarios and examples) come from the original's directory.
+  add_dependencies(${lib}_fuzz ${lib})
+endfunction()
+dwell_fuzz_instrumented_copy(dwell_scenario)
+dwell_fuzz_instrumented_copy(dwell_cli REPLACE dwell::scenario dwell_scenario_fuzz)
 
 function(dwell_add_fuzz_target name)
   cmake_parse_arguments(ARG "" "" "DEPENDS" ${ARGN})
@@ -38,6 +67,6 @@ function(dwell_add_fuzz_target name)
   endif()
 endfunction()
 
-dwell_add_fuzz_target(scenario DEPENDS dwell::scenario)
-dwell_add_fuzz_target(overrides DEPENDS dwell::scenario)
-dwell_add_fuzz_target(budget DEPENDS dwell_cli)
+dwell_add_fuzz_target(scenario DEPENDS dwell_scenario_fuzz)
+dwell_add_fuzz_target(overrides DEPENDS dwell_scenario_fuzz)
+dwell_add_fuzz_target(budget DEPENDS dwell_cli_fuzz)
