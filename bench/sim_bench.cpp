@@ -60,6 +60,17 @@ BENCHMARK_CAPTURE(BM_RunScenario, ch4_observer, std::string("ch4-observer"), Ove
 BENCHMARK_CAPTURE(BM_RunScenario, ch4_reset, std::string("ch4-reset"), Overrides{})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+// Chapter 2 at 1 kHz (issue 12: >= 1000 simulated s per s, read against ch3-sim of the same run)
+// and at ch2-sim's 10 kHz; chapter 5's learning relay at 100 Hz (issue 13).
+BENCHMARK_CAPTURE(BM_RunScenario, ch2_certified, std::string("ch2-certified"), Overrides{})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_RunScenario, ch2_sim, std::string("ch2-sim"), Overrides{})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_RunScenario, ch5_relay_learning, std::string("ch5-relay-learning"), Overrides{})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace dwell::scenario

@@ -1,5 +1,6 @@
-// Latency of one control tick, Supervisor::Step, for n = 3 (the ch3-sim and
-// ch4-observer supervisors), and the heap allocations made while stepping
+// Latency of one control tick, Supervisor::Step, for the designs of ch3-sim,
+// ch4-observer, ch2-certified (the unicycle) and ch5-relay-learning (the
+// learning relay), and the heap allocations made while stepping
 // (the real-time contract of DESIGN.md: Step never allocates; target well
 // under 1 us per tick).
 //
@@ -18,7 +19,9 @@
 // Allocations: counted with the tests' counter (tests/support/allocation_counter.hpp:
 // operator new / delete and, on glibc, malloc / calloc / realloc / memalign, since
 // Eigen's dynamic storage uses malloc). Counting is armed only inside the timed
-// loop; the counter "allocs" is the total over all iterations and must be 0. Not
+// loop, and what the Reset() between two passes of the recording allocates (the
+// relay builds a fresh learner state) is left out: the counter "allocs" is the
+// total over all Step() calls and must be 0. Not
 // available under AddressSanitizer (reported as -1).
 
 #include <benchmark/benchmark.h>
@@ -28,6 +31,7 @@
 #include <cstddef>
 #include <cstdlib>
 #include <ctime>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -65,10 +69,12 @@ Recording Record(const std::string& name) {
   return r;
 }
 
+/// The recording of a built-in scenario, made once.
 const Recording& Get(const std::string& name) {
-  static const Recording ch3 = Record("ch3-sim");
-  static const Recording ch4 = Record("ch4-observer");
-  return name == "ch3-sim" ? ch3 : ch4;
+  static std::map<std::string, Recording> recordings;
+  auto it = recordings.find(name);
+  if (it == recordings.end()) it = recordings.emplace(name, Record(name)).first;
+  return it->second;
 }
 
 double PerIteration(const benchmark::State& state, double total) {
@@ -85,19 +91,22 @@ void Finish(benchmark::State& state, const std::string& name, long allocations) 
 /// only); otherwise a measurement iff x_k ∈ F (the replay).
 void BM_SupervisorStep(benchmark::State& state, const std::string& name, bool measure_all) {
   const Recording& rec = Get(name);
-  Supervisor supervisor(rec.scenario.supervisor);
+  Supervisor supervisor = scenario::MakeSupervisor(rec.scenario);  // the scenario's own design
   const std::size_t length = rec.states.size();
-  Vec command = Vec::Zero(rec.scenario.dim);
+  Vec command = Vec::Zero(supervisor.input_dim());
   supervisor.Reset(0.0, rec.scenario.x_hat0);
   std::size_t k = 0;
   double measured = 0.0, excursions = 0.0;
   long allocations = -1;
+  long in_resets = 0;  // Reset may allocate (a relay's fresh learner state); Step must not
   {
     dwell::testing::AllocationCounter counter;
     for (auto _ : state) {
       if (k == length) {
         k = 0;
+        const long before = counter.count();
         supervisor.Reset(0.0, rec.scenario.x_hat0);
+        in_resets += counter.count() - before;
       }
       const Measurement& x = rec.states[k];
       const bool measure = measure_all || rec.inside[k] != 0;
@@ -108,7 +117,7 @@ void BM_SupervisorStep(benchmark::State& state, const std::string& name, bool me
       excursions += s.excursion_began ? 1.0 : 0.0;
       ++k;
     }
-    if (kAllocationCountingAvailable) allocations = counter.count();
+    if (kAllocationCountingAvailable) allocations = counter.count() - in_resets;
   }
   state.counters["measured_share"] = PerIteration(state, measured);
   // Excursions begun per 1000 ticks: shows the planner went round its cycle.
@@ -134,17 +143,20 @@ double ThreadCpuSeconds() {
 void BM_SupervisorStepByKind(benchmark::State& state, const std::string& name) {
   using Clock = std::chrono::steady_clock;
   const Recording& rec = Get(name);
-  Supervisor supervisor(rec.scenario.supervisor);
+  Supervisor supervisor = scenario::MakeSupervisor(rec.scenario);  // the scenario's own design
   const std::size_t length = rec.states.size();
-  Vec command = Vec::Zero(rec.scenario.dim);
+  Vec command = Vec::Zero(supervisor.input_dim());
   std::chrono::duration<double> wall_measured{0.0}, wall_unmeasured{0.0};
   double cpu_measured = 0.0, cpu_unmeasured = 0.0;
   double measured_ticks = 0.0, unmeasured_ticks = 0.0;
   long allocations = -1;
+  long in_resets = 0;  // Reset may allocate (a relay's fresh learner state); Step must not
   {
     dwell::testing::AllocationCounter counter;
     for (auto _ : state) {
+      const long before = counter.count();
       supervisor.Reset(0.0, rec.scenario.x_hat0);
+      in_resets += counter.count() - before;
       std::size_t k = 0;
       while (k < length) {
         const bool measure = rec.inside[k] != 0;
@@ -164,7 +176,7 @@ void BM_SupervisorStepByKind(benchmark::State& state, const std::string& name) {
         (measure ? measured_ticks : unmeasured_ticks) += ticks;
       }
     }
-    if (kAllocationCountingAvailable) allocations = counter.count();
+    if (kAllocationCountingAvailable) allocations = counter.count() - in_resets;
   }
   const auto per = [](double total, double ticks) { return ticks > 0.0 ? total / ticks : 0.0; };
   state.counters["measured_tick"] = per(cpu_measured, measured_ticks);
@@ -181,6 +193,13 @@ BENCHMARK_CAPTURE(BM_SupervisorStepByKind, ch3_sim, std::string("ch3-sim"))->Uni
 BENCHMARK_CAPTURE(BM_SupervisorStep, ch4_observer_replay, std::string("ch4-observer"), false);
 BENCHMARK_CAPTURE(BM_SupervisorStep, ch4_observer_measured_every_tick, std::string("ch4-observer"), true);
 BENCHMARK_CAPTURE(BM_SupervisorStepByKind, ch4_observer, std::string("ch4-observer"))->Unit(benchmark::kMillisecond);
+// Chapter 2's unicycle design (issue 12: step median <= 300 ns) and chapter 5's
+// learning relay (issue 13: <= 3 us), each on its own scenario's recording.
+BENCHMARK_CAPTURE(BM_SupervisorStep, ch2_certified_replay, std::string("ch2-certified"), false);
+BENCHMARK_CAPTURE(BM_SupervisorStepByKind, ch2_certified, std::string("ch2-certified"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SupervisorStep, ch5_relay_learning_replay, std::string("ch5-relay-learning"), false);
+BENCHMARK_CAPTURE(BM_SupervisorStepByKind, ch5_relay_learning, std::string("ch5-relay-learning"))
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace dwell::supervisor
