@@ -1,4 +1,4 @@
-// A tiny driver for bench/callgrind_tick.sh: steps a ch3-sim supervisor N
+// A tiny driver for bench/callgrind_tick.sh: steps a scenario's supervisor N
 // times over a recorded closed loop, so that instructions per
 // Supervisor::Step can be read off callgrind as a difference of two runs
 // (everything before the loop is the same in both and cancels).
@@ -64,9 +64,9 @@ int main(int argc, char** argv) {
   std::size_t first_exit = 0;
   while (first_exit < inside.size() && inside[first_exit]) ++first_exit;
 
-  supervisor::Supervisor sup(s.supervisor);
+  supervisor::Supervisor sup = scenario::MakeSupervisor(s);  // the scenario's own design
   sup.Reset(0.0, s.x_hat0);
-  Vec command = Vec::Zero(s.dim);
+  Vec command = Vec::Zero(sup.input_dim());
   double checksum = 0.0;
   long measured = 0;
   std::size_t k = 0;
