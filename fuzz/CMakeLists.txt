@@ -15,11 +15,10 @@ set(DWELL_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz target runs as a test"
 # linked into them, the instrumented copies' inline 8-bit counters (one byte per
 # edge, also in every Eigen accessor they instantiate) are shared by a sweep's
 # threads, and the cache line each sits in goes back and forth between the cores
-# (SweepHypothesis, two threads, 17 times slower; the comparison hooks of
-# -fsanitize=fuzzer-no-link made the rest about twice as slow). The layers below
-# them stay uninstrumented (the sanitizers still check them).
+# (SweepHypothesis, two threads, 17 times slower). The layers below them stay
+# uninstrumented (the sanitizers still check them).
 function(dwell_fuzz_instrumented_copy lib)
-  cmake_parse_arguments(ARG "" "" "REPLACE" ${ARGN})  # REPLACE dependency by-dependency
+  cmake_parse_arguments(ARG "" "" "REPLACE" ${ARGN})  # REPLACE <old> <new>: link <new> where `lib` links <old>
   get_target_property(sources ${lib} SOURCES)
   get_target_property(dir ${lib} SOURCE_DIR)
   list(TRANSFORM sources PREPEND "${dir}/" REGEX "^[^/]")
