@@ -22,6 +22,7 @@ pybind11_add_module(_dwell MODULE NO_EXTRAS
   src/theory.cpp
   src/models.cpp
   src/regions.cpp
+  src/learning.cpp
   src/estimation.cpp
   src/control.cpp
   src/planning.cpp
@@ -30,7 +31,7 @@ pybind11_add_module(_dwell MODULE NO_EXTRAS
   src/scenario.cpp
   src/sweep.cpp)
 target_include_directories(_dwell PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(_dwell PRIVATE dwell::scenario dwell::sim dwell::supervisor dwell::planning dwell::control
+target_link_libraries(_dwell PRIVATE dwell::scenario dwell::sim dwell::supervisor dwell::learning dwell::planning dwell::control
                                      dwell::estimation dwell::regions dwell::models dwell::theory
                                      nlohmann_json::nlohmann_json)
 target_compile_definitions(_dwell PRIVATE DWELL_VERSION="${PROJECT_VERSION}")

@@ -50,6 +50,7 @@ from ._sweep import SweepResult, SweepSpec, make_spec, sweep
 theory = _dwell.theory
 models = _dwell.models
 regions = _dwell.regions
+learning = _dwell.learning
 estimation = _dwell.estimation
 control = _dwell.control
 planning = _dwell.planning
@@ -69,6 +70,7 @@ __all__ = [
     "control",
     "estimation",
     "load",
+    "learning",
     "make_spec",
     "models",
     "parse",

@@ -17,6 +17,7 @@
 #include <pybind11/stl.h>
 
 #include <initializer_list>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -165,6 +166,7 @@ inline void RequireDim(const char* what, const Vec& v, int dim, const char* whos
 void InitTheory(py::module_& m);
 void InitModels(py::module_& m);
 void InitRegions(py::module_& m);
+void InitLearning(py::module_& m);
 void InitEstimation(py::module_& m);
 void InitControl(py::module_& m);
 void InitPlanning(py::module_& m);

@@ -1,5 +1,5 @@
 /// The `_dwell` extension module: one submodule per layer of include/dwell/
-/// (theory, models, regions, estimation, control, planning, supervisor, sim,
+/// (theory, models, regions, learning, estimation, control, planning, supervisor, sim,
 /// scenario, sweep), each bound in the file of the same name. The Python
 /// package `dwell` (python/dwell/) re-exports it with a friendlier surface.
 ///
@@ -49,6 +49,7 @@ PYBIND11_MODULE(_dwell, m) {
   auto theory = m.def_submodule("theory", "Dwell-time conditions (include/dwell/theory/): one function per theorem.");
   auto models = m.def_submodule("models", "Drifts f(x, t) of x' = f(x, t) + v + d (3-1) (include/dwell/models/).");
   auto regions = m.def_submodule("regions", "Feedback regions F (include/dwell/regions/).");
+  auto learning = m.def_submodule("learning", "The relay's network and integral concurrent learning (include/dwell/learning/).");
   auto estimation = m.def_submodule("estimation", "Observer, predictor and reset map (include/dwell/estimation/).");
   auto control = m.def_submodule("control", "Tracking controllers (3-10), (4-17) (include/dwell/control/).");
   auto planning = m.def_submodule("planning", "Paths and switching trajectories (include/dwell/planning/).");
@@ -59,6 +60,7 @@ PYBIND11_MODULE(_dwell, m) {
   dwell::python::InitTheory(theory);
   dwell::python::InitModels(models);
   dwell::python::InitRegions(regions);
+  dwell::python::InitLearning(learning);
   dwell::python::InitEstimation(estimation);
   dwell::python::InitControl(control);
   dwell::python::InitPlanning(planning);
@@ -70,8 +72,8 @@ PYBIND11_MODULE(_dwell, m) {
   // `import _dwell.sweep` and pickling of the submodules' types find them by
   // their dotted names (def_submodule does not register them).
   py::dict modules = py::module_::import("sys").attr("modules");
-  for (const py::module_* sub : {&theory, &models, &regions, &estimation, &control, &planning, &supervisor, &sim,
-                                 &scenario, &sweep}) {
+  for (const py::module_* sub : {&theory, &models, &regions, &learning, &estimation, &control, &planning,
+                                 &supervisor, &sim, &scenario, &sweep}) {
     modules[sub->attr("__name__")] = *sub;  // "_dwell.theory", ...
   }
 }

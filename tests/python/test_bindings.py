@@ -464,9 +464,13 @@ def step_like_the_simulator(sup, result, region, ticks):
     return np.array(commands).T, statuses
 
 
-@pytest.mark.parametrize("name, seconds", [("ch3-sim", 5.0), ("ch4-reset", 10.0)])
-def test_hand_stepped_supervisor_reproduces_the_simulated_commands(name, seconds):
-    result = api.run(name, duration_s=seconds)
+@pytest.mark.parametrize("name, overrides, seconds", [
+    ("ch3-sim", [], 5.0),
+    ("ch4-reset", [], 10.0),
+    ("ch5-relay-learning", ["output.record_every=1"], 30.0),  # the learning relay (issue 13), every tick recorded
+])
+def test_hand_stepped_supervisor_reproduces_the_simulated_commands(name, overrides, seconds):
+    result = api.run(name, overrides, duration_s=seconds)
     sup = result.scenario.make_supervisor()  # reset to (0, x_hat0)
     ticks = len(result)
     commands, statuses = step_like_the_simulator(sup, result, result.scenario.region, ticks)
