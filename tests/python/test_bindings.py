@@ -44,8 +44,8 @@ def run_cli(*args: str) -> subprocess.CompletedProcess:
 def test_module_mirrors_the_layers_and_submodules_import():
     import importlib
 
-    for layer in ("theory", "models", "regions", "estimation", "control", "planning", "supervisor", "sim",
-                  "scenario", "sweep"):
+    for layer in ("theory", "models", "regions", "learning", "estimation", "control", "planning", "supervisor",
+                  "sim", "scenario", "sweep"):
         assert importlib.import_module(f"_dwell.{layer}") is getattr(_dwell, layer)
         if layer != "sweep":  # dwell.sweep is the function (dwell._sweep), _dwell.sweep the bindings
             assert getattr(api, layer) is getattr(_dwell, layer)
