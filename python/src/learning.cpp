@@ -144,7 +144,7 @@ void InitLearning(py::module_& m) {
           [](const Network& n, const std::optional<Array>& initial) {
             return initial ? n.MakeState(MatrixOf(*initial, "initial_weights")) : n.MakeState();
           },
-          "initial_weights"_a = py::none(), "W_hat = 0, or the given (L+1) x n weights (projected into the ball).")
+          "initial_weights"_a = py::none(), "W_hat = 0, or the given (L+1) x n weights (finite, ||W||_F <= W_bar).")
       .def(
           "estimate",
           [](const Network& n, const NetworkState& s, const Vec& x) {
