@@ -36,8 +36,8 @@ function(dwell_fuzz_instrumented_copy lib)
       set_property(TARGET ${lib}_fuzz PROPERTY ${property} "${value}")
     endif()
   endforeach()
-  # Under the asan preset (Debug) -O0, a third less compile time: only the fuzz targets link these
-  # copies, and they parse (the fuzz preset's campaigns build them at its -O2).
+  # In a Debug tree -O0, a third less compile time: only the fuzz targets link these copies, and
+  # they parse (the fuzz preset builds them at its -O2).
   target_compile_options(${lib}_fuzz PRIVATE -fsanitize=fuzzer-no-link $<$<CONFIG:Debug>:-O0>)
   # Generated sources (the embedded scenarios and examples) come from the original's directory.
   add_dependencies(${lib}_fuzz ${lib})

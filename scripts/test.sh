@@ -1,7 +1,6 @@
 #!/usr/bin/env bash
 # Runs every test: installs dependencies, builds the release preset (with the
-# ROS 1 nodes of ros/) and runs its tests (with closed loops over a ROS master on 127.0.0.1), then does the same under AddressSanitizer + UBSan (clang;
-# with the libFuzzer targets of fuzz/, each fuzzing for 30 s), then runs the
+# ROS 1 nodes of ros/) and runs its tests (with closed loops over a ROS master on 127.0.0.1), then does the same under AddressSanitizer + UBSan, then runs the
 # Python tests (tests/python, Debian's python3-pytest) against the release
 # binary.
 # Usage: bash scripts/test.sh
