@@ -3,8 +3,9 @@ add_library(dwell_cli STATIC cli.cpp budget_command.cpp run_command.cpp sweep_co
             export_command.cpp child_process.cpp)
 target_include_directories(dwell_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dwell_cli PUBLIC dwell::theory dwell::scenario CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json yaml-cpp)
-# The preset's flags here too (no -O0 under the sanitizers): the linker may keep
-# this library's copy of a template the closed loop runs (src/scenario/CMakeLists.txt).
+# The CLI's own code at -O0 under the sanitizers (the asan preset): it parses and
+# formats; what it runs is in the layer libraries, built with the preset's flags.
+target_compile_options(dwell_cli PRIVATE $<$<CONFIG:Debug>:-O0>)
 target_compile_definitions(dwell_cli PRIVATE DWELL_VERSION="${PROJECT_VERSION}")
 target_compile_definitions(dwell_cli PRIVATE DWELL_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")  # dwell report: python/dwell/report
 # The installed package, from the installed executable's directory (whatever --prefix the install is given).

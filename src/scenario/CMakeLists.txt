@@ -17,11 +17,11 @@ dwell_add_layer(scenario
   SOURCES yaml_reader.cpp output_directory.cpp scenario.cpp chapter2_scenario.cpp chapter5_scenario.cpp sweep_text.cpp sweep_spec.cpp sweep_table.cpp sweep_journal.cpp sweep.cpp visibility_check.cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp
   DEPENDS dwell::sim dwell::supervisor dwell::learning dwell::planning dwell::regions dwell::models yaml-cpp fmt::fmt nlohmann_json::nlohmann_json
   PRECOMPILE ${PROJECT_SOURCE_DIR}/src/precompiled/scenario.hpp)
-# No -O0 of its own under the sanitizers (the asan preset), though the loaders
-# only parse, check and write: this layer instantiates the same templates as
-# the loops of the layers below (odeint's steppers, Eigen's accessors), the
-# linker keeps the first copy of each, and the tests link this layer first, so
-# its -O0 copies ran every closed loop (SweepHypothesis 85 s against 8.5 s).
+# The loaders' and the sweep runner's own code at -O0 under the sanitizers (the
+# asan preset), as the CLI's: they parse, check and write, and the loops they
+# start are in the layer libraries, built with the preset's flags. (-O0 compiles
+# chapter5_scenario.cpp in 24 s against 34 s at -O1 with ASan and UBSan.)
+target_compile_options(dwell_scenario PRIVATE $<$<CONFIG:Debug>:-O0>)
 # Not under Debug (the asan preset): measured there at -O0, the layer's own
 # precompiled header cost more than it saved (110 s of compile CPU before, 121 s with it).
 if(CMAKE_BUILD_TYPE STREQUAL "Debug")
