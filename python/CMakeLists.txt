@@ -43,10 +43,16 @@ target_compile_options(_dwell PRIVATE $<$<CONFIG:Release>:-O1>)
 # nlohmann/json, Eigen through dwell/math/vector.hpp) and most include fields.hpp:
 # parsed once, as a precompiled header (7 s of each file's 20 s of compile time).
 target_precompile_headers(_dwell PRIVATE src/common.hpp src/fields.hpp)
+# Compiled four binding files to a translation unit: the pybind11 machinery they
+# share is instantiated once per unit, not per file (154 s of compile CPU for
+# the twelve files one by one, 98 s in three units). Names at namespace scope
+# are therefore unique across the files (kLearningWhose, not kWhose).
 set_target_properties(_dwell PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python
   CXX_VISIBILITY_PRESET hidden
-  VISIBILITY_INLINES_HIDDEN ON)
+  VISIBILITY_INLINES_HIDDEN ON
+  UNITY_BUILD ON
+  UNITY_BUILD_BATCH_SIZE 4)
 
 # cmake --install: the package and the module side by side (DWELL_INSTALL_PYTHONDIR).
 install(TARGETS _dwell LIBRARY DESTINATION ${DWELL_INSTALL_PYTHONDIR})

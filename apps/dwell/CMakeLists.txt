@@ -12,10 +12,11 @@ target_compile_definitions(dwell_cli PRIVATE DWELL_PYTHON_DIR="${PROJECT_SOURCE_
 file(RELATIVE_PATH dwell_python_from_bin "/prefix/${CMAKE_INSTALL_BINDIR}" "/prefix/${DWELL_INSTALL_PYTHONDIR}")
 target_compile_definitions(dwell_cli PRIVATE DWELL_INSTALLED_PYTHON_DIR="${dwell_python_from_bin}")
 
-# No precompiled header here: measured, one of CLI11, nlohmann/json, yaml-cpp
-# and the layers' headers (10 s to build) saved 1 to 2 s in each of the five
-# command files and cost main.cpp and budget_examples.cpp more than that
-# (CLI11's namespace-scope validators are constructed in every file that sees it).
+# No precompiled header here but one translation unit for dwell_cli's files
+# (src/scenario/CMakeLists.txt has the measurement): CLI11, nlohmann/json,
+# yaml-cpp and the layers' headers parsed once, and CLI11's namespace-scope
+# validators constructed once, not in every file that sees them.
+set_target_properties(dwell_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 
 add_executable(dwell main.cpp)
 target_link_libraries(dwell PRIVATE dwell_cli)

@@ -14,7 +14,7 @@ namespace dwell::python {
 using namespace pybind11::literals;
 namespace {
 
-constexpr const char* kWhose = "the network";
+constexpr const char* kLearningWhose = "the network";
 
 // Matrices and vectors larger than a state (W_hat, sigma, A, Gamma) as numpy arrays: common.hpp's casters
 // are for Vec and Mat only, and pybind11/eigen.h is not used in the module.
@@ -52,9 +52,9 @@ Eigen::VectorXd VectorOf(const Array& a, const char* what) {
 
 void RequireInputs(const learning::Learner& l, const Vec& x_r, const Vec& e_r, const Vec& control) {
   const int n = l.network().state_dim();
-  RequireDim("x_r", x_r, n, kWhose);
-  RequireDim("e_r", e_r, n, kWhose);
-  RequireDim("control_since_last", control, n, kWhose);
+  RequireDim("x_r", x_r, n, kLearningWhose);
+  RequireDim("e_r", e_r, n, kLearningWhose);
+  RequireDim("control_since_last", control, n, kLearningWhose);
 }
 
 }  // namespace
@@ -91,7 +91,7 @@ void InitLearning(py::module_& m) {
       .def(
           "evaluate",
           [](const TanhBasis& b, const Vec& x) {
-            RequireDim("x", x, b.input_dim(), kWhose);
+            RequireDim("x", x, b.input_dim(), kLearningWhose);
             BasisVec out;
             b.Evaluate(x, out);
             return ToArray(out);
@@ -148,7 +148,7 @@ void InitLearning(py::module_& m) {
       .def(
           "estimate",
           [](const Network& n, const NetworkState& s, const Vec& x) {
-            RequireDim("x", x, n.state_dim(), kWhose);
+            RequireDim("x", x, n.state_dim(), kLearningWhose);
             Vec f_hat;
             n.Estimate(s, x, f_hat);
             return f_hat;
@@ -212,8 +212,8 @@ void InitLearning(py::module_& m) {
           "record",
           [](const HistoryStack& h, HistoryStackState& state, double t_s, const Vec& x, const Array& sigma_array,
              bool measured_in_F, const Vec& control_since_last) {
-            RequireDim("x", x, h.state_dim(), kWhose);
-            RequireDim("control_since_last", control_since_last, h.state_dim(), kWhose);
+            RequireDim("x", x, h.state_dim(), kLearningWhose);
+            RequireDim("control_since_last", control_since_last, h.state_dim(), kLearningWhose);
             const Eigen::VectorXd sigma = VectorOf(sigma_array, "sigma");
             if (sigma.size() != h.basis_size()) throw py::value_error("sigma: expected basis_size entries");
             return h.Record(state, t_s, x, BasisVec(sigma), measured_in_F, control_since_last);

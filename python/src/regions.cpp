@@ -23,7 +23,7 @@ namespace dwell::python {
 
 using namespace pybind11::literals;
 
-constexpr const char* kWhose = "region's";
+constexpr const char* kRegionsWhose = "region's";
 
 void InitRegions(py::module_& m) {
   using namespace dwell::regions;
@@ -43,7 +43,7 @@ void InitRegions(py::module_& m) {
       .def(
           "witness",
           [](const Region& r, const Vec& x) {
-            RequireDim("x", x, r.dim(), kWhose);
+            RequireDim("x", x, r.dim(), kRegionsWhose);
             return r.Witness(x);
           },
           "x"_a, "Continuous witness w(x) (a signed distance where cheap).")
@@ -52,7 +52,7 @@ void InitRegions(py::module_& m) {
       .def(
           "contains",
           [](const Region& r, const Vec& x) {
-            RequireDim("x", x, r.dim(), kWhose);
+            RequireDim("x", x, r.dim(), kRegionsWhose);
             return r.Contains(x);
           },
           "x"_a, "x in F iff witness(x) <= 0 (F is closed).")
@@ -66,9 +66,9 @@ void InitRegions(py::module_& m) {
       .def(
           "project_to_boundary",
           [](const ShapedRegion& r, const Vec& x, const std::optional<Vec>& x_dot) {
-            RequireDim("x", x, r.dim(), kWhose);
+            RequireDim("x", x, r.dim(), kRegionsWhose);
             const Vec v = x_dot ? *x_dot : Vec::Zero(r.dim());
-            RequireDim("x_dot", v, r.dim(), kWhose);
+            RequireDim("x_dot", v, r.dim(), kRegionsWhose);
             Vec x_b(r.dim()), x_b_dot(r.dim());
             r.ProjectToBoundary(x, v, x_b, x_b_dot);
             return std::make_tuple(x_b, x_b_dot);
@@ -78,9 +78,9 @@ void InitRegions(py::module_& m) {
       .def(
           "cushion",
           [](const ShapedRegion& r, const Vec& x_b, const std::optional<Vec>& x_b_dot, double depth) {
-            RequireDim("x_b", x_b, r.dim(), kWhose);
+            RequireDim("x_b", x_b, r.dim(), kRegionsWhose);
             const Vec v = x_b_dot ? *x_b_dot : Vec::Zero(r.dim());
-            RequireDim("x_b_dot", v, r.dim(), kWhose);
+            RequireDim("x_b_dot", v, r.dim(), kRegionsWhose);
             Vec x_eps(r.dim()), x_eps_dot(r.dim());
             r.Cushion(x_b, v, depth, x_eps, x_eps_dot);
             return std::make_tuple(x_eps, x_eps_dot);
@@ -146,7 +146,7 @@ void InitRegions(py::module_& m) {
       .def(
           "bearing_error",
           [](const FieldOfViewRegion& r, const Vec& q) {
-            RequireDim("q", q, 3, kWhose);
+            RequireDim("q", q, 3, kRegionsWhose);
             return r.BearingError(q);
           },
           "q"_a, "Angle in [0, pi] between the landmark's bearing and the camera axis theta + theta_cam (rad).");
@@ -158,7 +158,7 @@ void InitRegions(py::module_& m) {
     return out;
   };
   const auto deepest_member = [](const auto& u, const Vec& x) {
-    RequireDim("x", x, u.dim(), kWhose);
+    RequireDim("x", x, u.dim(), kRegionsWhose);
     return u.DeepestMember(x);
   };
 

@@ -20,7 +20,7 @@ namespace dwell::python {
 
 using namespace pybind11::literals;
 
-constexpr const char* kWhose = "supervisor's";
+constexpr const char* kSupervisorWhose = "supervisor's";
 
 void InitSupervisor(py::module_& m) {
   using namespace dwell::supervisor;
@@ -198,7 +198,7 @@ void InitSupervisor(py::module_& m) {
       .def(
           "reset",
           [](Supervisor& s, double t0, const Vec& x_hat0) {
-            RequireDim("x_hat0", x_hat0, s.dim(), kWhose);
+            RequireDim("x_hat0", x_hat0, s.dim(), kSupervisorWhose);
             s.Reset(t0, x_hat0);
           },
           "t0"_a, "x_hat0"_a, "Start at t0 with estimate x_hat0, inside F (Assumption 3.2).")
@@ -212,9 +212,9 @@ void InitSupervisor(py::module_& m) {
               } else {
                 y = Measurement{t, measurement.cast<Vec>()};
               }
-              RequireDim("measurement", y->state, s.dim(), kWhose);
+              RequireDim("measurement", y->state, s.dim(), kSupervisorWhose);
             }
-            if (odometry) RequireDim("odometry", *odometry, s.dim(), kWhose);
+            if (odometry) RequireDim("odometry", *odometry, s.dim(), kSupervisorWhose);
             Vec command(s.dim());
             return Status(s.Step(t, y ? &*y : nullptr, odometry ? &*odometry : nullptr, command));
           },
