@@ -1,10 +1,14 @@
 // Learning per tick (learning/learner.hpp): σ, the history stack's Record and
 // the RK4 step of (5-29), at L = 16 neurons and a stack of N = 20 windows
-// (full, so a closing window costs N eigen solves of 17 x 17).
+// (full, so a closing window is tried against the N stored ones).
 //  - BM_LearningTickNoStackEvent: a tick inside an open window (case 3);
-//  - BM_LearningTickWithStackEvent: every tick closes a window of one tick and
-//    tries it against the 20 stored ones (the singular value maximising
-//    replacement), then steps (5-29).
+//  - BM_LearningTickWithStackEvent: the tick that closes a window of 0.1 s (ten
+//    ticks) against a full, excited stack of such windows, then steps (5-29);
+//    the nine ticks between are not timed;
+//  - BM_LearningTickWithStackEventDegenerate: every tick closes a window of one
+//    tick against a stack of one-tick windows that never gets excited: every
+//    candidate ties with λ_min = 0, so the Cholesky screen of the replacement
+//    rule skips none and all N are eigen-solved (the worst case).
 // Targets (issue 13): <= 2 us without a stack event, <= 50 us with one, 0 allocations.
 
 #include <benchmark/benchmark.h>
@@ -55,10 +59,40 @@ void BM_LearningTickNoStackEvent(benchmark::State& bench) {
     t += kTick;
   }
   bench.counters["stack_count"] = state.stack.count;
+  bench.counters["excited"] = state.stack.excited;
 }
 BENCHMARK(BM_LearningTickNoStackEvent);
 
 void BM_LearningTickWithStackEvent(benchmark::State& bench) {
+  const Learner learner = MakeLearner(0.1);
+  double t = 0.0;
+  LearnerState state = Warm(learner, 3000, t);
+  Vec x(3), e(3), v(3);
+  const long windows_before = state.stack.windows_closed;
+  for (auto _ : bench) {
+    bench.PauseTiming();
+    const long closed = state.stack.windows_closed;
+    while (true) {  // up to the tick before the next window closes
+      LearnerState probe = state;
+      Sample(t, x, e, v);
+      learner.Step(probe, t, kTick, x, true, e, v);
+      if (probe.stack.windows_closed != closed) break;
+      state = probe;
+      t += kTick;
+    }
+    bench.ResumeTiming();
+    Sample(t, x, e, v);
+    const LearningStatus st = learner.Step(state, t, kTick, x, true, e, v);
+    benchmark::DoNotOptimize(st);
+    t += kTick;
+  }
+  bench.counters["windows"] = static_cast<double>(state.stack.windows_closed - windows_before);
+  bench.counters["replacements"] = static_cast<double>(state.stack.replacements);
+  bench.counters["excited"] = state.stack.excited;
+}
+BENCHMARK(BM_LearningTickWithStackEvent);
+
+void BM_LearningTickWithStackEventDegenerate(benchmark::State& bench) {
   const Learner learner = MakeLearner(kTick);  // a window closes at every tick
   double t = 0.0;
   LearnerState state = Warm(learner, 600, t);
@@ -71,8 +105,9 @@ void BM_LearningTickWithStackEvent(benchmark::State& bench) {
   }
   bench.counters["replacements"] = static_cast<double>(state.stack.replacements);
   bench.counters["stack_count"] = state.stack.count;
+  bench.counters["excited"] = state.stack.excited;
 }
-BENCHMARK(BM_LearningTickWithStackEvent);
+BENCHMARK(BM_LearningTickWithStackEventDegenerate);
 
 }  // namespace
 }  // namespace dwell::learning

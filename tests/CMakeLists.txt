@@ -3,17 +3,18 @@ find_package(GTest REQUIRED)
 find_package(rapidcheck CONFIG QUIET)
 include(GoogleTest)
 
-# The tests' own code at -O0 in every preset, without debug information under
-# the sanitizers (the asan preset): what a test checks runs in the libraries,
-# built with the preset's flags, and the optimiser's time on the test code is
-# most of a test file's compile time (tests/scenario/sweep_test.cpp without its
-# precompiled header: 19.9 s at -O1 against 13.2 s at -O0 in release; 29.5 s at
-# -O1 -g1 against 14.7 s at -O0 -g0 with AddressSanitizer). An ASan report in
-# test code still names the function; in the libraries it has file and line.
-# Under the sanitizers the test code is instrumented by AddressSanitizer only
+# The tests' own code at -O1 in release (a third less compile time than -O3),
+# and at -O0 without debug information under the sanitizers (the asan preset),
+# where instrumenting optimised code costs most: what a test checks runs in the
+# libraries, built with the preset's flags. Measured on a fresh clone: -O0 -g0
+# took the asan build from 543 s to 385 s (with the unity builds of the scenario
+# layer and the CLI); in release, -O0 cost more test time and more compile time
+# (with the precompiled header) than it saved. An ASan report in test code still
+# names the function; in the libraries it has file and line. Under the
+# sanitizers the test code is instrumented by AddressSanitizer only
 # (DWELL_ADDRESS_SANITIZER_ONLY, cmake/DwellOptions.cmake): UBSan checks the
 # libraries and the CLI, the code under test.
-set(DWELL_TEST_OPT -O0 $<$<CONFIG:Debug>:-g0>)
+set(DWELL_TEST_OPT $<$<CONFIG:Release>:-O1> $<$<CONFIG:Debug>:-O0 -g0>)
 
 # The precompiled header every test reuses (support/precompiled.hpp). REUSE_FROM
 # needs the same flags: the tests' (DWELL_TEST_OPT, dwell_options, GoogleTest's
@@ -24,21 +25,30 @@ target_compile_options(dwell_test_pch PRIVATE ${DWELL_TEST_OPT})
 set_target_properties(dwell_test_pch PROPERTIES DWELL_ADDRESS_SANITIZER_ONLY ON)
 target_precompile_headers(dwell_test_pch PRIVATE support/precompiled.hpp)
 
-# dwell_add_test(<name> SOURCES ... DEPENDS ...): a GoogleTest executable whose
-# cases are registered with CTest one by one (the whole executable as one test
-# under the sanitizers).
+# dwell_add_test(<name> [OPTIMIZED] SOURCES ... DEPENDS ...): a GoogleTest
+# executable whose cases are registered with CTest one by one (the whole
+# executable as one test under the sanitizers). OPTIMIZED: under the sanitizers
+# the test's own code at -O1, without the precompiled header (built at -O0,
+# which GCC then refuses): for a test that integrates or samples in its own
+# code, where -O0 costs more test time than it saves compile time
+# (control_unicycle_stiffness_test 13 s at -O1, 70 s at -O0; region_laws_test
+# over 5 minutes at -O0).
 function(dwell_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "OPTIMIZED" "" "SOURCES;DEPENDS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} GTest::gtest GTest::gtest_main dwell_options)
   # The test's own code at DWELL_TEST_OPT. Without -ffast-math and with
   # -ffp-contract=off the optimisation level does not change a floating-point
   # result, so an inline library function compiled here computes the same bits
   # as in the libraries (golden_test holds it).
-  target_compile_options(${name} PRIVATE ${DWELL_TEST_OPT} -Winvalid-pch)
   set_target_properties(${name} PROPERTIES DWELL_ADDRESS_SANITIZER_ONLY ON)
-  target_link_libraries(${name} PRIVATE dwell::math)  # the definitions the precompiled header was built with
-  target_precompile_headers(${name} REUSE_FROM dwell_test_pch)
+  if(ARG_OPTIMIZED AND CMAKE_BUILD_TYPE STREQUAL "Debug")
+    target_compile_options(${name} PRIVATE -O1 -g0)
+  else()
+    target_compile_options(${name} PRIVATE ${DWELL_TEST_OPT} -Winvalid-pch)
+    target_link_libraries(${name} PRIVATE dwell::math)  # the definitions the precompiled header was built with
+    target_precompile_headers(${name} REUSE_FROM dwell_test_pch)
+  endif()
   # Under the sanitizers each executable is one CTest test, its cases in one
   # process: a process of an instrumented binary takes about 0.1 s to start and
   # end, which made 960 of the 1 165 cases (108 s of the asan preset's test time).

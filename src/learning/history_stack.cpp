@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -17,6 +18,10 @@ constexpr const char* kWhere = "integral concurrent learning history stack (5-29
 /// A window closes once t − t_open >= Δt, within this relative tolerance (ticks
 /// of Δt / k accumulate rounding in t).
 constexpr double kWindowTolerance = 1e-9;
+
+/// η / tr C of the replacement rule's Cholesky screen (Insert): C ⪰ 0, so
+/// ‖C‖ <= tr C, and the two methods' rounding is a few L ε ‖C‖ < 10⁻¹³ tr C.
+constexpr double kScreenMargin = 1e-12;
 
 bool AllFinite(const BasisVec& v) {
   bool finite = true;
@@ -158,13 +163,23 @@ StackEvent HistoryStack::Insert(HistoryStackState& s, double t_s, const BasisVec
     event = StackEvent::kAdded;
   } else {
     // Chowdhary & Johnson (2011): try the new window in place of each stored one.
+    // A candidate C wins only if λ_min(C) > best. A Cholesky factorisation of
+    // C − (best − η) I, a fraction of an eigen-solve's cost, fails only if
+    // λ_min(C) <= best − η up to its rounding (a few L ε tr C), and η = 10⁻¹² tr C
+    // is far above that and the eigen solver's: such a candidate would have lost
+    // to `best` anyway and is skipped. The choice and the stored λ_min are those
+    // of solving every candidate.
     GramMat candidate(p, p);
+    Eigen::LLT<GramMat> cholesky(p);
     double best = s.lambda_min;
     int best_index = -1;
     for (int l = 0; l < capacity_; ++l) {
       const BasisVec& old = s.Y[static_cast<std::size_t>(l)];
       for (Eigen::Index c = 0; c < p; ++c)
         for (Eigen::Index r = 0; r < p; ++r) candidate(r, c) = s.A(r, c) - old[r] * old[c] + Y[r] * Y[c];
+      const double eta = kScreenMargin * candidate.trace();
+      cholesky.compute(candidate - (best - eta) * GramMat::Identity(p, p));
+      if (cholesky.info() != Eigen::Success) continue;  // λ_min(C) < best: cannot win
       const double lambda = MinEigenvalue(candidate);
       if (lambda > best) {
         best = lambda;

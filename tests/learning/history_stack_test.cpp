@@ -176,6 +176,67 @@ TEST(HistoryStack, ReplacementNeverLowersLambdaMinAndPicksTheBest) {
   EXPECT_GT(rejections, 20);
 }
 
+/// Chowdhary & Johnson's rule without the Cholesky screen: every candidate's λ_min by the eigen
+/// solver, the largest above the current one wins (-1: dropped). Insert's arithmetic.
+int UnscreenedChoice(const HistoryStackState& s, const BasisVec& Y, double& best) {
+  const Eigen::Index p = s.A.rows();
+  GramMat candidate(p, p);
+  best = s.lambda_min;
+  int best_index = -1;
+  for (int l = 0; l < s.count; ++l) {
+    const BasisVec& old = s.Y[static_cast<std::size_t>(l)];
+    for (Eigen::Index c = 0; c < p; ++c)
+      for (Eigen::Index r = 0; r < p; ++r) candidate(r, c) = s.A(r, c) - old[r] * old[c] + Y[r] * Y[c];
+    const double lambda = HistoryStack::MinEigenvalue(candidate);
+    if (lambda > best) {
+      best = lambda;
+      best_index = l;
+    }
+  }
+  return best_index;
+}
+
+// The Cholesky screen of the replacement rule changes nothing: at the benchmark's size (L = 16,
+// N = 20), from a degenerate stack to an excited one, every replacement and drop, and every stored
+// λ_min, is bit for bit that of solving every candidate.
+TEST(HistoryStack, TheCholeskyScreenKeepsEveryChoiceOfTheUnscreenedRule) {
+  const int p = 17, n = 3;
+  const HistoryStack stack(p, n, {.capacity = 20, .window_s = 0.1, .excitation_threshold = 1e-9});
+  HistoryStackState s = stack.MakeState();
+  boost::random::mt19937_64 rng(7);
+  boost::random::uniform_real_distribution<double> u(-1.0, 1.0);
+  long replaced = 0, dropped = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const double t = 0.01 * k;
+    BasisVec sigma(p);
+    for (int i = 0; i < p - 1; ++i) sigma[i] = std::tanh(std::sin((0.3 + 0.1 * i) * t) + 0.3 * u(rng));
+    sigma[p - 1] = 1.0;
+    Vec x(n), v(n);
+    x << u(rng), u(rng), u(rng);
+    v << u(rng), u(rng), u(rng);
+    const HistoryStackState before = s;
+    const StackEvent e = stack.Record(s, t, x, sigma, true, v);
+    if (e != StackEvent::kReplaced && e != StackEvent::kRejected) continue;
+    // The window that closed, summed as Record sums it (trapezoid over the last tick).
+    BasisVec Y = before.window_Y;
+    for (int i = 0; i < p; ++i) Y[i] += 0.5 * (before.last_sigma[i] + sigma[i]) * (t - before.last_time_s);
+    double best = 0.0;
+    const int choice = UnscreenedChoice(before, Y, best);
+    SCOPED_TRACE(::testing::Message() << "tick " << k);
+    ASSERT_EQ(e == StackEvent::kReplaced, choice >= 0);
+    EXPECT_EQ(s.lambda_min, best);
+    if (choice >= 0) {
+      EXPECT_EQ(Eigen::VectorXd(s.Y[static_cast<std::size_t>(choice)]), Eigen::VectorXd(Y));
+      ++replaced;
+    } else {
+      ++dropped;
+    }
+  }
+  EXPECT_TRUE(s.excited);
+  EXPECT_GT(replaced, 20);
+  EXPECT_GT(dropped, 20);
+}
+
 TEST(HistoryStack, ExcitationTimeIsTheFirstTickAboveThresholdAndLatched) {
   const int p = 3;
   const HistoryStack stack(p, 1, {.capacity = 3, .window_s = 0.1, .excitation_threshold = 1e-4});

@@ -1,6 +1,6 @@
 # tests of the regions layer: laws over every region (region_laws_test) and
 # per-region values, corner cases and validation messages.
-dwell_add_test(region_laws_test SOURCES region_laws_test.cpp DEPENDS dwell::regions)
+dwell_add_test(region_laws_test OPTIMIZED SOURCES region_laws_test.cpp DEPENDS dwell::regions)
 dwell_add_test(ball_region_test SOURCES ball_test.cpp DEPENDS dwell::regions)
 dwell_add_test(polygon_region_test SOURCES polygon_test.cpp DEPENDS dwell::regions)
 dwell_add_test(union_region_test SOURCES union_test.cpp DEPENDS dwell::regions)

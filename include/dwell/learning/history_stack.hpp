@@ -38,7 +38,9 @@
 /// Per tick: allocation-free (the N windows are preallocated by MakeState),
 /// never throws; a tick with a bad time step or non-finite data is refused
 /// and discards the open window. A stack event (a window closing) costs one
-/// eigen solve while filling, N when full. Not for: windows of another
+/// eigen solve while filling; when full, N Cholesky factorisations that skip
+/// every candidate that cannot beat the current λ_min, and an eigen solve for
+/// each of the others (Insert; the choice is that of solving all N). Not for: windows of another
 /// quadrature, or data with a measured ẋ (plain concurrent learning).
 
 #include <Eigen/Core>
