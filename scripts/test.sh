@@ -19,12 +19,13 @@ for preset in release asan; do
 done
 echo "== python: tests/python with build/release/apps/dwell/dwell"
 # Debian's interpreter, not whatever python3 comes first on PATH; no
-# .pytest_cache in the tree; two workers (python3-pytest-xdist), one per core.
+# .pytest_cache in the tree; two workers (python3-pytest-xdist), one per core,
+# the tests of one built-in scenario on one worker (its run and report are made once).
 # pytest exits 5 when it collects no tests: a failure.
 status=0
 DWELL_BINARY=build/release/apps/dwell/dwell \
 PYTHONPATH="python:build/release/python${PYTHONPATH:+:$PYTHONPATH}" \
-  /usr/bin/python3 -m pytest -q -p no:cacheprovider -n 2 tests/python || status=$?
+  /usr/bin/python3 -m pytest -q -p no:cacheprovider -n 2 --dist loadgroup tests/python || status=$?
 if [ "$status" -eq 5 ]; then
   echo "test.sh: pytest collected no tests in tests/python" >&2
   exit 1

@@ -78,3 +78,16 @@ add_subdirectory(golden)
 if(NOT DWELL_SANITIZE)  # the installed archives would need the sanitizer runtime
   add_subdirectory(install)
 endif()
+
+# Under the sanitizers the longest executables start first (COST: their seconds
+# on a fresh clone, 2026-12-18), so that none is left running alone at the end:
+# golden_test, the last one added, was a 17 s tail.
+if(DWELL_SANITIZE)
+  foreach(test_and_seconds run_cli_test:25 sweep_test:25 golden_test:17 sweep_cli_test:14
+                           control_unicycle_stiffness_test:13 scenario_chapter2_test:11 scenario_chapter5_test:11)
+    string(REPLACE ":" ";" pair ${test_and_seconds})
+    list(GET pair 0 test)
+    list(GET pair 1 seconds)
+    set_tests_properties(${test} PROPERTIES COST ${seconds})
+  endforeach()
+endif()

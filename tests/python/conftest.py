@@ -58,7 +58,10 @@ def builtin_scenarios(binary: Optional[Path]) -> List[str]:
 def pytest_generate_tests(metafunc: pytest.Metafunc) -> None:
     # Tests taking `builtin_scenario` run once per built-in scenario of `dwell list`.
     if "builtin_scenario" in metafunc.fixturenames:
-        metafunc.parametrize("builtin_scenario", builtin_scenarios(find_binary()))
+        # One xdist worker per scenario (--dist loadgroup, scripts/test.sh): the session-cached run and
+        # report of a scenario are then made once, not once per worker.
+        metafunc.parametrize("builtin_scenario", [pytest.param(name, marks=pytest.mark.xdist_group(name))
+                                                  for name in builtin_scenarios(find_binary())])
 
 
 @pytest.fixture(scope="session")

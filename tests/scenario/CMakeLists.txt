@@ -5,6 +5,13 @@ dwell_add_test(scenario_chapter2_test SOURCES chapter2_scenario_test.cpp DEPENDS
 # chapter 5's relay scenarios (the §5.5 test setup compiled with it, to check the built-ins keep it)
 dwell_add_test(scenario_chapter5_test SOURCES chapter5_scenario_test.cpp ../support/relay_setup.cpp
   DEPENDS dwell::scenario dwell::learning)
+# Theorem 5.1's Monte-Carlo over 1000 seeds of each variant (16 in the case itself): label long,
+# which the release test preset leaves out (CI time: 52 s); `ctest --preset long` runs it.
+if(NOT DWELL_SANITIZE)
+  add_test(NAME chapter5_relay_1000_seeds COMMAND scenario_chapter5_test --gtest_brief=1
+           --gtest_filter=Chapter5Scenario.GivenEitherVariantWithOnlineRatesThenTheorem51HoldsOnEveryExcursion)
+  set_tests_properties(chapter5_relay_1000_seeds PROPERTIES ENVIRONMENT DWELL_RELAY_SEEDS=1000 TIMEOUT 900 LABELS long)
+endif()
 dwell_add_test(scenario_chapter2_planner_test SOURCES chapter2_planner_test.cpp DEPENDS dwell::scenario)
 # The run directory replaced as a whole: staging, lock, swap (output_directory.hpp).
 dwell_add_test(scenario_output_directory_test SOURCES output_directory_test.cpp DEPENDS dwell::scenario)

@@ -8,8 +8,11 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <iostream>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -283,16 +286,35 @@ TEST(Chapter5Scenario, TheRunDirectoryKeepsTheExcursionsAndSummarisesThem) {
   fs::remove_all(dir);
 }
 
-// GIVEN either built-in with online rates WHEN seeds 1..16 THEN ‖ẽ_r‖ <= ẽ_r,I when the target is
-// reached and <= ẽ_r,M until back in F, no return late, and the true ‖W̃‖ within the design's bound.
+/// Seeds per variant of the Monte-Carlo test below: 16, or DWELL_RELAY_SEEDS (a positive integer;
+/// tests/scenario/CMakeLists.txt registers the 1000-seed run).
+std::uint64_t RelaySeeds() {
+  const char* text = std::getenv("DWELL_RELAY_SEEDS");
+  if (text == nullptr) return 16;
+  char* end = nullptr;
+  const unsigned long long seeds = std::strtoull(text, &end, 10);
+  if (*text == '\0' || *end != '\0' || seeds == 0 || seeds > 1000000) {
+    ADD_FAILURE() << "DWELL_RELAY_SEEDS=" << text << ": expected an integer in 1..1000000";
+    return 0;
+  }
+  return seeds;
+}
+
+// GIVEN either built-in with online rates WHEN seeds 1..16 (1..1000: DWELL_RELAY_SEEDS) THEN
+// ‖ẽ_r‖ <= ẽ_r,I when the target is reached and <= ẽ_r,M until back in F, no return late, and the
+// true ‖W̃‖ within the design's bound.
 TEST(Chapter5Scenario, GivenEitherVariantWithOnlineRatesThenTheorem51HoldsOnEveryExcursion) {
+  const std::uint64_t seeds = RelaySeeds();
+  long excursions = 0;
+  double worst_target = 0.0, worst_peak = 0.0, worst_return = 0.0;  // each against its bound
   for (const char* name : {kInSpan, kOutOfSpan}) {
-    for (std::uint64_t seed = 1; seed <= 16; ++seed) {
+    for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
       SCOPED_TRACE(::testing::Message() << name << " seed " << seed);
       const sim::SimulationResult r = RunBuiltin(name, seed);
       ASSERT_TRUE(r.relay.has_value());
       const sim::RelayReport& report = *r.relay;
       ASSERT_GE(report.excursions.size(), 5u);
+      excursions += static_cast<long>(report.excursions.size());
       EXPECT_TRUE(report.excited);
       EXPECT_EQ(report.Violations(), 0);
       for (const sim::RelayExcursionReport& e : report.excursions) {
@@ -301,8 +323,11 @@ TEST(Chapter5Scenario, GivenEitherVariantWithOnlineRatesThenTheorem51HoldsOnEver
           ASSERT_GE(e.target_s, 0.0) << "back in F without reaching the target";
           EXPECT_LE(e.etilde_at_target, report.etilde_I);
           EXPECT_LE(e.back_s - e.exit_s, e.budgets.in_F_by_s) << "returned late";
+          worst_target = std::max(worst_target, e.etilde_at_target / report.etilde_I);
+          worst_return = std::max(worst_return, (e.back_s - e.exit_s) / e.budgets.in_F_by_s);
         }
         EXPECT_LE(e.peak_etilde, report.etilde_M);
+        worst_peak = std::max(worst_peak, e.peak_etilde / report.etilde_M);
         EXPECT_LE(e.max_weight_error, e.weight_error_bound) << "the bound on |W_tilde| (5-45)";
       }
       // The budgets grow as the bound on ‖W̃‖ shrinks: the first exit waits for min_excursion_s, each later
@@ -317,6 +342,9 @@ TEST(Chapter5Scenario, GivenEitherVariantWithOnlineRatesThenTheorem51HoldsOnEver
       EXPECT_EQ(r.metrics.violations(), 0);
     }
   }
+  std::cout << "[ relay    ] " << 2 * seeds << " runs, " << excursions << " excursions checked; worst |e_tilde| at "
+            << "the target / e_tilde_I " << worst_target << ", worst peak / e_tilde_M " << worst_peak
+            << ", worst time out / budget " << worst_return << "\n";
 }
 
 // With `dwell.relay_rates: printed` every exit gets the text's budgets (§5.5).
