@@ -25,16 +25,19 @@ target_compile_options(dwell_test_pch PRIVATE ${DWELL_TEST_OPT})
 set_target_properties(dwell_test_pch PROPERTIES DWELL_ADDRESS_SANITIZER_ONLY ON)
 target_precompile_headers(dwell_test_pch PRIVATE support/precompiled.hpp)
 
-# dwell_add_test(<name> [OPTIMIZED] SOURCES ... DEPENDS ...): a GoogleTest
+# dwell_add_test(<name> [OPTIMIZED] [COST s] SOURCES ... DEPENDS ...): a GoogleTest
 # executable whose cases are registered with CTest one by one (the whole
 # executable as one test under the sanitizers). OPTIMIZED: under the sanitizers
 # the test's own code at -O1, without the precompiled header (built at -O0,
 # which GCC then refuses): for a test that integrates or samples in its own
 # code, where -O0 costs more test time than it saves compile time
 # (control_unicycle_stiffness_test 13 s at -O1, 70 s at -O0; region_laws_test
-# over 5 minutes at -O0).
+# over 5 minutes at -O0). COST <seconds>: under the sanitizers, the executable's
+# time measured on a fresh clone (2026-12-18), so that the longest start first
+# and none is left running alone at the end (golden_test, the last one added,
+# was a 17 s tail).
 function(dwell_add_test name)
-  cmake_parse_arguments(ARG "OPTIMIZED" "" "SOURCES;DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "OPTIMIZED" "COST" "SOURCES;DEPENDS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} GTest::gtest GTest::gtest_main dwell_options)
   # The test's own code at DWELL_TEST_OPT. Without -ffast-math and with
@@ -56,6 +59,9 @@ function(dwell_add_test name)
   if(DWELL_SANITIZE)
     add_test(NAME ${name} COMMAND ${name} --gtest_brief=1)
     set_tests_properties(${name} PROPERTIES TIMEOUT 900)
+    if(ARG_COST)
+      set_tests_properties(${name} PROPERTIES COST ${ARG_COST})
+    endif()
   else()
     gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
   endif()
@@ -79,15 +85,3 @@ if(NOT DWELL_SANITIZE)  # the installed archives would need the sanitizer runtim
   add_subdirectory(install)
 endif()
 
-# Under the sanitizers the longest executables start first (COST: their seconds
-# on a fresh clone, 2026-12-18), so that none is left running alone at the end:
-# golden_test, the last one added, was a 17 s tail.
-if(DWELL_SANITIZE)
-  foreach(test_and_seconds run_cli_test:25 sweep_test:25 golden_test:17 sweep_cli_test:14
-                           control_unicycle_stiffness_test:13 scenario_chapter2_test:11 scenario_chapter5_test:11)
-    string(REPLACE ":" ";" pair ${test_and_seconds})
-    list(GET pair 0 test)
-    list(GET pair 1 seconds)
-    set_tests_properties(${test} PROPERTIES COST ${seconds})
-  endforeach()
-endif()

@@ -13,7 +13,7 @@ dwell_add_test(control_no_allocation_test
   SOURCES no_allocation_test.cpp
   DEPENDS dwell::control dwell_test_support)
 # An experiment kept as a test: §2.4's loop at 1, 10 and 100 kHz (prints a table).
-dwell_add_test(control_unicycle_stiffness_test OPTIMIZED
+dwell_add_test(control_unicycle_stiffness_test OPTIMIZED COST 13
   SOURCES unicycle_stiffness_test.cpp
   DEPENDS dwell::control dwell::estimation dwell::sim Boost::headers)
 # The chapter 5 explorer's law; the closed loop on §5.5's circle (planning::CirclePath) by Boost.Odeint.

@@ -1,2 +1,2 @@
-dwell_add_test(golden_test SOURCES golden_test.cpp DEPENDS dwell::scenario)
+dwell_add_test(golden_test COST 17 SOURCES golden_test.cpp DEPENDS dwell::scenario)
 target_compile_definitions(golden_test PRIVATE DWELL_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -1,9 +1,9 @@
 dwell_add_test(scenario_test SOURCES scenario_test.cpp yaml_reader_test.cpp DEPENDS dwell::scenario)
-dwell_add_test(sweep_test SOURCES sweep_test.cpp DEPENDS dwell::scenario dwell_cli)
+dwell_add_test(sweep_test COST 25 SOURCES sweep_test.cpp DEPENDS dwell::scenario dwell_cli)
 target_compile_definitions(scenario_test PRIVATE DWELL_SCENARIOS_DOC="${PROJECT_SOURCE_DIR}/docs/SCENARIOS.md")
-dwell_add_test(scenario_chapter2_test SOURCES chapter2_scenario_test.cpp DEPENDS dwell::scenario)
+dwell_add_test(scenario_chapter2_test COST 11 SOURCES chapter2_scenario_test.cpp DEPENDS dwell::scenario)
 # chapter 5's relay scenarios (the §5.5 test setup compiled with it, to check the built-ins keep it)
-dwell_add_test(scenario_chapter5_test SOURCES chapter5_scenario_test.cpp ../support/relay_setup.cpp
+dwell_add_test(scenario_chapter5_test COST 11 SOURCES chapter5_scenario_test.cpp ../support/relay_setup.cpp
   DEPENDS dwell::scenario dwell::learning)
 # Theorem 5.1's Monte-Carlo over 1000 seeds of each variant (16 in the case itself): label long,
 # which the release test preset leaves out (CI time: 52 s); `ctest --preset long` runs it.

@@ -17,6 +17,7 @@
 #include <sstream>
 #include <string>
 #include <variant>
+#include <utility>
 #include <vector>
 
 #include "dwell/error.hpp"
@@ -260,27 +261,33 @@ TEST(SweepRow, EveryColumnIsInTheHeaderOnceAndInStructOrder) {
 
 // ---- determinism ----------------------------------------------------------
 
+// For ch3-sim (the issue's benchmark scenario) and for the learning relay, whose samples each carry
+// a network, a history stack and a learner of their own (issue 13).
 TEST(Sweep, ResultsAreByteIdenticalForOneAndTwoThreads) {
-  SweepSpec spec;  // ch3-sim: the issue's benchmark scenario, short runs
-  spec.scenario = "ch3-sim";
-  spec.overrides = {"duration_s=5"};
-  spec.grid = {{"disturbance.scale", {"1", "3"}}};
-  spec.samples_per_point = 4;
-  const fs::path one = Scratch("jobs1"), two = Scratch("jobs2");
-  const SweepReport r1 = RunSweep(spec, one, Jobs(1));
-  const SweepReport r2 = RunSweep(spec, two, Jobs(2));
-  EXPECT_EQ(r1.computed, 8u);
-  EXPECT_EQ(r2.computed, 8u);
-  const std::string table = Slurp(one / "results.csv");
-  EXPECT_EQ(table, Slurp(two / "results.csv"));
-  EXPECT_EQ(Slurp(one / "summary.csv"), Slurp(two / "summary.csv"));
-  EXPECT_EQ(Slurp(one / "summary.json"), Slurp(two / "summary.json"));
-  const auto lines = Lines(table);
-  ASSERT_EQ(lines.size(), 9u);
-  EXPECT_EQ(lines[0], FormatHeader(spec));
-  for (std::size_t i = 0; i < 8; ++i) EXPECT_EQ(lines[i + 1].substr(0, lines[i + 1].find(',')), std::to_string(i));
-  EXPECT_EQ(table.find("wall"), std::string::npos);  // timings live in timings.csv
-  EXPECT_EQ(Lines(Slurp(two / "timings.csv")).size(), 9u);
+  for (const auto& [scenario, duration] : {std::pair<const char*, const char*>{"ch3-sim", "duration_s=5"},
+                                           {"ch5-relay-learning", "duration_s=30"}}) {
+    SCOPED_TRACE(scenario);
+    SweepSpec spec;
+    spec.scenario = scenario;
+    spec.overrides = {duration};
+    spec.grid = {{"disturbance.scale", {"1", "3"}}};
+    spec.samples_per_point = 4;
+    const fs::path one = Scratch(std::string(scenario) + "-jobs1"), two = Scratch(std::string(scenario) + "-jobs2");
+    const SweepReport r1 = RunSweep(spec, one, Jobs(1));
+    const SweepReport r2 = RunSweep(spec, two, Jobs(2));
+    EXPECT_EQ(r1.computed, 8u);
+    EXPECT_EQ(r2.computed, 8u);
+    const std::string table = Slurp(one / "results.csv");
+    EXPECT_EQ(table, Slurp(two / "results.csv"));
+    EXPECT_EQ(Slurp(one / "summary.csv"), Slurp(two / "summary.csv"));
+    EXPECT_EQ(Slurp(one / "summary.json"), Slurp(two / "summary.json"));
+    const auto lines = Lines(table);
+    ASSERT_EQ(lines.size(), 9u);
+    EXPECT_EQ(lines[0], FormatHeader(spec));
+    for (std::size_t i = 0; i < 8; ++i) EXPECT_EQ(lines[i + 1].substr(0, lines[i + 1].find(',')), std::to_string(i));
+    EXPECT_EQ(table.find("wall"), std::string::npos);  // timings live in timings.csv
+    EXPECT_EQ(Lines(Slurp(two / "timings.csv")).size(), 9u);
+  }
 }
 
 TEST(Sweep, SampleRerunAloneEqualsItsRow) {
