@@ -33,7 +33,7 @@
 #include <vector>
 
 #include "bag_export.hpp"
-#include "pose_message.hpp"
+#include "messages.hpp"
 
 namespace dwell::ros_bridge {
 namespace {
@@ -302,12 +302,7 @@ int Export(const Args& a) {
     FillPoseMessage(tick.x_sigma, pose);
     bag.write(ns + "/x_sigma", t, pose);
     command.header.stamp = t;
-    command.twist.linear.x = tick.command[0];
-    command.twist.linear.y = tick.command[1];
-    command.twist.linear.z = tick.command[2];
-    command.twist.angular.x = tick.command[3];
-    command.twist.angular.y = tick.command[4];
-    command.twist.angular.z = tick.command[5];
+    FillTwistMessage(tick.command, command.twist);
     bag.write(ns + "/cmd_vel_stamped", t, command);
     Fill(status, tick.stamp_ns, run.status_name(), tick.level, tick.message, tick.values);
     bag.write(ns + "/status", t, status);

@@ -25,14 +25,10 @@
 
 #include "node_api.hpp"
 #include "params.hpp"
-#include "pose_message.hpp"
+#include "messages.hpp"
 
 namespace dwell::ros_bridge {
 namespace {
-
-TwistArray ToArray(const geometry_msgs::Twist& t) {
-  return {t.linear.x, t.linear.y, t.linear.z, t.angular.x, t.angular.y, t.angular.z};
-}
 
 class DwellNode {
  public:
@@ -102,7 +98,7 @@ class DwellNode {
   }
 
   void OnOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
-    controller_->OfferOdometry(ToArray(msg->twist.twist), static_cast<std::int64_t>(msg->header.stamp.toNSec()));
+    controller_->OfferOdometry(TwistOfMessage(msg->twist.twist), static_cast<std::int64_t>(msg->header.stamp.toNSec()));
   }
 
   void Tick(const ros::TimerEvent& event) {
@@ -141,12 +137,7 @@ class DwellNode {
     geometry_msgs::TwistStamped cmd;
     cmd.header.stamp = event.current_expected;
     cmd.header.frame_id = command_frame_;
-    cmd.twist.linear.x = out.twist[0];
-    cmd.twist.linear.y = out.twist[1];
-    cmd.twist.linear.z = out.twist[2];
-    cmd.twist.angular.x = out.twist[3];
-    cmd.twist.angular.y = out.twist[4];
-    cmd.twist.angular.z = out.twist[5];
+    FillTwistMessage(out.twist, cmd.twist);
     if (command_pub_) command_pub_.publish(cmd.twist);
     if (stamped_pub_) stamped_pub_.publish(cmd);
     if (pose_this_tick_) {

@@ -30,7 +30,7 @@
 
 #include "node_api.hpp"
 #include "params.hpp"
-#include "pose_message.hpp"
+#include "messages.hpp"
 
 namespace dwell::ros_bridge {
 namespace {
@@ -71,8 +71,7 @@ int Run(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
   TwistArray command_twist{};
   const auto on_command = [&](const geometry_msgs::TwistStamped::ConstPtr& msg) {
     command_stamp_ns = static_cast<std::int64_t>(msg->header.stamp.toNSec());
-    const auto& t = msg->twist;
-    command_twist = {t.linear.x, t.linear.y, t.linear.z, t.angular.x, t.angular.y, t.angular.z};
+    command_twist = TwistOfMessage(msg->twist);
   };
   ros::Subscriber command_sub = input.subscribe<geometry_msgs::TwistStamped>(
       command_topic, static_cast<std::uint32_t>(queue_size), on_command, ros::VoidConstPtr(),
@@ -153,12 +152,7 @@ int Run(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
       msg.header.frame_id = world_frame;
       msg.child_frame_id = world_frame;  // the twist is the world-frame velocity; the pose is not estimated (identity)
       msg.pose.pose.orientation.w = 1.0;
-      msg.twist.twist.linear.x = (*odometry)[0];
-      msg.twist.twist.linear.y = (*odometry)[1];
-      msg.twist.twist.linear.z = (*odometry)[2];
-      msg.twist.twist.angular.x = (*odometry)[3];
-      msg.twist.twist.angular.y = (*odometry)[4];
-      msg.twist.twist.angular.z = (*odometry)[5];
+      FillTwistMessage(*odometry, msg.twist.twist);
       odometry_pub.publish(msg);
       ++odometries;
     }
