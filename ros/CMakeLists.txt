@@ -77,7 +77,8 @@ if(BUILD_TESTING)
              COMMAND ${DWELL_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tests/closed_loop_test.py ${case}
                      --node $<TARGET_FILE:dwell_node> --sim $<TARGET_FILE:dwell_sim_node>
                      --dwell $<TARGET_FILE:dwell>)
-    # COST: started first, beside the short tests, not left as the suite's tail (35 s the longest).
-    set_tests_properties(ros_closed_loop_${case} PROPERTIES TIMEOUT 400 LABELS ros COST 1000)
+    # COST (seconds, as dwell_add_test's): started first, beside the short tests, not left as the
+    # suite's tail (35 s the longest).
+    set_tests_properties(ros_closed_loop_${case} PROPERTIES TIMEOUT 400 LABELS ros COST 40)
   endforeach()
 endif()

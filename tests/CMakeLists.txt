@@ -84,4 +84,3 @@ add_subdirectory(golden)
 if(NOT DWELL_SANITIZE)  # the installed archives would need the sanitizer runtime
   add_subdirectory(install)
 endif()
-

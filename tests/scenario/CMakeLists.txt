@@ -6,7 +6,7 @@ dwell_add_test(scenario_chapter2_test COST 11 SOURCES chapter2_scenario_test.cpp
 dwell_add_test(scenario_chapter5_test COST 11 SOURCES chapter5_scenario_test.cpp ../support/relay_setup.cpp
   DEPENDS dwell::scenario dwell::learning)
 # Theorem 5.1's Monte-Carlo over 1000 seeds of each variant (16 in the case itself): label long,
-# which the release test preset leaves out (CI time: 52 s); `ctest --preset long` runs it.
+# which the release test preset leaves out (CI time: 31-42 s measured); `ctest --preset long` runs it.
 if(NOT DWELL_SANITIZE)
   add_test(NAME chapter5_relay_1000_seeds COMMAND scenario_chapter5_test --gtest_brief=1
            --gtest_filter=Chapter5Scenario.GivenEitherVariantWithOnlineRatesThenTheorem51HoldsOnEveryExcursion)

@@ -16,8 +16,8 @@
 #include <set>
 #include <sstream>
 #include <string>
-#include <variant>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "dwell/error.hpp"

@@ -40,8 +40,9 @@
 /// and discards the open window. A stack event (a window closing) costs one
 /// eigen solve while filling; when full, N Cholesky factorisations that skip
 /// every candidate that cannot beat the current λ_min, and an eigen solve for
-/// each of the others (Insert; the choice is that of solving all N). Not for: windows of another
-/// quadrature, or data with a measured ẋ (plain concurrent learning).
+/// each of the others (Insert; the choice is that of solving all N). Not for:
+/// windows of another quadrature, or data with a measured ẋ (plain concurrent
+/// learning).
 
 #include <Eigen/Core>
 #include <string>
